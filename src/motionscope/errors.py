@@ -1,0 +1,47 @@
+"""Errors a user can act on: each names the file, the line or frame, and what was expected."""
+
+from __future__ import annotations
+
+from os import PathLike
+
+
+class MotionFormatError(ValueError):
+    """A motion file that cannot be read as what it claims to be.
+
+    The message reads ``walk.bvh line 5012: expected 96 values, got 95``.
+    ``path``, ``line`` (1-based) and ``frame`` (0-based) are kept as attributes.
+    """
+
+    def __init__(
+        self,
+        path: str | PathLike[str] | None,
+        message: str,
+        *,
+        line: int | None = None,
+        frame: int | None = None,
+    ) -> None:
+        self.path = None if path is None else str(path)
+        self.line = line
+        self.frame = frame
+        self.detail = message
+        where = self.path or "<motion>"
+        if line is not None:
+            where += f" line {line}"
+        elif frame is not None:
+            where += f" frame {frame}"
+        super().__init__(f"{where}: {message}")
+
+
+class MotionFileNotFoundError(MotionFormatError, FileNotFoundError):
+    """The motion (or skeleton) file does not exist."""
+
+
+class RoleError(LookupError):
+    """A body role (``left_wrist``, ``back``, ...) that a feature needs is not resolved."""
+
+    def __init__(self, role: str, message: str) -> None:
+        self.role = role
+        super().__init__(message)
+
+    def __str__(self) -> str:  # LookupError would quote the message
+        return self.args[0]
