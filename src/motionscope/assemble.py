@@ -1,0 +1,80 @@
+"""From what a file states to a ``Motion``: forward kinematics, roles, up axis, units."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from motionscope.canonical import (
+    infer_units,
+    infer_up_axis,
+    parse_units,
+    parse_up_axis,
+    standing_height,
+    to_z_up,
+)
+from motionscope.io.raw import RawMotion
+from motionscope.kinematics import forward_kinematics
+from motionscope.motion import Decided, Motion, SourceInfo
+from motionscope.roles import resolve_roles
+
+
+def assemble(
+    raw: RawMotion,
+    *,
+    up: str | None = None,
+    units: str | float | None = None,
+    roles: Mapping[str, str] | None = None,
+    fps: float | None = None,
+) -> Motion:
+    """Build a ``Motion`` in the canonical frame from a reader's ``RawMotion``.
+
+    ``up`` (``"+Y"``, ``"z"``, ...), ``units`` (``"cm"``, ``"m"``, ... or metres per unit),
+    ``roles`` (role -> joint name) and ``fps`` override what the file states or what would be
+    inferred; the motion's ``source`` records which way each was decided.
+    """
+    skeleton = raw.skeleton
+    source_positions, source_orientations = forward_kinematics(skeleton, raw.channel_values)
+    resolved = resolve_roles(skeleton, roles, source=raw.path)
+
+    if up is not None:
+        up_axis = Decided(parse_up_axis(up), "given")
+    else:
+        up_axis = infer_up_axis(source_positions, resolved)
+    height = standing_height(source_positions, skeleton, resolved, up_axis.value)
+    if units is not None:
+        name, metres_per_unit = parse_units(units)
+        unit = Decided(name, "given")
+    elif raw.units is not None and raw.metres_per_unit is not None:
+        unit, metres_per_unit = raw.units, raw.metres_per_unit
+    else:
+        unit = infer_units(height)
+        metres_per_unit = parse_units(unit.value)[1]
+    if fps is not None:
+        if not fps > 0:
+            raise ValueError(f"fps must be positive, got {fps}")
+        rate = Decided(float(fps), "given")
+    else:
+        rate = raw.fps
+
+    rotation = to_z_up(up_axis.value)
+    positions = metres_per_unit * (source_positions @ rotation.T)
+    orientations = np.einsum("ab,fjbc->fjac", rotation, source_orientations)
+    return Motion(
+        skeleton=skeleton,
+        channel_values=raw.channel_values,
+        fps=rate.value,
+        positions=positions,
+        orientations=orientations,
+        roles=resolved,
+        source=SourceInfo(
+            path=raw.path,
+            format=raw.format,
+            up_axis=up_axis,
+            units=unit,
+            metres_per_unit=metres_per_unit,
+            fps=rate,
+        ),
+        height_m=height * metres_per_unit,
+    )

@@ -1,0 +1,418 @@
+"""Acclaim ASF/AMC, the source format of the CMU motion-capture database.
+
+The ASF describes the skeleton as bones: each has a ``direction`` (unit vector, global rest
+frame), a ``length``, an ``axis`` (the bone's joint frame ``C``, three angles about X, Y, Z
+composed in the order its token names) and the ``dof`` its AMC lines carry. The AMC lists,
+frame by frame, every moving bone with one value per dof.
+
+Mapped onto the generic ``Skeleton``:
+
+* one joint per bone, placed at the bone's start (its parent bone's end), so joint ``b``'s
+  offset is its parent bone's ``direction * length``; the root joint is ``root`` (offset: the
+  ASF root ``position``, replaced by the AMC's translation) and its children start at it;
+* every leaf bone gets an end site ``<bone>_end`` at its own ``direction * length``;
+* joint ``b`` rotates by ``C @ Mdof @ C.T`` with ``Mdof`` the dof rotations about fixed axes in
+  the order of the bone's axis token (``XYZ``: ``Rz @ Ry @ Rx``); the root in the order of the
+  rotation tokens of its ``order`` line, its ``C`` from ``orientation``. ``Skeleton.axes`` holds
+  ``C`` and ``rotation_orders`` the intrinsic order, which is the reverse;
+* channels follow the dof (root: ``order``) listing, spelled as in BVH (``rx`` -> ``Xrotation``,
+  ``tx`` -> ``Xposition``), always in degrees.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from motionscope.errors import MotionFileNotFoundError, MotionFormatError
+from motionscope.io.raw import RawMotion
+from motionscope.motion import ROTATION_CHANNELS, Decided, Skeleton
+
+CMU_FPS = 120.0
+INCH_M = 0.0254
+_DOF_CHANNELS = {
+    "tx": "Xposition", "ty": "Yposition", "tz": "Zposition",
+    "rx": "Xrotation", "ry": "Yrotation", "rz": "Zrotation",
+}  # fmt: skip
+_SECTIONS = (":root", ":bonedata", ":hierarchy")
+
+
+@dataclass(frozen=True, eq=False)
+class AsfSkeleton:
+    """An ASF file mapped onto the generic skeleton.
+
+    Attributes:
+        path: the ASF file.
+        skeleton: root, bones (each at its start) and leaf end sites, parents first; offsets
+            in ASF length units, Y up as CMU records.
+        length: the ``:units length`` multiplier: ASF lengths are inches times it (CMU: 0.45).
+        length_stated: whether the file states ``length`` (else 1 is assumed).
+        angle: ``"deg"`` or ``"rad"``, the unit of the ASF's angles and of the AMC's values
+            unless the AMC declares its own.
+    """
+
+    path: str
+    skeleton: Skeleton
+    length: float
+    length_stated: bool
+    angle: str
+
+    @property
+    def metres_per_unit(self) -> float:
+        return INCH_M / self.length
+
+    @property
+    def units(self) -> Decided[str]:
+        size = f"1 unit = {INCH_M} m / {self.length:g} = {self.metres_per_unit:.6g} m"
+        if self.length_stated:
+            return Decided("asf", "read", f"ASF :units length {self.length:g}: inches x length; {size}")
+        return Decided("asf", "default", f"ASF states no :units length; taken as 1 (inches): {size}")
+
+
+@dataclass
+class _Bone:
+    name: str
+    line: int
+    direction: np.ndarray | None = None
+    length: float | None = None
+    axis_angles: np.ndarray | None = None  # about X, Y, Z; composed in axis_order
+    axis_order: str = "XYZ"
+    dofs: tuple[str, ...] = ()
+
+    def frame(self, degrees: bool) -> np.ndarray:
+        """``C``, ``(3, 3)``: the axis angles as fixed-axis rotations in ``axis_order``."""
+        if self.axis_angles is None:
+            return np.eye(3)
+        by_axis = dict(zip("XYZ", self.axis_angles))
+        angles = [by_axis[a] for a in self.axis_order]
+        return Rotation.from_euler(self.axis_order.lower(), angles, degrees=degrees).as_matrix()
+
+
+def _lines(path: Path, what: str) -> list[str]:
+    if not path.is_file():
+        raise MotionFileNotFoundError(path, f"no such {what} file")
+    return path.read_text(encoding="utf-8", errors="replace").splitlines()
+
+
+def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
+    """Parse an ASF skeleton file (``mass`` and ``limits`` are read past and ignored)."""
+    path = Path(path)
+    lines = _lines(path, "ASF skeleton")
+    section = ""
+    length, length_stated, angle = 1.0, False, "deg"
+    root = _Bone("root", 0)
+    root_order: list[tuple[str, int]] = []
+    bones: dict[str, _Bone] = {}
+    bone: _Bone | None = None
+    hierarchy: list[tuple[int, list[str]]] = []
+    seen: set[str] = set()
+    pending_axes: list[tuple[_Bone, list[str], int]] = []
+
+    def numbers(tokens: list[str], count: int, line: int) -> np.ndarray:
+        try:
+            if len(tokens) - 1 < count:
+                raise ValueError
+            return np.array([float(t) for t in tokens[1 : count + 1]])
+        except ValueError:
+            raise MotionFormatError(
+                path, f"'{tokens[0]}': expected {count} number(s), found '{' '.join(tokens[1:])}'", line=line
+            ) from None
+
+    for line, text in enumerate(lines, start=1):
+        tokens = text.split("#", 1)[0].replace("(", " ").replace(")", " ").replace(",", " ").split()
+        if not tokens:
+            continue
+        key = tokens[0].lower()
+        if key.startswith(":"):
+            section = key
+            seen.add(key)
+            continue
+        if section == ":units":
+            if key == "length":
+                length, length_stated = float(numbers(tokens, 1, line)[0]), True
+                if not length > 0:
+                    raise MotionFormatError(path, "':units length' must be positive", line=line)
+            elif key == "angle":
+                angle = tokens[1].lower() if len(tokens) > 1 else ""
+                if angle not in ("deg", "rad"):
+                    raise MotionFormatError(path, "':units angle': expected 'deg' or 'rad'", line=line)
+        elif section == ":root":
+            if key == "order":
+                root_order = [(t.lower(), line) for t in tokens[1:]]
+            elif key == "axis":
+                root.axis_order = _axis_order(path, tokens[1:2], line)
+            elif key == "position":
+                root.direction = numbers(tokens, 3, line)
+            elif key == "orientation":
+                pending_axes.append((root, tokens, line))
+        elif section == ":bonedata":
+            if key == "begin":
+                bone = _Bone("", line)
+            elif bone is None:
+                raise MotionFormatError(path, f"expected 'begin' of a bone, found '{tokens[0]}'", line=line)
+            elif key == "end":
+                if not bone.name or bone.direction is None or bone.length is None:
+                    raise MotionFormatError(
+                        path, "bone block ends without a name, direction and length", line=line
+                    )
+                if bone.name in bones or bone.name == "root":
+                    raise MotionFormatError(path, f"bone '{bone.name}' is defined twice", line=line)
+                bones[bone.name] = bone
+                bone = None
+            elif key == "name":
+                bone.name = tokens[1] if len(tokens) > 1 else ""
+            elif key == "direction":
+                bone.direction = numbers(tokens, 3, line)
+            elif key == "length":
+                bone.length = float(numbers(tokens, 1, line)[0])
+            elif key == "axis":
+                bone.axis_order = _axis_order(path, tokens[4:5], line)
+                pending_axes.append((bone, tokens, line))
+            elif key == "dof":
+                bone.dofs = tuple(t.lower() for t in tokens[1:])
+                for dof in bone.dofs:
+                    _check_dof(path, dof, line, bone="bone")
+        elif section == ":hierarchy" and key not in ("begin", "end"):
+            hierarchy.append((line, tokens))
+
+    for section in _SECTIONS:
+        if section not in seen:
+            raise MotionFormatError(
+                path, f"no {section} section: expected {', '.join(_SECTIONS)}", line=len(lines)
+            )
+    for dof, line in root_order:
+        _check_dof(path, dof, line, bone="root")
+    root.dofs = tuple(dof for dof, _ in root_order)
+    degrees = angle == "deg"
+    for owner, tokens, line in pending_axes:
+        by_axis = dict(zip("XYZ", numbers(tokens, 3, line)))
+        angles = [by_axis[a] for a in owner.axis_order]
+        owner.frame = Rotation.from_euler(owner.axis_order.lower(), angles, degrees=degrees).as_matrix()
+    skeleton = _skeleton(path, root, bones, hierarchy)
+    return AsfSkeleton(str(path), skeleton, length, length_stated, angle)
+
+
+def _axis_order(path: Path, token: list[str], line: int) -> str:
+    order = token[0].upper() if token else ""
+    if sorted(order) != ["X", "Y", "Z"]:
+        raise MotionFormatError(path, f"expected an axis order such as XYZ, found '{order}'", line=line)
+    return order
+
+
+def _check_dof(path: Path, dof: str, line: int, bone: str) -> None:
+    if dof == "l":
+        raise MotionFormatError(path, "dof 'l' (bone stretch) is not supported", line=line)
+    allowed = ("tx", "ty", "tz", "rx", "ry", "rz") if bone == "root" else ("rx", "ry", "rz")
+    if dof not in allowed:
+        raise MotionFormatError(
+            path, f"unsupported {bone} dof '{dof}': expected {', '.join(allowed)}", line=line
+        )
+
+
+def _skeleton(
+    path: Path, root: _Bone, bones: dict[str, _Bone], hierarchy: list[tuple[int, list[str]]]
+) -> Skeleton:
+    """Joints depth-first from the root, children in :hierarchy order."""
+    children: dict[str, list[str]] = {}
+    placed: dict[str, int] = {}
+    for line, (parent, *kids) in hierarchy:
+        for name in (parent, *kids):
+            if name != "root" and name not in bones:
+                raise MotionFormatError(
+                    path, f":hierarchy names bone '{name}': expected a bone from :bonedata", line=line
+                )
+        for kid in kids:
+            if kid == "root" or kid in placed:
+                raise MotionFormatError(path, f"bone '{kid}' has a second parent in :hierarchy", line=line)
+            placed[kid] = line
+        children.setdefault(parent, []).extend(kids)
+    for bone in bones.values():
+        if bone.name not in placed:
+            raise MotionFormatError(
+                path, f"bone '{bone.name}' is not attached to the skeleton in :hierarchy", line=bone.line
+            )
+
+    names, parents, offsets, channels, orders, axes = [], [], [], [], [], []
+
+    def add(name: str, parent: int, offset, dofs: tuple[str, ...], order: str, frame) -> int:
+        names.append(name)
+        parents.append(parent)
+        offsets.append(offset)
+        channels.append(tuple(_DOF_CHANNELS[d] for d in dofs))
+        orders.append(order)
+        axes.append(np.eye(3) if frame is None else frame)
+        return len(names) - 1
+
+    def visit(bone: _Bone, parent: int, offset) -> None:
+        if bone is root:  # Mdof about fixed axes in the order the root's rotation dofs are listed
+            order = "".join(d[1].upper() for d in reversed(bone.dofs) if d[0] == "r")
+        else:
+            order = "".join(a for a in reversed(bone.axis_order) if f"r{a.lower()}" in bone.dofs)
+        joint = add(bone.name, parent, offset, bone.dofs, order, bone.frame)
+        end = np.zeros(3) if bone is root else bone.direction * bone.length
+        for kid in children.get(bone.name, []):
+            visit(bones[kid], joint, end)
+        if bone is not root and bone.name not in children:
+            add(f"{bone.name}_end", joint, end, (), "", None)
+
+    visit(root, -1, np.zeros(3) if root.direction is None else root.direction)
+    return Skeleton(
+        names=tuple(names),
+        parents=np.array(parents),
+        offsets=np.array(offsets),
+        channels=tuple(channels),
+        end_sites=np.array([name.endswith("_end") and not chans for name, chans in zip(names, channels)])
+        & (np.arange(len(names)) > 0),
+        rotation_orders=tuple(orders),
+        axes=np.array(axes),
+    )
+
+
+def default_asf(amc_path: str | os.PathLike[str]) -> Path:
+    """The ASF beside an AMC named by its subject prefix (``02_01.amc`` -> ``02.asf``)."""
+    amc_path = Path(amc_path)
+    subject = amc_path.stem.split("_")[0]
+    tried = [amc_path.with_name(f"{subject}{suffix}") for suffix in (".asf", ".ASF")]
+    for candidate in tried:
+        if candidate.is_file():
+            return candidate
+    raise MotionFileNotFoundError(
+        amc_path,
+        f"no skeleton found (tried {', '.join(map(str, tried))}): pass skeleton= with the .asf path",
+    )
+
+
+def read_asf_amc(
+    amc_path: str | os.PathLike[str],
+    skeleton: str | os.PathLike[str] | AsfSkeleton | None = None,
+    fps: float | None = None,
+) -> RawMotion:
+    """Read an AMC motion with its ASF skeleton.
+
+    Args:
+        amc_path: the ``.amc`` file.
+        skeleton: the ``.asf`` (or an already read ``AsfSkeleton``); default: ``default_asf``.
+        fps: frames per second; AMC stores none, so CMU's 120 is the default.
+
+    Returns:
+        ``RawMotion`` with ``(F, C)`` channel values: root translation in ASF units, rotations
+        in degrees, columns in the skeleton's channel layout.
+    """
+    amc_path = Path(amc_path)
+    if not amc_path.is_file():
+        raise MotionFileNotFoundError(amc_path, "no such AMC file")
+    if not isinstance(skeleton, AsfSkeleton):
+        skeleton = read_asf(default_asf(amc_path) if skeleton is None else skeleton)
+    if fps is None:
+        rate = Decided(CMU_FPS, "default", "AMC stores no frame rate; CMU captures at 120 fps")
+    elif not 0 < fps < float("inf"):
+        raise ValueError(f"fps must be positive, got {fps}")
+    else:
+        rate = Decided(float(fps), "given")
+    return RawMotion(
+        skeleton=skeleton.skeleton,
+        channel_values=_read_amc(amc_path, skeleton),
+        fps=rate,
+        path=str(amc_path),
+        format="asf/amc",
+        units=skeleton.units,
+        metres_per_unit=skeleton.metres_per_unit,
+    )
+
+
+def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
+    """``(F, C)`` channel values; one line per bone per frame, in any bone order."""
+    lines = _lines(path, "AMC motion")
+    skel = asf.skeleton
+    slots = {skel.names[j]: (j, len(c)) for j, c in enumerate(skel.channels) if not skel.end_sites[j]}
+    moving = [j for j, c in enumerate(skel.channels) if c]
+    angle = asf.angle
+    tokens_out: list[str] = []
+    frame: list[list[str] | None] | None = None
+    frame_line = frame_number = frames = 0
+
+    def close_frame() -> None:
+        missing = [skel.names[j] for j in moving if frame[j] is None]
+        if missing:
+            raise MotionFormatError(
+                path,
+                f"frame {frame_number} has no line for bone(s) {', '.join(missing)}: "
+                "expected one line per bone with dof in every frame",
+                line=frame_line,
+                frame=frames - 1,
+            )
+        for j in moving:
+            tokens_out.extend(frame[j])
+
+    for line, text in enumerate(lines, start=1):
+        tokens = text.split()
+        if not tokens or tokens[0].startswith("#"):
+            continue
+        head = tokens[0]
+        if frame is None and head.startswith(":"):
+            angle = {":DEGREES": "deg", ":RADIANS": "rad"}.get(head.upper(), angle)
+            continue
+        if len(tokens) == 1 and head.isdigit():
+            if frame is not None:
+                close_frame()
+                if int(head) != frame_number + 1:
+                    raise MotionFormatError(
+                        path,
+                        f"frame number {head} follows {frame_number}: expected {frame_number + 1}",
+                        line=line,
+                    )
+            frame, frame_line, frame_number = [None] * skel.n_joints, line, int(head)
+            frames += 1
+            continue
+        if frame is None:
+            raise MotionFormatError(path, f"expected a frame number, found '{head}'", line=line)
+        slot = slots.get(head)
+        if slot is None:
+            raise MotionFormatError(
+                path,
+                f"bone '{head}' is not in the skeleton {asf.path}: "
+                "expected a bone of the ASF (wrong skeleton for this motion?)",
+                line=line,
+            )
+        joint, count = slot
+        if len(tokens) - 1 != count:
+            dofs = " ".join(skel.channels[joint]) or "none"
+            raise MotionFormatError(
+                path,
+                f"bone '{head}' has {len(tokens) - 1} values: expected {count} ({dofs})",
+                line=line,
+            )
+        if frame[joint] is not None:
+            raise MotionFormatError(path, f"bone '{head}' appears twice in frame {frame_number}", line=line)
+        frame[joint] = tokens[1:]
+    if frame is None:
+        raise MotionFormatError(path, "no frames: expected a frame number after the header", line=len(lines))
+    close_frame()
+    try:
+        values = np.array(tokens_out, dtype=np.float64).reshape(frames, skel.n_channels)
+    except ValueError:
+        raise _non_numeric(path, lines) from None
+    if angle == "rad":
+        rotations = [i for i, c in enumerate(c for chans in skel.channels for c in chans) if c in ROTATION_CHANNELS]
+        values[:, rotations] = np.degrees(values[:, rotations])
+    return values
+
+
+def _non_numeric(path: Path, lines: list[str]) -> MotionFormatError:
+    """The error for the first value that is not a number (only on the error path)."""
+    for line, text in enumerate(lines, start=1):
+        tokens = text.split()
+        for position, token in enumerate(tokens[1:], start=1):
+            if tokens[0][0] in "#:":
+                break
+            try:
+                float(token)
+            except ValueError:
+                return MotionFormatError(
+                    path, f"value {position} of bone '{tokens[0]}' is '{token}': expected a number", line=line
+                )
+    return MotionFormatError(path, "the frame values could not be read as numbers", line=len(lines))

@@ -1,0 +1,76 @@
+"""``load(path)``: any supported motion file to a ``Motion``, dispatching on its type."""
+
+from __future__ import annotations
+
+import json
+import os
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+
+from motionscope.assemble import assemble
+from motionscope.errors import MotionFileNotFoundError, MotionFormatError
+from motionscope.io.bvh import read_bvh
+from motionscope.motion import Motion
+
+FORMATS = {".bvh": "BVH", ".amc": "ASF/AMC"}
+
+
+def load(
+    path: str | os.PathLike[str],
+    *,
+    skeleton: str | os.PathLike[str] | None = None,
+    roles: Mapping[str, str] | str | os.PathLike[str] | None = None,
+    up: str | None = None,
+    units: str | float | None = None,
+    fps: float | None = None,
+) -> Motion:
+    """Read a motion file into the canonical frame (Z up, metres).
+
+    Args:
+        path: a ``.bvh`` or ``.amc`` file.
+        skeleton: the ``.asf`` for an AMC (default: the one beside it named by its subject).
+        roles: role -> joint name overrides, or a TOML/JSON file of them.
+        up: the source's up axis (``"+Y"``, ``"z"``, ...) instead of inferring it.
+        units: the source's length unit (``"cm"``, ``"m"``, ``"mm"``, ``"in"``, ``"asf"``) or
+            metres per unit, instead of inferring it.
+        fps: frames per second instead of the file's (AMC stores none: 120 by default).
+
+    Raises:
+        MotionFileNotFoundError: the file (or its skeleton) does not exist.
+        MotionFormatError: the file is not what its type promises (file, line, expectation).
+        RoleError: a role override names an unknown role or joint.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise MotionFileNotFoundError(path, "no such file")
+    suffix = path.suffix.lower()
+    if suffix == ".bvh":
+        raw = read_bvh(path)
+    elif suffix == ".amc":
+        from motionscope.io.asf_amc import read_asf_amc
+
+        raw = read_asf_amc(path, skeleton=skeleton)
+    else:
+        known = ", ".join(f"{s} ({name})" for s, name in FORMATS.items())
+        raise MotionFormatError(path, f"unknown file type '{suffix}': expected one of {known}")
+    if roles is not None and not isinstance(roles, Mapping):
+        roles = read_roles_file(roles)
+    return assemble(raw, up=up, units=units, roles=roles, fps=fps)
+
+
+def read_roles_file(path: str | os.PathLike[str]) -> dict[str, str]:
+    """Role overrides from a TOML or JSON file: ``left_wrist = "LeftHand"``, flat or under
+    a ``[roles]`` table."""
+    path = Path(path)
+    if not path.is_file():
+        raise MotionFileNotFoundError(path, "no such roles file")
+    text = path.read_text(encoding="utf-8")
+    try:
+        table = json.loads(text) if path.suffix.lower() == ".json" else tomllib.loads(text)
+    except (json.JSONDecodeError, tomllib.TOMLDecodeError) as error:
+        raise MotionFormatError(path, f"not a valid roles file: {error}") from None
+    table = table.get("roles", table)
+    if not isinstance(table, dict) or not all(isinstance(v, str) for v in table.values()):
+        raise MotionFormatError(path, "expected role = \"joint name\" pairs, e.g. left_wrist = \"LeftHand\"")
+    return dict(table)
