@@ -14,6 +14,7 @@ from motionscope.canonical import (
     standing_height,
     to_z_up,
 )
+from motionscope.errors import OptionError
 from motionscope.io.raw import RawMotion
 from motionscope.kinematics import forward_kinematics
 from motionscope.motion import Decided, Motion, SourceInfo
@@ -53,7 +54,7 @@ def assemble(
         metres_per_unit = parse_units(unit.value)[1]
     if fps is not None:
         if not fps > 0:
-            raise ValueError(f"fps must be positive, got {fps}")
+            raise OptionError(f"fps must be positive, got {fps}")
         rate = Decided(float(fps), "given")
     else:
         rate = raw.fps

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from motionscope.errors import RoleError
+from motionscope.errors import OptionError, RoleError
 from motionscope.motion import Decided, Skeleton
 from motionscope.roles import Roles
 
@@ -51,7 +51,7 @@ def parse_up_axis(text: str) -> str:
     axis = text.strip().upper()
     axis = axis if axis[:1] in "+-" else "+" + axis
     if axis not in UP_AXES:
-        raise ValueError(f"up axis '{text}' is not one of {', '.join(UP_AXES)}")
+        raise OptionError(f"up axis '{text}' is not one of {', '.join(UP_AXES)}")
     return axis
 
 
@@ -66,11 +66,11 @@ def parse_units(text: str | float) -> tuple[str, float]:
         try:
             metres = float(text)
         except ValueError:
-            raise ValueError(
+            raise OptionError(
                 f"units '{text}' is neither one of {', '.join(METRES_PER_UNIT)} nor metres per unit"
             ) from None
     if not metres > 0:
-        raise ValueError(f"units must be a positive number of metres per unit, got {text}")
+        raise OptionError(f"units must be a positive number of metres per unit, got {text}")
     return f"{metres:g} m", metres
 
 

@@ -45,3 +45,7 @@ class RoleError(LookupError):
 
     def __str__(self) -> str:  # LookupError would quote the message
         return self.args[0]
+
+
+class OptionError(ValueError):
+    """An option the user gave (``up``, ``units``, ``fps``, an output type) is not usable."""

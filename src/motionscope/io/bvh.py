@@ -20,7 +20,7 @@ from motionscope.io.raw import RawMotion
 from motionscope.kinematics import local_rotations, local_translations
 from motionscope.motion import CHANNEL_NAMES, POSITION_CHANNELS, Decided, Skeleton
 
-_HEADER_LINE = re.compile(rb"^[ \t]*(Frames|Frame Time)[ \t]*:[ \t]*(\S*)[ \t]*\r?$", re.I | re.M)
+_HEADER_LINE = re.compile(rb"^[ \t]*(Frames|Frame[ \t]+Time)[ \t]*:[ \t]*(\S*)[ \t]*\r?$", re.I | re.M)
 _MOTION_LINE = re.compile(rb"^[ \t]*MOTION[ \t]*\r?$", re.M)
 _WHITESPACE = np.zeros(256, dtype=bool)
 _WHITESPACE[[9, 10, 11, 12, 13, 32]] = True
@@ -34,7 +34,8 @@ def read_bvh(path: str | os.PathLike[str]) -> RawMotion:
     data = path.read_bytes()
     motion = _MOTION_LINE.search(data)
     if motion is None:
-        raise MotionFormatError(path, "no MOTION block: expected a line 'MOTION' after the hierarchy")
+        lines = data.count(b"\n") + (not data.endswith(b"\n"))
+        raise MotionFormatError(path, "no MOTION block: expected a line 'MOTION' after the hierarchy", line=lines)
     hierarchy = data[: motion.start()].decode("utf-8", errors="replace")
     skeleton = _parse_hierarchy(path, hierarchy)
     motion_line = data.count(b"\n", 0, motion.start()) + 1
@@ -61,14 +62,15 @@ def _tokens(text: str) -> list[tuple[str, int]]:
 
 def _parse_hierarchy(path: Path, text: str) -> Skeleton:
     tokens = _tokens(text)
-    last_line = text.count("\n") + 1
+    last_line = max(len(text.splitlines()), 1)
     position = 0
 
     def take(expected: str | None = None) -> tuple[str, int]:
         nonlocal position
         if position >= len(tokens):
-            want = f"'{expected}'" if expected else "more of the hierarchy"
-            raise MotionFormatError(path, f"hierarchy ends early: expected {want}", line=last_line)
+            if expected is None or expected == "}":
+                raise MotionFormatError(path, "unbalanced braces: the hierarchy ends with a '{' left open", line=last_line)
+            raise MotionFormatError(path, f"the hierarchy ends early: expected '{expected}'", line=last_line)
         token, line = tokens[position]
         position += 1
         if expected is not None and token.upper() != expected.upper():
@@ -167,7 +169,7 @@ def _parse_motion_header(path: Path, data: bytes, start: int, motion_line: int) 
         match = _HEADER_LINE.search(data, position)
         blank = match is not None and not data[position : match.start()].strip()
         line = data.count(b"\n", 0, match.start() if match else position) + 1
-        if match is None or not blank or match.group(1).decode().lower() != key:
+        if match is None or not blank or b" ".join(match.group(1).split()).decode().lower() != key:
             spelled = "Frames: N" if key == "frames" else "Frame Time: SECONDS"
             raise MotionFormatError(path, f"expected '{spelled}' after MOTION (line {motion_line})", line=line)
         found[key] = (match.group(2), line)

@@ -1,0 +1,35 @@
+"""The facts ``motionscope info`` reports about a motion, as plain data."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from motionscope.motion import Decided, Motion
+
+
+def _decision(decided: Decided) -> dict[str, Any]:
+    return {"value": decided.value, "how": decided.how, "note": decided.note}
+
+
+def motion_info(motion: Motion) -> dict[str, Any]:
+    """Format, frames, fps, duration, joints, roles, source up axis and units (with how each
+    was decided) and standing height in metres."""
+    source = motion.source
+    return {
+        "path": source.path,
+        "format": source.format,
+        "frames": motion.frames,
+        "fps": motion.fps,
+        "duration_s": motion.duration_s,
+        "joints": list(motion.joint_names),
+        "roles": motion.roles.as_dict(),
+        "up_axis": source.up_axis.value,
+        "units": source.units.value,
+        "metres_per_unit": source.metres_per_unit,
+        "height_m": motion.height_m,
+        "decided": {
+            "up_axis": _decision(source.up_axis),
+            "units": _decision(source.units),
+            "fps": _decision(source.fps),
+        },
+    }
