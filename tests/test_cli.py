@@ -1,0 +1,103 @@
+"""The command line: what a user types and sees."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import motionscope
+from motionscope.cli import app
+
+runner = CliRunner()
+
+
+def run(*args: str):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+def test_info_json_reports_the_facts(data_dir):
+    path = data_dir / "bvh/bandai-1/dataset-1_bow_active_001.bvh"
+    result = run("info", path, "--json")
+    assert result.exit_code == 0, result.output
+    facts = json.loads(result.stdout)
+    assert {"format", "frames", "fps", "duration_s", "joints", "roles", "up_axis", "units", "height_m"} <= set(facts)
+    assert facts["format"] == "bvh" and facts["frames"] == 128
+    assert facts["fps"] == pytest.approx(30.0, rel=1e-5)
+    assert facts["duration_s"] == pytest.approx(127 / 30, rel=1e-5)
+    assert facts["up_axis"] == "+Y" and facts["units"] == "cm"
+    assert facts["decided"]["units"]["how"] == "inferred"
+    assert facts["roles"]["left_wrist"] == "Hand_L" and "Hand_L" in facts["joints"]
+    assert 1.4 < facts["height_m"] < 2.1
+
+
+def test_info_readable_summary(data_dir):
+    result = run("info", data_dir / "bvh/cmu/01_01.bvh")
+    assert result.exit_code == 0
+    assert "120.000 fps" in result.stdout and "left_wrist" in result.stdout and "LeftHand" in result.stdout
+
+
+def test_roles_file_override(data_dir, tmp_path):
+    roles = tmp_path / "roles.toml"
+    roles.write_text('[roles]\nleft_wrist = "LeftFingerBase"\n')
+    result = run("info", data_dir / "bvh/cmu/01_01.bvh", "--json", "--roles", roles)
+    assert json.loads(result.stdout)["roles"]["left_wrist"] == "LeftFingerBase"
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["info", "missing.bvh"], "missing.bvh: no such file"),
+        (["info", "BAD"], "BAD line 4: expected 'OFFSET', found 'CHANNELS'"),
+        (["info", "GOOD", "--units", "furlong"], "units 'furlong'"),
+        (["info", "GOOD", "--roles", "ROLES"], "unknown role 'left_hnd'"),
+        (["export", "GOOD", "-o", "out.xlsx"], "expected an output ending in .csv, .parquet, .bvh"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(data_dir, tmp_path, args, message):
+    bad = tmp_path / "bad.bvh"
+    bad.write_text("HIERARCHY\nROOT Hips\n{\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n")
+    roles = tmp_path / "roles.json"
+    roles.write_text('{"left_hnd": "LeftHand"}')
+    substitute = {"BAD": bad, "GOOD": data_dir / "bvh/misc/example.bvh", "ROLES": roles,
+                  "missing.bvh": tmp_path / "missing.bvh", "out.xlsx": tmp_path / "out.xlsx"}
+    result = run(*[substitute.get(a, a) for a in args])
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message.replace("BAD", str(bad)) in lines[0], result.stderr
+    assert "Traceback" not in result.output
+
+
+def test_export_csv_holds_every_joint_in_metres(data_dir, tmp_path):
+    path = data_dir / "bvh/cmu/01_01.bvh"
+    out = tmp_path / "positions.csv"
+    assert run("export", path, "-o", out).exit_code == 0
+    motion = motionscope.load(path)
+    header = out.read_text().splitlines()[0].split(",")
+    assert header[:5] == ["frame", "time_s", "Hips_x", "Hips_y", "Hips_z"]
+    assert len(header) == 2 + 3 * len(motion.joint_names)
+    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(table[:, 0], np.arange(motion.frames))
+    np.testing.assert_allclose(table[:, 1], motion.times, atol=1e-6)
+    np.testing.assert_allclose(table[:, 2:].reshape(motion.frames, -1, 3), motion.positions, atol=1e-7)
+
+
+def test_export_parquet(data_dir, tmp_path):
+    pq = pytest.importorskip("pyarrow.parquet")
+    path = data_dir / "bvh/bandai-1/dataset-1_bow_active_001.bvh"
+    out = tmp_path / "positions.parquet"
+    assert run("export", path, "-o", out).exit_code == 0
+    table = pq.read_table(out)
+    motion = motionscope.load(path)
+    assert table.column_names[0] == "frame" and table.num_rows == motion.frames
+    wrist = motion.roles["left_wrist"]
+    np.testing.assert_array_equal(table.column(f"{wrist}_z").to_numpy(), motion.position("left_wrist")[:, 2])
+
+
+def test_export_bvh_reloads_to_the_same_positions(data_dir, tmp_path):
+    path = data_dir / "bvh/misc/test_mocapbank.bvh"
+    out = tmp_path / "copy.bvh"
+    assert run("export", path, "-o", out).exit_code == 0
+    np.testing.assert_allclose(motionscope.load(out).positions, motionscope.load(path).positions, atol=1e-12)
