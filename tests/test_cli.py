@@ -101,3 +101,22 @@ def test_export_bvh_reloads_to_the_same_positions(data_dir, tmp_path):
     out = tmp_path / "copy.bvh"
     assert run("export", path, "-o", out).exit_code == 0
     np.testing.assert_allclose(motionscope.load(out).positions, motionscope.load(path).positions, atol=1e-12)
+
+
+def test_amc_exports_as_bvh_with_the_same_poses(data_dir, tmp_path):
+    amc = data_dir / "asf_amc/cmu/02_01.amc"
+    out = tmp_path / "02_01.bvh"
+    assert run("export", amc, "-o", out).exit_code == 0
+    original = motionscope.load(amc)
+    again = motionscope.load(out, units=original.source.metres_per_unit)
+    assert again.joint_names == original.joint_names
+    np.testing.assert_allclose(again.positions, original.positions, atol=1e-9)
+
+
+def test_info_on_amc_with_explicit_skeleton(data_dir):
+    amc = data_dir / "asf_amc/cmu_exercise/amc/13_29.amc"
+    result = run("info", amc, "--json", "--skeleton", data_dir / "asf_amc/cmu/02.asf")
+    facts = json.loads(result.stdout)
+    assert facts["format"] == "asf/amc" and facts["frames"] == 4592 and facts["fps"] == 120
+    assert facts["decided"]["fps"]["how"] == "default" and facts["decided"]["units"]["how"] == "read"
+    assert facts["roles"]["left_shoulder"] == "lhumerus" and facts["roles"]["left_wrist"] == "lwrist"

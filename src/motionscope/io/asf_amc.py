@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from motionscope.errors import MotionFileNotFoundError, MotionFormatError
+from motionscope.errors import MotionFileNotFoundError, MotionFormatError, OptionError
 from motionscope.io.raw import RawMotion
 from motionscope.motion import ROTATION_CHANNELS, Decided, Skeleton
 
@@ -38,7 +38,6 @@ _DOF_CHANNELS = {
     "tx": "Xposition", "ty": "Yposition", "tz": "Zposition",
     "rx": "Xrotation", "ry": "Yrotation", "rz": "Zrotation",
 }  # fmt: skip
-_SECTIONS = (":root", ":bonedata", ":hierarchy")
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,56 +98,60 @@ def _lines(path: Path, what: str) -> list[str]:
 
 
 def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
-    """Parse an ASF skeleton file (``mass`` and ``limits`` are read past and ignored)."""
+    """Parse an ASF skeleton file (``mass``, ``limits`` and ``:documentation`` are ignored)."""
     path = Path(path)
     lines = _lines(path, "ASF skeleton")
     section = ""
+    seen: set[str] = set()
     length, length_stated, angle = 1.0, False, "deg"
     root = _Bone("root", 0)
-    root_order: list[tuple[str, int]] = []
+    root_position = np.zeros(3)
     bones: dict[str, _Bone] = {}
     bone: _Bone | None = None
     hierarchy: list[tuple[int, list[str]]] = []
-    seen: set[str] = set()
-    pending_axes: list[tuple[_Bone, list[str], int]] = []
 
     def numbers(tokens: list[str], count: int, line: int) -> np.ndarray:
+        """The ``count`` numbers after the keyword ``tokens[0]``."""
+        values = tokens[1 : count + 1]
         try:
-            if len(tokens) - 1 < count:
-                raise ValueError
-            return np.array([float(t) for t in tokens[1 : count + 1]])
+            if len(values) == count:
+                return np.array([float(v) for v in values])
         except ValueError:
-            raise MotionFormatError(
-                path, f"'{tokens[0]}': expected {count} number(s), found '{' '.join(tokens[1:])}'", line=line
-            ) from None
+            pass
+        found = " ".join(tokens[1:]) or "nothing"
+        raise MotionFormatError(
+            path, f"'{tokens[0]}': expected {count} number(s), found '{found}'", line=line
+        )
 
     for line, text in enumerate(lines, start=1):
-        tokens = text.split("#", 1)[0].replace("(", " ").replace(")", " ").replace(",", " ").split()
+        # '#' starts a comment; parentheses and commas are whitespace (Acclaim's rule)
+        text = text.split("#", 1)[0].replace("(", " ").replace(")", " ").replace(",", " ")
+        tokens = text.split()
         if not tokens:
             continue
         key = tokens[0].lower()
         if key.startswith(":"):
             section = key
             seen.add(key)
-            continue
-        if section == ":units":
+        elif section == ":units":
             if key == "length":
                 length, length_stated = float(numbers(tokens, 1, line)[0]), True
                 if not length > 0:
-                    raise MotionFormatError(path, "':units length' must be positive", line=line)
+                    raise MotionFormatError(path, "':units length': expected a positive number", line=line)
             elif key == "angle":
                 angle = tokens[1].lower() if len(tokens) > 1 else ""
                 if angle not in ("deg", "rad"):
                     raise MotionFormatError(path, "':units angle': expected 'deg' or 'rad'", line=line)
         elif section == ":root":
             if key == "order":
-                root_order = [(t.lower(), line) for t in tokens[1:]]
+                root.dofs = tuple(t.lower() for t in tokens[1:])
+                _check_dofs(path, root.dofs, line, translations=True)
             elif key == "axis":
                 root.axis_order = _axis_order(path, tokens[1:2], line)
             elif key == "position":
-                root.direction = numbers(tokens, 3, line)
+                root_position = numbers(tokens, 3, line)
             elif key == "orientation":
-                pending_axes.append((root, tokens, line))
+                root.axis_angles = numbers(tokens, 3, line)
         elif section == ":bonedata":
             if key == "begin":
                 bone = _Bone("", line)
@@ -157,7 +160,7 @@ def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
             elif key == "end":
                 if not bone.name or bone.direction is None or bone.length is None:
                     raise MotionFormatError(
-                        path, "bone block ends without a name, direction and length", line=line
+                        path, "bone ends without a name, direction and length: expected all three", line=line
                     )
                 if bone.name in bones or bone.name == "root":
                     raise MotionFormatError(path, f"bone '{bone.name}' is defined twice", line=line)
@@ -170,29 +173,22 @@ def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
             elif key == "length":
                 bone.length = float(numbers(tokens, 1, line)[0])
             elif key == "axis":
+                bone.axis_angles = numbers(tokens, 3, line)
                 bone.axis_order = _axis_order(path, tokens[4:5], line)
-                pending_axes.append((bone, tokens, line))
             elif key == "dof":
                 bone.dofs = tuple(t.lower() for t in tokens[1:])
-                for dof in bone.dofs:
-                    _check_dof(path, dof, line, bone="bone")
+                _check_dofs(path, bone.dofs, line, translations=False)
         elif section == ":hierarchy" and key not in ("begin", "end"):
             hierarchy.append((line, tokens))
 
-    for section in _SECTIONS:
-        if section not in seen:
+    for required in (":root", ":bonedata", ":hierarchy"):
+        if required not in seen:
             raise MotionFormatError(
-                path, f"no {section} section: expected {', '.join(_SECTIONS)}", line=len(lines)
+                path,
+                f"no {required} section: expected the sections :root, :bonedata and :hierarchy",
+                line=len(lines),
             )
-    for dof, line in root_order:
-        _check_dof(path, dof, line, bone="root")
-    root.dofs = tuple(dof for dof, _ in root_order)
-    degrees = angle == "deg"
-    for owner, tokens, line in pending_axes:
-        by_axis = dict(zip("XYZ", numbers(tokens, 3, line)))
-        angles = [by_axis[a] for a in owner.axis_order]
-        owner.frame = Rotation.from_euler(owner.axis_order.lower(), angles, degrees=degrees).as_matrix()
-    skeleton = _skeleton(path, root, bones, hierarchy)
+    skeleton = _skeleton(path, root, root_position, bones, hierarchy, degrees=angle == "deg")
     return AsfSkeleton(str(path), skeleton, length, length_stated, angle)
 
 
@@ -203,22 +199,32 @@ def _axis_order(path: Path, token: list[str], line: int) -> str:
     return order
 
 
-def _check_dof(path: Path, dof: str, line: int, bone: str) -> None:
-    if dof == "l":
-        raise MotionFormatError(path, "dof 'l' (bone stretch) is not supported", line=line)
-    allowed = ("tx", "ty", "tz", "rx", "ry", "rz") if bone == "root" else ("rx", "ry", "rz")
-    if dof not in allowed:
-        raise MotionFormatError(
-            path, f"unsupported {bone} dof '{dof}': expected {', '.join(allowed)}", line=line
-        )
+def _check_dofs(path: Path, dofs: tuple[str, ...], line: int, translations: bool) -> None:
+    """Bones rotate (``rx ry rz``); only the root also translates (``tx ty tz``)."""
+    allowed = ("tx", "ty", "tz", "rx", "ry", "rz") if translations else ("rx", "ry", "rz")
+    for dof in dofs:
+        if dof == "l":
+            raise MotionFormatError(path, "dof 'l' (bone stretch) is not supported", line=line)
+        if dof not in allowed:
+            raise MotionFormatError(
+                path,
+                f"unsupported dof '{dof}': expected one of {', '.join(allowed)}"
+                + ("" if translations else " (only the root translates)"),
+                line=line,
+            )
 
 
 def _skeleton(
-    path: Path, root: _Bone, bones: dict[str, _Bone], hierarchy: list[tuple[int, list[str]]]
+    path: Path,
+    root: _Bone,
+    root_position: np.ndarray,
+    bones: dict[str, _Bone],
+    hierarchy: list[tuple[int, list[str]]],
+    degrees: bool,
 ) -> Skeleton:
-    """Joints depth-first from the root, children in :hierarchy order."""
+    """Joints depth-first from the root, children in :hierarchy order, leaf end sites last."""
     children: dict[str, list[str]] = {}
-    placed: dict[str, int] = {}
+    attached: set[str] = set()
     for line, (parent, *kids) in hierarchy:
         for name in (parent, *kids):
             if name != "root" and name not in bones:
@@ -226,47 +232,47 @@ def _skeleton(
                     path, f":hierarchy names bone '{name}': expected a bone from :bonedata", line=line
                 )
         for kid in kids:
-            if kid == "root" or kid in placed:
+            if kid == "root" or kid in attached:
                 raise MotionFormatError(path, f"bone '{kid}' has a second parent in :hierarchy", line=line)
-            placed[kid] = line
+            attached.add(kid)
         children.setdefault(parent, []).extend(kids)
     for bone in bones.values():
-        if bone.name not in placed:
+        if bone.name not in attached:
             raise MotionFormatError(
-                path, f"bone '{bone.name}' is not attached to the skeleton in :hierarchy", line=bone.line
+                path, f"bone '{bone.name}' is not attached: expected it in :hierarchy", line=bone.line
             )
 
-    names, parents, offsets, channels, orders, axes = [], [], [], [], [], []
+    names, parents, offsets, channels, end_sites, orders, axes = [], [], [], [], [], [], []
 
-    def add(name: str, parent: int, offset, dofs: tuple[str, ...], order: str, frame) -> int:
+    def add(name, parent, offset, dofs, order, frame, end_site=False) -> int:
         names.append(name)
         parents.append(parent)
         offsets.append(offset)
         channels.append(tuple(_DOF_CHANNELS[d] for d in dofs))
+        end_sites.append(end_site)
         orders.append(order)
-        axes.append(np.eye(3) if frame is None else frame)
+        axes.append(frame)
         return len(names) - 1
 
-    def visit(bone: _Bone, parent: int, offset) -> None:
-        if bone is root:  # Mdof about fixed axes in the order the root's rotation dofs are listed
-            order = "".join(d[1].upper() for d in reversed(bone.dofs) if d[0] == "r")
-        else:
-            order = "".join(a for a in reversed(bone.axis_order) if f"r{a.lower()}" in bone.dofs)
-        joint = add(bone.name, parent, offset, bone.dofs, order, bone.frame)
+    def visit(bone: _Bone, parent: int, offset: np.ndarray) -> None:
+        if bone is root:  # fixed-axis rotations in the order the root's order line lists them
+            fixed = "".join(d[1].upper() for d in bone.dofs if d[0] == "r")
+        else:  # in the order of the bone's axis token, for the dofs it has
+            fixed = "".join(a for a in bone.axis_order if f"r{a.lower()}" in bone.dofs)
+        joint = add(bone.name, parent, offset, bone.dofs, fixed[::-1], bone.frame(degrees))
         end = np.zeros(3) if bone is root else bone.direction * bone.length
         for kid in children.get(bone.name, []):
             visit(bones[kid], joint, end)
         if bone is not root and bone.name not in children:
-            add(f"{bone.name}_end", joint, end, (), "", None)
+            add(f"{bone.name}_end", joint, end, (), "", np.eye(3), end_site=True)
 
-    visit(root, -1, np.zeros(3) if root.direction is None else root.direction)
+    visit(root, -1, root_position)
     return Skeleton(
         names=tuple(names),
         parents=np.array(parents),
         offsets=np.array(offsets),
         channels=tuple(channels),
-        end_sites=np.array([name.endswith("_end") and not chans for name, chans in zip(names, channels)])
-        & (np.arange(len(names)) > 0),
+        end_sites=np.array(end_sites),
         rotation_orders=tuple(orders),
         axes=np.array(axes),
     )
@@ -310,7 +316,7 @@ def read_asf_amc(
     if fps is None:
         rate = Decided(CMU_FPS, "default", "AMC stores no frame rate; CMU captures at 120 fps")
     elif not 0 < fps < float("inf"):
-        raise ValueError(f"fps must be positive, got {fps}")
+        raise OptionError(f"fps must be positive, got {fps}")
     else:
         rate = Decided(float(fps), "given")
     return RawMotion(
@@ -397,7 +403,8 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
     except ValueError:
         raise _non_numeric(path, lines) from None
     if angle == "rad":
-        rotations = [i for i, c in enumerate(c for chans in skel.channels for c in chans) if c in ROTATION_CHANNELS]
+        layout = [c for chans in skel.channels for c in chans]
+        rotations = [i for i, c in enumerate(layout) if c in ROTATION_CHANNELS]
         values[:, rotations] = np.degrees(values[:, rotations])
     return values
 
@@ -405,14 +412,14 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
 def _non_numeric(path: Path, lines: list[str]) -> MotionFormatError:
     """The error for the first value that is not a number (only on the error path)."""
     for line, text in enumerate(lines, start=1):
-        tokens = text.split()
-        for position, token in enumerate(tokens[1:], start=1):
-            if tokens[0][0] in "#:":
-                break
+        name, *values = text.split() or ["#"]
+        if name[0] in "#:":
+            continue
+        for position, token in enumerate(values, start=1):
             try:
                 float(token)
             except ValueError:
                 return MotionFormatError(
-                    path, f"value {position} of bone '{tokens[0]}' is '{token}': expected a number", line=line
+                    path, f"value {position} of bone '{name}' is '{token}': expected a number", line=line
                 )
     return MotionFormatError(path, "the frame values could not be read as numbers", line=len(lines))
