@@ -120,3 +120,11 @@ def test_info_on_amc_with_explicit_skeleton(data_dir):
     assert facts["format"] == "asf/amc" and facts["frames"] == 4592 and facts["fps"] == 120
     assert facts["decided"]["fps"]["how"] == "default" and facts["decided"]["units"]["how"] == "read"
     assert facts["roles"]["left_shoulder"] == "lhumerus" and facts["roles"]["left_wrist"] == "lwrist"
+
+
+def test_demo_writes_a_bvh_that_reads_back(tmp_path):
+    result = run("demo", "-o", tmp_path / "demo")
+    assert result.exit_code == 0, result.output
+    written = tmp_path / "demo" / "demo.bvh"
+    assert f"wrote {written}" in result.stdout and "1.70 m" in result.stdout
+    assert motionscope.load(written).frames == 1099
