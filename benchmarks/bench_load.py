@@ -6,7 +6,7 @@ values printed with 4 decimals) is generated into a temporary folder from a fixe
 each library runs in a fresh subprocess of its own:
 
 * import the library, note the peak RSS, do one warm-up load (parse + positions), note the peak
-  RSS again: the difference is the library's peak memory for one load;
+  RSS again: the difference is the library's peak memory for one load; keep its positions;
 * time ``--runs`` loads, each as (a) parse and (b) global positions of every joint over every
   frame, and report the medians.
 
@@ -14,9 +14,10 @@ motionscope's (a) is its BVH reader and (b) its forward kinematics; its (a)+(b) 
 ``motionscope.load`` timed on its own, so it also pays for what load infers (up axis, units,
 body roles, height). For the others (a)+(b) is the sum of the two steps in the same run.
 
-bvhio builds one Python object per joint per frame and is far slower, so it runs on the first
-``--bvhio-frames`` frames of the same motion and its times are scaled linearly to the full
-length (its memory is not scaled: it is the one measured on the shorter file).
+bvhio is far slower: about 20 s to parse the file, as it builds Python objects per joint and
+keyframe and its keyframe insertion grows faster than linearly with the frame count. So it runs
+on the full file too rather than on a shorter one extrapolated, and the whole benchmark takes
+about 3 minutes.
 
 Positions are compared in the file's own frame and units, joints matched by name (end sites
 by their parent's name), against pybvh.
@@ -27,6 +28,7 @@ by their parent's name), against pybvh.
 from __future__ import annotations
 
 import argparse
+import ctypes
 import datetime
 import gc
 import importlib.metadata
@@ -145,7 +147,7 @@ def smooth_curves(rng: np.random.Generator, times: np.ndarray, n: int, amplitude
 
 
 def write_cmu_bvh(path: Path, frames: int, seed: int = SEED) -> None:
-    """A CMU-style BVH with smooth, seeded motion (a shorter file is a prefix of a longer one)."""
+    """A CMU-style BVH with smooth, seeded, deterministic motion."""
     skeleton = cmu_skeleton()
     rng = np.random.default_rng(seed)
     times = np.arange(frames) / FPS
@@ -161,9 +163,9 @@ def write_cmu_bvh(path: Path, frames: int, seed: int = SEED) -> None:
 
 
 # ---------------------------------------------------------------- the libraries
-# Each library: parse(path), positions(parsed), and source_positions(path) -> (names, (F, N, 3))
-# in the file's frame and units, for the comparison (untimed). End sites are named
-# "<parent> end" so that libraries that name them differently can be matched.
+# Each library: parse(path), positions(parsed) and load(path) (both steps, what a user calls),
+# and compared(path, loaded) -> (node names, (F, N, 3) positions in the file's frame and units,
+# notes), untimed. End sites are named "<parent> end" in every library, so that they match.
 
 
 def motionscope_parse(path: str):
@@ -181,19 +183,16 @@ def motionscope_positions(raw) -> np.ndarray:
 def motionscope_load(path: str):
     import motionscope
 
-    return motionscope.load(path).positions
+    return motionscope.load(path)
 
 
-def motionscope_source_positions(path: str) -> tuple[list[str], np.ndarray, dict]:
-    """Positions in the file's frame, from ``motion.positions`` undone to the file's frame.
+def motionscope_compared(path: str, motion) -> tuple[list[str], np.ndarray, dict]:
+    """``motion.positions`` undone to the file's frame and units.
 
-    The canonical frame is the file's up to a rotation, a scale and a shift; they are fitted by
-    least squares on forward kinematics of the file's channels, and what the fit leaves over
-    is reported, so the comparison covers what ``load`` returns.
+    The canonical frame is the file's up to a rotation, a scale and a shift: they are fitted by
+    least squares against forward kinematics of the file's channels, and the fit's residual is
+    reported, so that the comparison is of what ``load`` returns.
     """
-    import motionscope
-
-    motion = motionscope.load(path)
     skeleton = motion.skeleton
     source = motionscope_positions(motionscope_parse(path))
     canonical = motion.positions.reshape(-1, 3)
@@ -202,18 +201,17 @@ def motionscope_source_positions(path: str) -> tuple[list[str], np.ndarray, dict
     linear, shift = transform[:3], transform[3]
     scale = float(np.cbrt(abs(np.linalg.det(linear))))
     undone = ((canonical - shift) @ np.linalg.inv(linear)).reshape(source.shape)
-    fit = {
-        "canonical_from_source": np.round(linear / scale, 12).tolist(),
+    notes = {
+        "rotation": (np.round(linear.T / scale, 9) + 0.0).tolist(),  # + 0.0: no "-0.0"
         "metres_per_unit_fitted": scale,
         "metres_per_unit_reported": motion.source.metres_per_unit,
-        "shift_m": shift.tolist(),
-        "canonical_vs_fk_max_abs": float(np.abs(undone - source).max()),
+        "residual": float(np.abs(undone - source).max()),
     }
     names = [
-        f"{skeleton.names[skeleton.parents[j]]} end" if skeleton.end_sites[j] else skeleton.names[j]
-        for j in range(skeleton.n_joints)
+        f"{skeleton.names[parent]} end" if end else name
+        for name, parent, end in zip(skeleton.names, skeleton.parents, skeleton.end_sites)
     ]
-    return names, undone, fit
+    return names, undone, notes
 
 
 def pybvh_parse(path: str):
@@ -226,10 +224,15 @@ def pybvh_positions(bvh) -> np.ndarray:
     return bvh.node_positions()
 
 
-def pybvh_source_positions(path: str) -> tuple[list[str], np.ndarray, dict]:
+def pybvh_load(path: str):
     bvh = pybvh_parse(path)
+    return bvh, pybvh_positions(bvh)
+
+
+def pybvh_compared(path: str, loaded) -> tuple[list[str], np.ndarray, dict]:
+    bvh, positions = loaded
     names = [f"{node.parent.name} end" if node.is_end_site() else node.name for node in bvh.nodes]
-    return names, pybvh_positions(bvh), {}
+    return names, positions, {}
 
 
 def bvhio_parse(path: str):
@@ -239,7 +242,7 @@ def bvhio_parse(path: str):
 
 
 def bvhio_positions(root) -> np.ndarray:
-    """bvhio poses one frame at a time; it has no end sites (they are not joints there)."""
+    """bvhio poses one frame at a time; its end sites are not joints, so they have none."""
     joints = [joint for joint, _, _ in root.layout()]
     frames = root.getKeyframeRange()[1] + 1
     positions = np.empty((frames, len(joints), 3))
@@ -249,15 +252,20 @@ def bvhio_positions(root) -> np.ndarray:
     return positions
 
 
-def bvhio_source_positions(path: str) -> tuple[list[str], np.ndarray, dict]:
+def bvhio_load(path: str):
     root = bvhio_parse(path)
-    return [joint.Name for joint, _, _ in root.layout()], bvhio_positions(root), {}
+    return root, bvhio_positions(root)
+
+
+def bvhio_compared(path: str, loaded) -> tuple[list[str], np.ndarray, dict]:
+    root, positions = loaded
+    return [joint.Name for joint, _, _ in root.layout()], positions, {}
 
 
 STEPS = {
-    "motionscope": (motionscope_parse, motionscope_positions, motionscope_source_positions),
-    "pybvh": (pybvh_parse, pybvh_positions, pybvh_source_positions),
-    "bvhio": (bvhio_parse, bvhio_positions, bvhio_source_positions),
+    "motionscope": (motionscope_parse, motionscope_positions, motionscope_load, motionscope_compared),
+    "pybvh": (pybvh_parse, pybvh_positions, pybvh_load, pybvh_compared),
+    "bvhio": (bvhio_parse, bvhio_positions, bvhio_load, bvhio_compared),
 }
 
 
@@ -275,12 +283,18 @@ def timed(function, *args) -> tuple[object, float]:
 
 
 def measure(library: str, path: str, runs: int, positions_out: str) -> dict:
-    """Peak memory of one load, then medians of ``runs`` timed loads (fresh process)."""
-    parse, positions, source_positions = STEPS[library]
+    """In a fresh process: the peak memory of one load (the warm-up), then ``runs`` timed ones.
+
+    motionscope's total is ``load`` timed on its own; the others' is parse + positions.
+    """
+    parse, positions, load, compared = STEPS[library]
     __import__(library)
     rss_after_import = peak_rss_mib()
-    positions(parse(path))  # warm-up, and the memory measurement
+    loaded = load(path)
     rss_after_load = peak_rss_mib()
+    names, source, notes = compared(path, loaded)
+    np.savez(positions_out, names=np.array(names), positions=source)
+    del loaded, source
     gc.collect()
 
     times: dict[str, list[float]] = {"parse": [], "positions": [], "total": []}
@@ -288,30 +302,19 @@ def measure(library: str, path: str, runs: int, positions_out: str) -> dict:
         parsed, parse_s = timed(parse, path)
         result, positions_s = timed(positions, parsed)
         del parsed, result
-        if library == "motionscope":
-            result, total_s = timed(motionscope_load, path)
-            del result
-        else:
-            total_s = parse_s + positions_s
+        total_s = timed(load, path)[1] if library == "motionscope" else parse_s + positions_s
         gc.collect()
         times["parse"].append(parse_s)
         times["positions"].append(positions_s)
         times["total"].append(total_s)
 
-    names, source, fit = source_positions(path)
-    np.savez(positions_out, names=np.array(names), positions=source)
     return {
-        "library": library,
         "version": importlib.metadata.version(library),
-        "frames": int(source.shape[0]),
-        "nodes": int(source.shape[1]),
-        "runs": runs,
         "median_s": {step: statistics.median(values) for step, values in times.items()},
-        "min_s": {step: min(values) for step, values in times.items()},
-        "rss_after_import_mib": rss_after_import,
+        "total_range_s": [min(times["total"]), max(times["total"])],
         "peak_rss_mib": rss_after_load,
         "load_peak_mib": rss_after_load - rss_after_import,
-        "fit": fit,
+        "notes": notes,
     }
 
 
@@ -327,116 +330,121 @@ def run_in_subprocess(library: str, path: Path, runs: int, positions_out: Path) 
 # ---------------------------------------------------------------- comparing and reporting
 
 
-def max_difference(reference: Path, other: Path, frames: int) -> tuple[float, int, int]:
-    """Max abs position difference over joints matched by name, the first ``frames`` frames."""
+def max_difference(reference: Path, other: Path) -> tuple[float, int, int]:
+    """Max abs position difference over the nodes matched by name; matched and reference counts."""
     ref, oth = np.load(reference), np.load(other)
     ref_index = {name: i for i, name in enumerate(ref["names"].tolist())}
     pairs = [(ref_index[name], j) for j, name in enumerate(oth["names"].tolist()) if name in ref_index]
-    ref_cols, oth_cols = (list(c) for c in zip(*pairs))
-    diff = ref["positions"][:frames, ref_cols] - oth["positions"][:frames, oth_cols]
+    ref_nodes, oth_nodes = (list(nodes) for nodes in zip(*pairs))
+    diff = ref["positions"][:, ref_nodes] - oth["positions"][:, oth_nodes]
     return float(np.abs(diff).max()), len(pairs), len(ref_index)
 
 
+def openblas_core() -> str:
+    """The kernel set OpenBLAS picked at run time (OPENBLAS_CORETYPE overrides it)."""
+    libs = Path(np.__file__).parent.parent / "numpy.libs"
+    for lib in libs.glob("libscipy_openblas*"):
+        corename = ctypes.CDLL(str(lib)).scipy_openblas_get_corename64_
+        corename.restype = ctypes.c_char_p
+        return corename().decode()
+    return "unknown"
+
+
 def machine() -> dict:
-    cpu = next(
-        (line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-         if line.startswith("model name")),
-        platform.processor(),
+    cpuinfo = Path("/proc/cpuinfo").read_text().splitlines()
+    field = lambda lines, key: next(line.split(":", 1)[1].strip() for line in lines if line.startswith(key))
+    flags = field(cpuinfo, "flags").split()
+    release = dict(
+        line.split("=", 1) for line in Path("/etc/os-release").read_text().splitlines() if "=" in line
     )
-    memory_kib = next(
-        int(line.split()[1]) for line in Path("/proc/meminfo").read_text().splitlines()
-        if line.startswith("MemTotal")
-    )
-    os_name = platform.platform()
-    release = Path("/etc/os-release")
-    if release.exists():
-        fields = dict(line.split("=", 1) for line in release.read_text().splitlines() if "=" in line)
-        os_name = f"{fields.get('PRETTY_NAME', '').strip(chr(34))}, Linux {platform.release()}"
     import scipy
 
     return {
-        "cpu": cpu,
+        "cpu": field(cpuinfo, "model name"),
+        "simd": ", ".join(flag for flag in ("avx2", "avx512f", "fma") if flag in flags),
         "cores": os.cpu_count(),
-        "ram_gib": memory_kib / 2**20,
-        "os": os_name,
+        "ram_gib": int(field(Path("/proc/meminfo").read_text().splitlines(), "MemTotal").split()[0]) / 2**20,
+        "os": f"{release['PRETTY_NAME'].strip(chr(34))}, Linux {platform.release()}",
         "python": platform.python_version(),
         "numpy": np.__version__,
         "scipy": scipy.__version__,
         "openblas_coretype": os.environ.get("OPENBLAS_CORETYPE", "unset"),
+        "openblas_core": openblas_core(),
         "date": datetime.date.today().isoformat(),
     }
 
 
 def report(results: dict[str, dict], differences: dict[str, tuple], args, info: dict) -> str:
     base = results["motionscope"]["median_s"]
-    lines = [
-        f"| library | version | frames run | parse (s) | positions (s) | parse + positions (s) "
-        f"| x motionscope | peak RSS of one load (MiB) | max abs diff vs {REFERENCE} |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---|",
-    ]
+    rows = []
     for library, result in results.items():
-        scale = args.frames / result["frames"]
-        median = {step: seconds * scale for step, seconds in result["median_s"].items()}
-        frames_run = f"{result['frames']:,}" + (f" (x{scale:g})" if scale != 1 else "")
+        median = result["median_s"]
+        cells = [f"{median[step]:.3f} ({median[step] / base[step]:.1f}x)" for step in ("parse", "positions", "total")]
         if library == REFERENCE:
             diff = "reference"
         else:
             value, matched, total = differences[library]
-            diff = f"{value:.1e} ({matched}/{total} nodes)"
-        lines.append(
-            f"| {library} | {result['version']} | {frames_run} | {median['parse']:.3f} "
-            f"| {median['positions']:.3f} | {median['total']:.3f} | {median['total'] / base['total']:.1f} "
-            f"| {result['load_peak_mib']:.0f} (process {result['peak_rss_mib']:.0f}) | {diff} |"
+            diff = f"{value:.1e} ({matched} of {total} nodes)"
+        rows.append(
+            f"| {library} {result['version']} | {' | '.join(cells)} "
+            f"| {result['load_peak_mib']:.0f} ({result['peak_rss_mib']:.0f}) | {diff} |"
         )
     ratio = results[REFERENCE]["median_s"]["total"] / base["total"]
-    verdict = "met" if ratio >= 3 else "NOT met"
     diff = differences["motionscope"][0]
-    fit = results["motionscope"]["fit"]
-    inferred = base["total"] - base["parse"] - base["positions"]
-    return "\n".join(
-        [
-            "# Load benchmark",
-            "",
-            f"`python benchmarks/bench_load.py --write-results` ({info['date']}): a generated "
-            f"{args.frames:,}-frame, 31-joint (+7 end sites) CMU-style BVH (root ZYX, joints ZXY, "
-            f"{FPS} fps, seed {SEED}), median of {args.runs} runs after one warm-up, each library "
-            "in a fresh process.",
-            "",
-            *lines,
-            "",
-            f"- **Goal (>= 3x faster than pybvh for parse + positions): {verdict}, {ratio:.1f}x.**",
-            f"- motionscope's parse + positions is `motionscope.load` end to end; its parse is "
-            f"`read_bvh`, its positions `forward_kinematics`, so load spends {inferred:.3f} s "
-            "on the rest (frame, units, roles, height).",
-            f"- Positions vs pybvh, file frame and units: max abs difference {diff:.1e} "
-            f"({'within' if diff <= TOLERANCE else 'OUTSIDE'} {TOLERANCE:g}). motionscope's "
-            "`motion.positions` are undone to the file frame by a least-squares fit "
-            f"(rotation {fit['canonical_from_source']}, "
-            f"{fit['metres_per_unit_fitted']:.6g} m per unit, load reports "
-            f"{fit['metres_per_unit_reported']:.6g}); the fit's residual against forward "
-            f"kinematics is {fit['canonical_vs_fk_max_abs']:.1e}.",
-            "- bvhio poses one frame at a time in Python on float32 (glm) vectors, so it runs on "
-            f"the first {args.bvhio_frames:,} frames and its times are scaled by "
-            f"{args.frames / args.bvhio_frames:g}; its memory is that of the shorter file. It has "
-            "no end sites, so only the 31 joints are compared.",
-            "- Peak memory: `ru_maxrss` after one load minus after importing the library, in the "
-            "library's own process (process total in brackets).",
-            "",
-            "## Machine",
-            "",
-            f"- CPU: {info['cpu']}, {info['cores']} cores; RAM {info['ram_gib']:.1f} GiB; {info['os']}",
-            f"- Python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}",
-            f"- OPENBLAS_CORETYPE: {info['openblas_coretype']}",
-            "",
-        ]
-    )
+    notes = results["motionscope"]["notes"]
+    rest = base["total"] - base["parse"] - base["positions"]
+    return "\n".join([
+        "# Load benchmark",
+        "",
+        f"`python benchmarks/bench_load.py {' '.join(sys.argv[1:])}`, {info['date']}. A generated "
+        f"{args.frames:,}-frame CMU-style BVH (31 joints and 7 end sites; root Xposition Yposition "
+        f"Zposition Zrotation Yrotation Xrotation, other joints Zrotation Xrotation Yrotation; "
+        f"{FPS} fps, 4 decimals, seed {SEED}). Each library in a fresh process; times are medians "
+        f"of {args.runs} runs after one warm-up, in seconds, and in brackets the library's time over "
+        "motionscope's (above 1: motionscope is faster).",
+        "",
+        "| library | parse | positions of every joint | parse + positions "
+        f"| peak RSS of one load, MiB (process) | max abs position diff vs {REFERENCE} |",
+        "|---|---:|---:|---:|---:|---|",
+        *rows,
+        "",
+        f"- **Goal, at least 3x faster than pybvh for parse + positions: "
+        f"{'met' if ratio >= 3 else 'NOT met'}: pybvh takes {ratio:.2f} times motionscope's time.**",
+        "- Spread of parse + positions over the runs (min to max): " + ", ".join(
+            f"{library} {result['total_range_s'][0]:.3f} to {result['total_range_s'][1]:.3f} s"
+            for library, result in results.items()
+        ) + ".",
+        "- motionscope's parse + positions is `motionscope.load` timed end to end; its parse is "
+        "`motionscope.io.bvh.read_bvh` and its positions `motionscope.kinematics.forward_kinematics`, "
+        f"so load spends {rest:.3f} s on the rest (frame, units, body roles, height, canonical frame). "
+        "pybvh is `read_bvh_file` (defaults, so it infers its up axis too) then `node_positions()`; bvhio `readAsHierarchy` then "
+        "`loadPose(frame)` and `PositionWorld` of every joint, frame by frame.",
+        f"- Positions, in the file's frame and units, joints matched by name and end sites by their "
+        f"parent: motionscope vs pybvh max abs difference {diff:.1e}, "
+        f"{'within' if diff <= TOLERANCE else 'OUTSIDE'} {TOLERANCE:g}. `motion.positions` is "
+        "undone to the file's frame by a least-squares fit against forward kinematics "
+        f"(rotation {notes['rotation']}, {notes['metres_per_unit_fitted']:.6g} m per unit; load "
+        f"reports {notes['metres_per_unit_reported']:.6g}; residual {notes['residual']:.1e}). "
+        "bvhio computes in float32 (glm) and has no end-site positions.",
+        "- Peak memory: `ru_maxrss` after the warm-up load minus after importing the library, "
+        "in the library's own process (memory that the import freed and the load reuses is not "
+        "counted); the process's whole peak in brackets.",
+        "",
+        "## Machine",
+        "",
+        f"- {info['cpu']} ({info['simd']}), {info['cores']} cores, {info['ram_gib']:.1f} GiB RAM; {info['os']}",
+        f"- Python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}",
+        f"- OPENBLAS_CORETYPE {info['openblas_coretype']}; OpenBLAS uses its {info['openblas_core']} "
+        "kernels. It does not matter here: no library measured multiplies matrices larger than "
+        "3x3, and numpy's stacked 3x3 products and elementwise work do not go through BLAS.",
+        "",
+    ])
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--frames", type=int, default=10_000)
     parser.add_argument("--runs", type=int, default=5)
-    parser.add_argument("--bvhio-frames", type=int, default=1_000)
     parser.add_argument("--write-results", action="store_true", help=f"write {RESULTS.name}")
     parser.add_argument("--measure", choices=LIBRARIES, help=argparse.SUPPRESS)
     parser.add_argument("--bvh", help=argparse.SUPPRESS)
@@ -448,17 +456,14 @@ def main() -> None:
 
     with tempfile.TemporaryDirectory(prefix="bench_load_") as folder:
         folder = Path(folder)
-        full, short = folder / "cmu_full.bvh", folder / "cmu_short.bvh"
-        write_cmu_bvh(full, args.frames)
-        write_cmu_bvh(short, args.bvhio_frames)
+        bvh = folder / "cmu_style.bvh"
+        write_cmu_bvh(bvh, args.frames)
         results = {}
         for library in LIBRARIES:
-            path = short if library == "bvhio" else full
-            print(f"{library} ...", file=sys.stderr, flush=True)
-            results[library] = run_in_subprocess(library, path, args.runs, folder / f"{library}.npz")
+            print(f"timing {library} ...", file=sys.stderr, flush=True)
+            results[library] = run_in_subprocess(library, bvh, args.runs, folder / f"{library}.npz")
         differences = {
-            library: max_difference(folder / f"{REFERENCE}.npz", folder / f"{library}.npz",
-                                    results[library]["frames"])
+            library: max_difference(folder / f"{REFERENCE}.npz", folder / f"{library}.npz")
             for library in LIBRARIES if library != REFERENCE
         }
     text = report(results, differences, args, machine())
