@@ -192,3 +192,30 @@ def test_a_failed_write_leaves_the_old_file_whole(tmp_path, data_dir):
         write_bvh(out, raw.skeleton, raw.channel_values, raw.fps)  # a Decided, not a float: fails mid-write
     assert out.read_text() == "precious"
     assert list(tmp_path.iterdir()) == [out]
+
+
+def test_both_row_readers_agree_on_every_real_file(data_dir, monkeypatch):
+    """pyarrow's reader (when installed) and numpy's give identical values everywhere."""
+    pytest.importorskip("pyarrow")
+    from motionscope.io import bvh
+
+    files = all_bvh(data_dir)
+    with_arrow = [read_bvh(path).channel_values for path in files]
+    monkeypatch.setattr(bvh, "_read_rows_arrow", lambda body, n: None)
+    for path, values in zip(files, with_arrow):
+        np.testing.assert_array_equal(read_bvh(path).channel_values, values, err_msg=path.name)
+
+
+@pytest.mark.parametrize(
+    "spacing",
+    [lambda row: row, lambda row: row + " ", lambda row: " " + row, lambda row: row.replace(" ", "  "),
+     lambda row: row.replace(" ", "\t"), lambda row: row + "\r"],
+    ids=["single", "trailing", "leading", "double", "tabs", "crlf"],
+)
+def test_row_spacing_dialects_read_the_same(tmp_path, spacing):
+    text, values = chain_bvh("XYZ", frames=6)
+    head, rows = text.split("Frame Time: ")
+    time_line, *rows = rows.splitlines()
+    path = tmp_path / "spaced.bvh"
+    path.write_text(head + "Frame Time: " + time_line + "\n" + "\n".join(spacing(r) for r in rows) + "\n\n")
+    np.testing.assert_array_equal(read_bvh(path).channel_values, values)

@@ -94,3 +94,26 @@ def test_real_files_match_per_joint_computation(relative, data_dir):
         expected = reference_pose(raw.skeleton, raw.channel_values[frame], by_scipy)
         assert_relative(positions[frame], expected)
     np.testing.assert_allclose(orientations @ np.swapaxes(orientations, -1, -2), np.broadcast_to(np.eye(3), orientations.shape), atol=1e-12)
+
+
+@pytest.mark.parametrize("relative", ["bvh/cmu/01_01.bvh", "asf_amc/cmu/02_01.amc", "bvh/bandai-1/dataset-1_bow_active_001.bvh"])
+def test_canonical_orientations_carry_each_child_offset(data_dir, relative):
+    """In the canonical frame, child - parent = metres_per_unit * G_parent @ offset_child."""
+    import motionscope
+
+    motion = motionscope.load(data_dir / relative)
+    skeleton = motion.skeleton
+    scale = motion.source.metres_per_unit
+    checked = 0
+    for child in range(1, skeleton.n_joints):
+        if any(c.endswith("position") for c in skeleton.channels[child]):
+            continue
+        parent = skeleton.parents[child]
+        expected = scale * motion.orientations[:, parent] @ skeleton.offsets[child]
+        np.testing.assert_allclose(
+            motion.positions[:, child] - motion.positions[:, parent], expected, atol=1e-12
+        )
+        checked += 1
+    assert checked >= 5
+    up = motion.position("head") - motion.position("waist")
+    assert np.mean(up[:, 2] > 0) > 0.9  # canonical Z is up

@@ -36,7 +36,7 @@ def assemble(
     inferred; the motion's ``source`` records which way each was decided.
     """
     skeleton = raw.skeleton
-    source_positions, source_orientations = forward_kinematics(skeleton, raw.channel_values)
+    source_positions, _ = forward_kinematics(skeleton, raw.channel_values, with_orientations=False)
     resolved = resolve_roles(skeleton, roles, source=raw.path)
 
     if up is not None:
@@ -60,14 +60,12 @@ def assemble(
         rate = raw.fps
 
     rotation = to_z_up(up_axis.value)
-    positions = metres_per_unit * (source_positions @ rotation.T)
-    orientations = np.einsum("ab,fjbc->fjac", rotation, source_orientations)
+    positions = _turned(source_positions, rotation, metres_per_unit)
     return Motion(
         skeleton=skeleton,
         channel_values=raw.channel_values,
         fps=rate.value,
         positions=positions,
-        orientations=orientations,
         roles=resolved,
         source=SourceInfo(
             path=raw.path,
@@ -78,4 +76,14 @@ def assemble(
             fps=rate,
         ),
         height_m=height * metres_per_unit,
+        to_canonical=rotation,
     )
+
+
+def _turned(positions: np.ndarray, rotation: np.ndarray, scale: float) -> np.ndarray:
+    """``(F, J, 3)`` positions turned by a signed axis permutation and scaled, contiguous."""
+    turned = np.empty(positions.shape)
+    for axis, row in enumerate(rotation):
+        source = int(np.flatnonzero(row)[0])
+        np.multiply(positions[..., source], row[source] * scale, out=turned[..., axis])
+    return turned

@@ -4,8 +4,8 @@ A joint's local transform is a translation ``t`` (its rest offset, where the joi
 channels replaced component by component by their values, as BVH exporters write them) and a
 rotation ``C @ R @ C.T``, with ``R`` composed from its rotation channels in the skeleton's
 ``rotation_orders`` and ``C`` the joint's constant axis frame (identity unless the format has
-one, as ASF does). Global transforms are accumulated one hierarchy level at a time, so the cost
-is a handful of array operations over all frames, never a Python loop per frame.
+one, as ASF does). Global transforms are accumulated joint by joint, each step an array
+operation over all frames: never a Python loop per frame.
 """
 
 from __future__ import annotations
@@ -52,35 +52,84 @@ def local_translations(skeleton: Skeleton, channel_values: np.ndarray) -> np.nda
     return translations
 
 
-def depth_levels(parents: np.ndarray) -> list[np.ndarray]:
-    """Joint indices grouped by depth below the root (root first)."""
-    depth = np.zeros(len(parents), dtype=np.intp)
-    for joint in range(1, len(parents)):
-        depth[joint] = depth[parents[joint]] + 1
-    return [np.flatnonzero(depth == d) for d in range(depth.max() + 1)]
-
-
 def forward_kinematics(
-    skeleton: Skeleton, channel_values: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Global positions ``(F, J, 3)`` and orientations ``(F, J, 3, 3)`` in the source frame.
+    skeleton: Skeleton,
+    channel_values: np.ndarray,
+    *,
+    root_rotation: np.ndarray | None = None,
+    scale: float = 1.0,
+    with_orientations: bool = True,
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Global positions ``(F, J, 3)`` and orientations ``(F, J, 3, 3)`` of every joint.
 
-    Positions are in source units; ``channel_values`` is ``(F, C)``, rotations in degrees.
+    ``channel_values`` is ``(F, C)``, translations in source units, rotations in degrees.
+    Positions come out in source units times ``scale``, and in the source frame turned by
+    ``root_rotation`` (``(3, 3)``, default identity), which is how the canonical frame is made.
+    With ``with_orientations=False`` the orientations are not kept (``None``), saving memory.
+
+    The work is laid out frame-last, ``(J, 3, 3, F)``: composing a matrix with a rotation about
+    one axis mixes two of its columns, so each rotation channel costs a few multiply-adds over
+    all frames and no 3x3 matrix is ever built per frame.
     """
-    channel_values = np.asarray(channel_values, dtype=np.float64)
-    rotations = local_rotations(skeleton, channel_values)
-    translations = local_translations(skeleton, channel_values)
-    orientations = np.empty_like(rotations)
-    positions = np.empty_like(translations)
-    levels = depth_levels(skeleton.parents)
-    root = levels[0]
-    orientations[:, root] = rotations[:, root]
-    positions[:, root] = translations[:, root]
-    for joints in levels[1:]:
-        parent = skeleton.parents[joints]
-        parent_orientation = orientations[:, parent]
-        orientations[:, joints] = parent_orientation @ rotations[:, joints]
-        positions[:, joints] = positions[:, parent] + np.einsum(
-            "fjab,fjb->fja", parent_orientation, translations[:, joints]
-        )
+    values = np.ascontiguousarray(np.asarray(channel_values, dtype=np.float64).T)  # (C, F)
+    frames = values.shape[1]
+    angles = np.radians(values)
+    cosines, sines = np.cos(angles), np.sin(angles)
+    orientation = np.empty((skeleton.n_joints, 3, 3, frames))
+    position = np.empty((skeleton.n_joints, 3, frames))
+    scratch = np.empty((2, 3, frames))
+    turn = np.eye(3) if root_rotation is None else np.asarray(root_rotation, dtype=np.float64)
+    for joint in range(skeleton.n_joints):
+        translation = _translation(skeleton, values, joint) * scale
+        parent = skeleton.parents[joint]
+        frame = orientation[joint]
+        if parent < 0:
+            frame[...] = turn[:, :, None]
+            position[joint] = _apply(frame, translation)
+        else:
+            above = orientation[parent]
+            frame[...] = above
+            position[joint] = position[parent] + _apply(above, translation)
+        if skeleton.axes is not None:
+            frame[...] = np.einsum("abf,bc->acf", frame, skeleton.axes[joint])
+        for axis_name in skeleton.rotation_orders[joint]:
+            column = skeleton.channel_column(joint, f"{axis_name}rotation")
+            _turn_columns(frame, "XYZ".index(axis_name), cosines[column], sines[column], scratch)
+        if skeleton.axes is not None:
+            frame[...] = np.einsum("abf,cb->acf", frame, skeleton.axes[joint])
+    positions = position.transpose(2, 0, 1)
+    orientations = orientation.transpose(3, 0, 1, 2) if with_orientations else None
     return positions, orientations
+
+
+def _turn_columns(frame: np.ndarray, axis: int, cos: np.ndarray, sin: np.ndarray, scratch: np.ndarray) -> None:
+    """``frame <- frame @ R_axis(angle)`` in place, for ``(3, 3, F)`` matrices.
+
+    A rotation about one axis mixes the other two columns: with ``(a, b, c)`` cyclic,
+    ``M_b' = M_b cos + M_c sin`` and ``M_c' = M_c cos - M_b sin``.
+    """
+    b, c = frame[:, (axis + 1) % 3], frame[:, (axis + 2) % 3]
+    b_sin, c_sin = scratch
+    np.multiply(b, sin, out=b_sin)
+    np.multiply(c, sin, out=c_sin)
+    b *= cos
+    b += c_sin
+    c *= cos
+    c -= b_sin
+
+
+def _translation(skeleton: Skeleton, values: np.ndarray, joint: int) -> np.ndarray:
+    """The joint's translation: ``(3, 1)`` when constant, ``(3, F)`` with position channels."""
+    translation = skeleton.offsets[joint][:, None]
+    moved = [(axis, skeleton.channel_column(joint, name)) for axis, name in enumerate(POSITION_CHANNELS)]
+    moved = [(axis, column) for axis, column in moved if column is not None]
+    if moved:
+        translation = np.repeat(translation, values.shape[1], axis=1)
+        for axis, column in moved:
+            translation[axis] = values[column]
+    return translation
+
+
+def _apply(frame: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """``(3, 3, F)`` matrices times ``(3, F)`` or ``(3, 1)`` vectors -> ``(3, F)``."""
+    return frame[:, 0] * vector[0] + frame[:, 1] * vector[1] + frame[:, 2] * vector[2]

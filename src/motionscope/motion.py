@@ -13,6 +13,7 @@ Conventions, the same for every reader:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING, Generic, Literal, TypeVar
 
 import numpy as np
@@ -158,20 +159,30 @@ class Motion:
         positions: ``(F, J, 3)`` float64, every joint's (and end site's) global position,
             metres, canonical frame (right-handed, Z up).
         orientations: ``(F, J, 3, 3)`` float64, every joint's global orientation in the
-            canonical frame (columns are the joint's local axes).
+            canonical frame (columns are the joint's local axes), computed when first asked.
         roles: body roles resolved to joint names.
         source: provenance of the file, its up axis, units and frame rate.
         height_m: standing height in metres, as measured from the motion.
+        to_canonical: ``(3, 3)`` rotation from the source's axes to the canonical frame.
     """
 
     skeleton: Skeleton
     channel_values: np.ndarray
     fps: float
     positions: np.ndarray
-    orientations: np.ndarray
     roles: Roles
     source: SourceInfo
     height_m: float
+    to_canonical: np.ndarray
+
+    @cached_property
+    def orientations(self) -> np.ndarray:
+        from motionscope.kinematics import forward_kinematics
+
+        _, orientations = forward_kinematics(
+            self.skeleton, self.channel_values, root_rotation=self.to_canonical
+        )
+        return orientations
 
     @property
     def frames(self) -> int:

@@ -7,6 +7,7 @@ never a Python loop per frame.
 
 from __future__ import annotations
 
+import io
 import os
 import re
 from pathlib import Path
@@ -192,7 +193,62 @@ def _parse_motion_header(path: Path, data: bytes, start: int, motion_line: int) 
 
 
 def _parse_frames(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> np.ndarray:
-    """The ``(frames, n_channels)`` rows, checked row by row without a loop per row."""
+    """The ``(frames, n_channels)`` rows, read by a C parser in one pass.
+
+    Only when that fails or gives another shape is the block searched for the first bad row.
+    """
+    values = _read_rows_arrow(body, n_channels)
+    if values is None:
+        try:
+            values = np.loadtxt(io.BytesIO(body), dtype=np.float64, comments=None, ndmin=2)
+        except ValueError:
+            values = None
+    if values is None or values.shape != (frames, n_channels):
+        _raise_bad_rows(path, body, first_line, frames, n_channels)
+    return values
+
+
+def _read_rows_arrow(body: bytes, n_channels: int) -> np.ndarray | None:
+    """Rows by pyarrow's multithreaded CSV reader, where it is installed and the rows are
+    single-space separated; None otherwise (or on any doubt), so numpy reads them instead.
+
+    Returns a view ``(F, C)`` of a channel-major ``(C, F)`` array, the layout forward
+    kinematics works in.
+    """
+    try:
+        import pyarrow as pa
+        import pyarrow.csv as csv
+    except ImportError:
+        return None
+    start = len(body) - len(body.lstrip())
+    first_line = body[start:].split(b"\n", 1)[0].rstrip(b"\r")
+    if b"\t" in body or first_line[:1].isspace() or not first_line:
+        return None
+    trailing = first_line.endswith(b" ")
+    names = [f"c{i}" for i in range(n_channels + trailing)]
+    try:
+        table = csv.read_csv(
+            pa.py_buffer(body[start:]),
+            read_options=csv.ReadOptions(column_names=names),
+            parse_options=csv.ParseOptions(delimiter=" ", quote_char=False),
+            convert_options=csv.ConvertOptions(
+                column_types={name: pa.float64() for name in names[:n_channels]},
+                include_columns=names[:n_channels],
+                null_values=[],
+            ),
+        )
+    except (pa.ArrowInvalid, ValueError):
+        return None
+    if any(column.null_count for column in table.columns):
+        return None
+    by_channel = np.empty((n_channels, table.num_rows))
+    for channel, column in enumerate(table.columns):
+        by_channel[channel] = column.to_numpy()
+    return by_channel.T
+
+
+def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> None:
+    """Name the first row that is missing, extra, of the wrong length or not numeric."""
     raw = np.frombuffer(body, dtype=np.uint8)
     space = _WHITESPACE[raw]
     token_start = ~space
@@ -219,14 +275,7 @@ def _parse_frames(path: Path, body: bytes, first_line: int, frames: int, n_chann
             f"expected {n_channels} values (one per channel), got {int(per_line[row])}",
             line=first_line + row,
         )
-    text = body.decode("ascii", errors="replace")
-    try:
-        values = np.fromstring(text, dtype=np.float64, sep=" ")
-    except ValueError:
-        values = np.empty(0)
-    if values.size != frames * n_channels:
-        _raise_non_numeric(path, text, first_line)
-    return values.reshape(frames, n_channels)
+    _raise_non_numeric(path, body.decode("ascii", errors="replace"), first_line)
 
 
 def _raise_non_numeric(path: Path, text: str, first_line: int) -> None:
