@@ -308,6 +308,8 @@ def measure(library: str, path: str, runs: int, positions_out: str) -> dict:
         times["positions"].append(positions_s)
         times["total"].append(total_s)
 
+    if library == "motionscope":
+        times["total_numpy_rows"] = numpy_rows_load_times(path, runs)
     return {
         "version": importlib.metadata.version(library),
         "median_s": {step: statistics.median(values) for step, values in times.items()},
@@ -316,6 +318,18 @@ def measure(library: str, path: str, runs: int, positions_out: str) -> dict:
         "load_peak_mib": rss_after_load - rss_after_import,
         "notes": notes,
     }
+
+
+def numpy_rows_load_times(path: str, runs: int) -> list[float]:
+    """motionscope's load as it runs without pyarrow: rows read by numpy's loadtxt."""
+    from motionscope.io import bvh
+
+    with_arrow = bvh._read_rows_arrow
+    bvh._read_rows_arrow = lambda body, n_channels: None
+    try:
+        return [timed(motionscope_load, path)[1] for _ in range(runs)]
+    finally:
+        bvh._read_rows_arrow = with_arrow
 
 
 def run_in_subprocess(library: str, path: Path, runs: int, positions_out: Path) -> dict:
@@ -368,6 +382,7 @@ def machine() -> dict:
         "python": platform.python_version(),
         "numpy": np.__version__,
         "scipy": scipy.__version__,
+        "pyarrow": importlib.metadata.version("pyarrow"),
         "openblas_coretype": os.environ.get("OPENBLAS_CORETYPE", "unset"),
         "openblas_core": openblas_core(),
         "date": datetime.date.today().isoformat(),
@@ -433,7 +448,7 @@ def report(results: dict[str, dict], differences: dict[str, tuple], args, info: 
         "## Machine",
         "",
         f"- {info['cpu']} ({info['simd']}), {info['cores']} cores, {info['ram_gib']:.1f} GiB RAM; {info['os']}",
-        f"- Python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}",
+        f"- Python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}, pyarrow {info['pyarrow']}",
         f"- OPENBLAS_CORETYPE {info['openblas_coretype']}; OpenBLAS uses its {info['openblas_core']} "
         "kernels. It does not matter here: no library measured multiplies matrices larger than "
         "3x3, and numpy's stacked 3x3 products and elementwise work do not go through BLAS.",
