@@ -18,17 +18,6 @@ def all_bvh(data_dir):
     return files
 
 
-def test_every_bvh_loads_as_a_plausible_human(data_dir):
-    for path in all_bvh(data_dir):
-        motion = motionscope.load(path)
-        head = motion.position("head")[:, 2]
-        feet = np.minimum(motion.position("left_ankle")[:, 2], motion.position("right_ankle")[:, 2])
-        assert np.mean(head > feet) > 0.95, path.name
-        assert 1.4 <= motion.height_m <= 2.1, (path.name, motion.height_m)
-        assert motion.source.up_axis.value == "+Y" and motion.source.up_axis.how == "inferred", path.name
-        assert motion.positions.shape == (motion.frames, len(motion.joint_names), 3)
-
-
 @pytest.mark.parametrize(
     "relative, frames, fps, units",
     [

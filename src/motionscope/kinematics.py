@@ -73,33 +73,56 @@ def forward_kinematics(
     """
     values = np.ascontiguousarray(np.asarray(channel_values, dtype=np.float64).T)  # (C, F)
     frames = values.shape[1]
-    angles = np.radians(values)
+    turned = [
+        [skeleton.channel_column(joint, f"{axis}rotation") for axis in order]
+        for joint, order in enumerate(skeleton.rotation_orders)
+    ]
+    used = sorted({column for columns in turned for column in columns})
+    row = {column: index for index, column in enumerate(used)}
+    angles = np.radians(values[used])
     cosines, sines = np.cos(angles), np.sin(angles)
-    orientation = np.empty((skeleton.n_joints, 3, 3, frames))
+    # Without orientations to return, a joint's frame is needed only while its subtree is being
+    # visited: in depth-first order one buffer per depth holds them all.
+    slots = np.arange(skeleton.n_joints) if with_orientations else _depth_slots(skeleton.parents)
+    orientation = np.empty((slots.max() + 1, 3, 3, frames))
     position = np.empty((skeleton.n_joints, 3, frames))
     scratch = np.empty((2, 3, frames))
     turn = np.eye(3) if root_rotation is None else np.asarray(root_rotation, dtype=np.float64)
     for joint in range(skeleton.n_joints):
         translation = _translation(skeleton, values, joint) * scale
         parent = skeleton.parents[joint]
-        frame = orientation[joint]
+        frame = orientation[slots[joint]]
         if parent < 0:
             frame[...] = turn[:, :, None]
             position[joint] = _apply(frame, translation)
         else:
-            above = orientation[parent]
-            frame[...] = above
+            above = orientation[slots[parent]]
             position[joint] = position[parent] + _apply(above, translation)
+            if not with_orientations and skeleton.end_sites[joint]:
+                continue
+            frame[...] = above
         if skeleton.axes is not None:
             frame[...] = np.einsum("abf,bc->acf", frame, skeleton.axes[joint])
-        for axis_name in skeleton.rotation_orders[joint]:
-            column = skeleton.channel_column(joint, f"{axis_name}rotation")
-            _turn_columns(frame, "XYZ".index(axis_name), cosines[column], sines[column], scratch)
+        for axis_name, column in zip(skeleton.rotation_orders[joint], turned[joint]):
+            _turn_columns(frame, "XYZ".index(axis_name), cosines[row[column]], sines[row[column]], scratch)
         if skeleton.axes is not None:
             frame[...] = np.einsum("abf,cb->acf", frame, skeleton.axes[joint])
     positions = position.transpose(2, 0, 1)
     orientations = orientation.transpose(3, 0, 1, 2) if with_orientations else None
     return positions, orientations
+
+
+def _depth_slots(parents: np.ndarray) -> np.ndarray:
+    """Each joint's depth if the joints are in depth-first order (every parent is the latest
+    joint one level up), else each joint's own index."""
+    depth = np.zeros(len(parents), dtype=np.intp)
+    latest: dict[int, int] = {0: 0}
+    for joint in range(1, len(parents)):
+        depth[joint] = depth[parents[joint]] + 1
+        if latest.get(int(depth[joint]) - 1) != parents[joint]:
+            return np.arange(len(parents))
+        latest[int(depth[joint])] = joint
+    return depth
 
 
 def _turn_columns(frame: np.ndarray, axis: int, cos: np.ndarray, sin: np.ndarray, scratch: np.ndarray) -> None:

@@ -220,16 +220,20 @@ def _read_rows_arrow(body: bytes, n_channels: int) -> np.ndarray | None:
         import pyarrow.csv as csv
     except ImportError:
         return None
-    start = len(body) - len(body.lstrip())
-    first_line = body[start:].split(b"\n", 1)[0].rstrip(b"\r")
+    first = re.compile(rb"\S").search(body)
+    if first is None:
+        return None
+    start = first.start()
+    end = body.find(b"\n", start)
+    first_line = body[start : end if end >= 0 else len(body)].rstrip(b"\r")
     if b"\t" in body or first_line[:1].isspace() or not first_line:
         return None
     trailing = first_line.endswith(b" ")
     names = [f"c{i}" for i in range(n_channels + trailing)]
     try:
         table = csv.read_csv(
-            pa.py_buffer(body[start:]),
-            read_options=csv.ReadOptions(column_names=names),
+            pa.py_buffer(body)[start:],
+            read_options=csv.ReadOptions(column_names=names, block_size=_block_size(len(body))),
             parse_options=csv.ParseOptions(delimiter=" ", quote_char=False),
             convert_options=csv.ConvertOptions(
                 column_types={name: pa.float64() for name in names[:n_channels]},
@@ -245,6 +249,11 @@ def _read_rows_arrow(body: bytes, n_channels: int) -> np.ndarray | None:
     for channel, column in enumerate(table.columns):
         by_channel[channel] = column.to_numpy()
     return by_channel.T
+
+
+def _block_size(length: int) -> int:
+    """Bytes per block for pyarrow's reader: one block per core, at least 1 MiB."""
+    return max(1 << 20, length // (os.cpu_count() or 1) + 1)
 
 
 def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> None:
