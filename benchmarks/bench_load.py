@@ -425,6 +425,10 @@ def report(results: dict[str, dict], differences: dict[str, tuple], args, info: 
         "",
         f"- **Goal, at least 3x faster than pybvh for parse + positions: "
         f"{'met' if ratio >= 3 else 'NOT met'}: pybvh takes {ratio:.2f} times motionscope's time.**",
+        f"- motionscope reads the rows with pyarrow {info['pyarrow']} where it is installed (as "
+        "here, with the `bench` extra); without it, numpy's loadtxt reads them and load takes "
+        f"{base['total_numpy_rows']:.3f} s: pybvh takes "
+        f"{results[REFERENCE]['median_s']['total'] / base['total_numpy_rows']:.2f} times that.",
         "- Spread of parse + positions over the runs (min to max): " + ", ".join(
             f"{library} {result['total_range_s'][0]:.3f} to {result['total_range_s'][1]:.3f} s"
             for library, result in results.items()
