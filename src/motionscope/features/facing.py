@@ -1,0 +1,44 @@
+"""Facing normalization (METHOD.md 2.2): turn every frame to face +X, centred on the waist.
+
+``yaw(i)`` is the angle from the world X axis to the body front, unwrapped over time so it
+never jumps by a full turn, optionally smoothed (Savitzky-Golay over ``smooth_s`` seconds).
+``per_frame`` (the paper's) removes it frame by frame; ``global`` removes its circular mean,
+keeping the turns within the take. The waist is brought over the origin horizontally; heights
+are kept, so the figure still stands on the floor.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from scipy.signal import savgol_filter
+
+from motionscope.features.directions import body_front
+from motionscope.motion import Motion
+from motionscope.transform import about_vertical, move_rigidly
+
+
+def facing_yaw(motion: Motion, smooth_s: float | None = None) -> np.ndarray:
+    """``(F,)`` unwrapped heading of the body front from the world X axis, radians."""
+    front = body_front(motion)
+    yaw = np.unwrap(np.arctan2(front[:, 1], front[:, 0]))
+    if smooth_s:
+        window = int(round(smooth_s * motion.fps)) | 1
+        if window >= 5 and window <= len(yaw):
+            yaw = savgol_filter(yaw, window, polyorder=2, mode="interp")
+    return yaw
+
+
+def face_front(
+    motion: Motion, mode: Literal["per_frame", "global"] = "per_frame", smooth_s: float | None = None
+) -> Motion:
+    """The motion turned to face +X and centred horizontally on the waist."""
+    yaw = facing_yaw(motion, smooth_s)
+    if mode == "global":
+        yaw = np.full_like(yaw, np.arctan2(np.sin(yaw).mean(), np.cos(yaw).mean()))
+    elif mode != "per_frame":
+        raise ValueError(f"facing mode '{mode}': expected 'per_frame' or 'global'")
+    waist = motion.position("waist") * [1.0, 1.0, 0.0]
+    shift = -np.einsum("fab,fb->fa", about_vertical(-yaw), waist)
+    return move_rigidly(motion, -yaw, shift)
