@@ -19,7 +19,7 @@ from rich.table import Table
 from motionscope.errors import MotionFormatError, OptionError, RoleError
 from motionscope.io.bvh import write_bvh
 from motionscope.io.load import load
-from motionscope.io.table import write_positions_csv, write_positions_parquet
+from motionscope.io.table import position_table, write_table
 from motionscope.motion import Motion
 from motionscope.summary import motion_info
 
@@ -117,16 +117,104 @@ def export(
     fps: FpsOption = None,
 ) -> None:
     """Global joint positions (metres, Z up) per frame as CSV or Parquet, or the motion as BVH."""
-    writers = {".csv": write_positions_csv, ".parquet": write_positions_parquet, ".bvh": _write_motion_bvh}
-    writer = writers.get(output.suffix.lower())
-    if writer is None:
-        raise OptionError(f"{output}: expected an output ending in {', '.join(writers)}")
-    writer(_load(path, skeleton, roles, up, units, fps), output)
+    suffix = output.suffix.lower()
+    if suffix not in (".csv", ".parquet", ".bvh"):
+        raise OptionError(f"{output}: expected an output ending in .csv, .parquet, .bvh")
+    motion = _load(path, skeleton, roles, up, units, fps)
+    if suffix == ".bvh":
+        write_bvh(output, motion.skeleton, motion.channel_values, motion.fps)
+    else:
+        write_table(output, *position_table(motion))
     typer.echo(f"wrote {output}")
 
 
-def _write_motion_bvh(motion: Motion, output: Path) -> None:
-    write_bvh(output, motion.skeleton, motion.channel_values, motion.fps)
+@app.command()
+@user_errors
+def features(
+    path: MotionPath,
+    output: Annotated[Path, typer.Option("-o", "--output", help="OUT.csv or OUT.parquet")],
+    skeleton: SkeletonOption = None,
+    roles: RolesOption = None,
+    up: UpOption = None,
+    units: UnitsOption = None,
+    fps: FpsOption = None,
+) -> None:
+    """Every feature per frame: hand directions, body front, yaw, back-to-hand vectors,
+    symmetry measures, bone angles with velocities and accelerations, hand speeds
+    (columns: docs/features.md)."""
+    from motionscope.features.table import feature_table
+
+    motion = _load(path, skeleton, roles, up, units, fps)
+    write_table(output, *feature_table(motion))
+    typer.echo(f"wrote {output}")
+
+
+@app.command()
+@user_errors
+def symmetry(
+    path: MotionPath,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+    facing: Annotated[str, typer.Option("--facing", help="per_frame (the paper's) or global.")] = "per_frame",
+    skeleton: SkeletonOption = None,
+    roles: RolesOption = None,
+    up: UpOption = None,
+    units: UnitsOption = None,
+    fps: FpsOption = None,
+) -> None:
+    """How left/right symmetric the arms move, in the frontal plane (docs/symmetry.md)."""
+    from motionscope.features.symmetry import symmetry_summary
+
+    if facing not in ("per_frame", "global"):
+        raise OptionError(f"--facing {facing}: expected per_frame or global")
+    summary = symmetry_summary(_load(path, skeleton, roles, up, units, fps), facing=facing)
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2))
+        return
+    table = Table(title=f"symmetry of {path.name}", title_justify="left", show_header=False, box=None)
+    table.add_column(style="bold")
+    table.add_column()
+    table.add_row("mean |height difference|", f"{summary['mean_abs_height_diff_m'] * 100:.1f} cm")
+    table.add_row("mean mirrored distance", f"{summary['mean_mirror_distance_m'] * 100:.1f} cm "
+                  f"({summary['mean_mirror_distance_rel'] * 100:.0f} % of arm length)")
+    table.add_row("symmetry index", f"{summary['symmetry_index']:.3f} (1 = mirror-symmetric)")
+    table.add_row("timing lag", f"{summary['lag_s']:+.3f} s (positive: left lags right)")
+    Console().print(table)
+
+
+def parse_frames(text: str | None) -> tuple[int, int] | None:
+    """``"A:B"`` -> (A, B), frames A to B-1; either side may be empty."""
+    if text is None:
+        return None
+    start, colon, stop = text.partition(":")
+    try:
+        if not colon:
+            raise ValueError
+        return (int(start) if start else 0, int(stop) if stop else -1)
+    except ValueError:
+        raise OptionError(f"--frames {text}: expected START:STOP, e.g. 120:480") from None
+
+
+@app.command()
+@user_errors
+def plot(
+    path: MotionPath,
+    kind: Annotated[str, typer.Option("--kind", help="directions, facing, frontal or angles")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="OUT.png, OUT.svg or OUT.pdf")],
+    frames: Annotated[Optional[str], typer.Option("--frames", help="START:STOP frame window")] = None,
+    skeleton: SkeletonOption = None,
+    roles: RolesOption = None,
+    up: UpOption = None,
+    units: UnitsOption = None,
+    fps: FpsOption = None,
+) -> None:
+    """Draw a figure of the motion (the paper's Figs. 1-3, and bone angles)."""
+    from motionscope.viz import plot as draw
+    from motionscope.viz import save_figure
+
+    window = parse_frames(frames)
+    motion = _load(path, skeleton, roles, up, units, fps)
+    save_figure(draw(motion, kind, frames=window), output)
+    typer.echo(f"wrote {output}")
 
 
 @app.command()

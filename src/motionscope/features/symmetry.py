@@ -1,0 +1,222 @@
+"""Left/right symmetry of the arms (METHOD.md 2.2), from back-to-hand vectors.
+
+The motion is first facing-normalized (``face_front``: the body faces +X, +Y is its left, Z
+up, centred horizontally on the waist). Then, per frame ``i``:
+
+* ``v_R(i) = hand_R - back`` and ``v_L(i) = hand_L - back`` (the ``{side}_wrist`` and
+  ``back`` roles), metres; their frontal-plane components are ``(y, z)``.
+* Height difference ``z_R - z_L``: positive when the right hand is higher.
+* Mirrored distance ``|(y_R, z_R) - (-y_L, z_L)|``: how far the right hand is from where the
+  mirror image of the left would put it; 0 for a mirror-symmetric pose.
+* Both also relative to the arm length: the mean over both arms of shoulder->elbow plus
+  elbow->wrist, each the median over frames.
+
+Over a range of frames:
+
+* Symmetry index ``1 - sum |a - m(b)| / sum (|a| + |b|)``, with ``a = (y_R, z_R)``,
+  ``m(b) = (-y_L, z_L)`` and the sums over the frames: in [0, 1] by the triangle inequality,
+  1 for a mirror image, 0 when the hands are opposite (``a = -m(b)`` in every frame). Its
+  denominator is the hands' distance from the back, never near zero over a real segment,
+  whereas Robinson's ``(x_R - x_L) / ((x_R + x_L) / 2)`` explodes wherever a signed quantity
+  such as a hand's height crosses zero.
+* Timing lag: the shift of the left hand's mirrored frontal trajectory that best matches the
+  right's (largest correlation of the mean-removed ``(y, z)`` trajectories over the frames
+  they share, up to ``max_lag_s`` and half the frames); positive when the left lags the right.
+  Its correlation (1: the same path, that much later) says whether the lag means anything:
+  when one hand hardly moves it does not.
+* Means are plain means over the frames, rests included: hanging arms are symmetric too, so a
+  take with long rests reads as more symmetric than its movements alone. Pass the movements as
+  segments to summarise them alone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from scipy.signal import correlate, correlation_lags
+
+from motionscope.errors import OptionError
+from motionscope.features.facing import face_front
+from motionscope.motion import Motion
+
+MAX_LAG_S = 1.0
+"""The longest lag looked for, seconds."""
+STILL_M = 1e-6
+"""A hand whose frontal trajectory stays closer than this to its mean (RMS, metres) is still:
+it has no timing, and the lag is 0."""
+
+
+@dataclass(frozen=True, eq=False)
+class FrontalPlane:
+    """Back-to-hand vectors of one take in the facing-normalized frame.
+
+    Attributes:
+        right, left: ``(F, 3)`` metres, ``v_R = hand_R - back`` and ``v_L = hand_L - back``
+            (x forward, y the body's left, z up).
+        arm_length_m: the mean over both arms of shoulder->elbow + elbow->wrist, each arm's
+            the median over frames, metres.
+
+    The per-frame measures are properties computed from these.
+    """
+
+    right: np.ndarray
+    left: np.ndarray
+    arm_length_m: float
+
+    @property
+    def right_yz(self) -> np.ndarray:
+        """``(F, 2)`` metres, the right hand's frontal-plane components ``(y_R, z_R)``."""
+        return self.right[:, 1:]
+
+    @property
+    def left_yz(self) -> np.ndarray:
+        """``(F, 2)`` metres, the left hand's frontal-plane components ``(y_L, z_L)``."""
+        return self.left[:, 1:]
+
+    @property
+    def mirrored_left_yz(self) -> np.ndarray:
+        """``(F, 2)`` metres, ``(-y_L, z_L)``: where the left hand's mirror image is."""
+        return self.left_yz * [-1.0, 1.0]
+
+    @property
+    def height_difference_m(self) -> np.ndarray:
+        """``(F,)`` metres, ``z_R - z_L``: positive when the right hand is higher."""
+        return self.right[:, 2] - self.left[:, 2]
+
+    @property
+    def mirror_distance_m(self) -> np.ndarray:
+        """``(F,)`` metres, ``|(y_R, z_R) - (-y_L, z_L)|``; 0 for a mirror-symmetric pose."""
+        return np.linalg.norm(self.right_yz - self.mirrored_left_yz, axis=1)
+
+    @property
+    def height_difference_rel(self) -> np.ndarray:
+        """``(F,)`` the height difference in arm lengths."""
+        return self.height_difference_m / self.arm_length_m
+
+    @property
+    def mirror_distance_rel(self) -> np.ndarray:
+        """``(F,)`` the mirrored distance in arm lengths."""
+        return self.mirror_distance_m / self.arm_length_m
+
+
+def arm_length(motion: Motion) -> float:
+    """Metres: the mean over both arms of shoulder->elbow + elbow->wrist, each arm's the median
+    over frames (rigid in a skeleton; the median guards against noise in marker data)."""
+
+    def bone(a: str, b: str) -> np.ndarray:
+        return np.linalg.norm(motion.position(b) - motion.position(a), axis=1)
+
+    arms = [
+        np.median(bone(f"{side}_shoulder", f"{side}_elbow") + bone(f"{side}_elbow", f"{side}_wrist"))
+        for side in ("right", "left")
+    ]
+    return float(np.mean(arms))
+
+
+def frontal_plane(
+    motion: Motion, facing: Literal["per_frame", "global"] = "per_frame", smooth_s: float | None = None
+) -> FrontalPlane:
+    """The take's back-to-hand vectors after ``face_front(motion, facing, smooth_s)``."""
+    normalized = face_front(motion, facing, smooth_s)
+    back = normalized.position("back")
+    return FrontalPlane(
+        right=normalized.position("right_wrist") - back,
+        left=normalized.position("left_wrist") - back,
+        arm_length_m=arm_length(motion),
+    )
+
+
+def symmetry_index(plane: FrontalPlane, frames: slice = slice(None)) -> float:
+    """In [0, 1], 1 = mirror-symmetric: ``1 - sum |a - m(b)| / sum (|a| + |b|)`` over
+    ``frames`` (``a = (y_R, z_R)``, ``m(b) = (-y_L, z_L)``); 1 if both hands sit on the back."""
+    reach = np.linalg.norm(plane.right_yz[frames], axis=1) + np.linalg.norm(plane.left_yz[frames], axis=1)
+    total = reach.sum()
+    return float(1.0 - plane.mirror_distance_m[frames].sum() / total) if total > 0 else 1.0
+
+
+def timing_lag_s(
+    plane: FrontalPlane, fps: float, max_lag_s: float = MAX_LAG_S, frames: slice = slice(None)
+) -> float:
+    """Seconds by which the left hand lags the right over ``frames`` (negative: it leads).
+
+    With ``r = (y_R, z_R)`` and the mirrored ``l = (-y_L, z_L)``, both less their means over
+    ``frames``: the lag ``k`` in whole frames whose correlation ``sum_n r(n) . l(n + k)``,
+    divided by the norms of ``r`` and ``l`` over the frames the two overlap, is largest, for
+    ``|k|`` up to ``max_lag_s`` and half the frames. 0 if either hand is still (``STILL_M``),
+    which a single frame is.
+    """
+    return _best_lag(plane, fps, max_lag_s, frames)[0]
+
+
+def _best_lag(plane: FrontalPlane, fps: float, max_lag_s: float, frames: slice) -> tuple[float, float]:
+    """``timing_lag_s`` and its correlation, in [-1, 1] (1: the left repeats the right's
+    trajectory exactly, that much later); (0, 0) if a hand is still."""
+    right = plane.right_yz[frames]
+    left = plane.mirrored_left_yz[frames]
+    right, left = right - right.mean(axis=0), left - left.mean(axis=0)
+    n = len(right)
+    if min(np.linalg.norm(right), np.linalg.norm(left)) < np.sqrt(n) * STILL_M:
+        return 0.0, 0.0
+    lags = correlation_lags(n, n)
+    products = correlate(left[:, 0], right[:, 0]) + correlate(left[:, 1], right[:, 1])
+    # Cumulative energies: differences give each trajectory's energy over the frames it shares
+    # with the other at each lag.
+    energy_r = np.concatenate([[0.0], np.cumsum(np.sum(right**2, axis=1))])
+    energy_l = np.concatenate([[0.0], np.cumsum(np.sum(left**2, axis=1))])
+    ahead, behind = np.maximum(lags, 0), np.maximum(-lags, 0)
+    overlap = (energy_r[n - ahead] - energy_r[behind]) * (energy_l[n - behind] - energy_l[ahead])
+    scores = np.divide(products, np.sqrt(overlap), out=np.zeros_like(products), where=overlap > 0)
+    scores[(np.abs(lags) > max_lag_s * fps) | (np.abs(lags) > n // 2)] = -np.inf
+    best = np.argmax(scores)
+    return float(lags[best] / fps), float(scores[best])
+
+
+def _measures(plane: FrontalPlane, fps: float, frames: slice) -> dict[str, float]:
+    """The summary numbers over ``frames``."""
+    lag_s, correlation = _best_lag(plane, fps, MAX_LAG_S, frames)
+    height = plane.height_difference_m[frames]
+    distance = plane.mirror_distance_m[frames]
+    return {
+        "mean_height_diff_m": float(height.mean()),
+        "mean_abs_height_diff_m": float(np.abs(height).mean()),
+        "mean_abs_height_diff_rel": float(np.abs(height).mean() / plane.arm_length_m),
+        "mean_mirror_distance_m": float(distance.mean()),
+        "mean_mirror_distance_rel": float(distance.mean() / plane.arm_length_m),
+        "symmetry_index": symmetry_index(plane, frames),
+        "lag_s": lag_s,
+        "lag_correlation": correlation,
+    }
+
+
+def symmetry_summary(
+    motion: Motion,
+    segments: Sequence[tuple[int, int]] | None = None,
+    facing: Literal["per_frame", "global"] = "per_frame",
+    smooth_s: float | None = None,
+) -> dict:
+    """The take's symmetry numbers, and the same per segment, JSON-ready.
+
+    ``segments`` are ``(start, end)`` frames, 0-based, ``end`` exclusive (frames ``start`` to
+    ``end - 1``, as the demo's holds and movements). The result has ``mean_height_diff_m``
+    (signed, positive: right higher), ``mean_abs_height_diff_m`` and ``_rel``,
+    ``mean_mirror_distance_m`` and ``_rel``, ``symmetry_index``, ``lag_s`` (positive: left
+    lags) and ``lag_correlation``, ``arm_length_m``, ``facing``, and ``segments``: one dict
+    per segment with the same measures plus ``start`` and ``end`` ([] when none are given).
+    """
+    plane = frontal_plane(motion, facing, smooth_s)
+    parts = []
+    for start, end in segments or ():
+        if not 0 <= start < end <= motion.frames:
+            raise OptionError(
+                f"segment ({start}, {end}): expected 0 <= start < end <= {motion.frames} (end exclusive)"
+            )
+        parts.append({"start": int(start), "end": int(end), **_measures(plane, motion.fps, slice(start, end))})
+    return {
+        **_measures(plane, motion.fps, slice(None)),
+        "arm_length_m": plane.arm_length_m,
+        "facing": facing,
+        "segments": parts,
+    }
