@@ -1,0 +1,261 @@
+"""Bone angles (METHOD.md section 3, eq. 1) and their velocity and acceleration.
+
+A bone vector ``B_k = distal - proximal`` runs down a limb segment; the centre vector
+``B_c = waist - back`` runs down the trunk. The bone angle is the angle between them,
+
+    theta_k = arccos(B_k . B_c / (|B_k| |B_c|)),
+
+computed as ``arctan2(|B_k x B_c|, B_k . B_c)``, which is exact near 0 and 180 degrees where
+arccos loses half its digits. It is 0 for a limb pointing down the trunk (an arm hanging along
+the body), 90 for one at right angles to it (arms out in a T) and 180 for one pointing up
+along it (arms overhead). It does not change with the body's position, heading or size.
+
+A limb that swings over the trunk's axis folds back at 0 or 180 degrees: there the angle
+has a corner and its velocity changes sign for real (smoothing rounds the corner).
+
+Rates. Raw bone angles carry the capture's noise, and differences amplify it: 2 mm (s.d.) of
+jitter on every joint makes about half a degree of angle noise, which central differences turn
+into 18 deg/s (rms) at 30 fps and 73 deg/s at 120 fps. So the angles are smoothed first, by:
+
+* ``butterworth`` (default): a zero-phase low-pass Butterworth filter of ``order`` at
+  ``cutoff_hz`` (``scipy.signal.butter``), run forwards and backwards (``filtfilt``, so it
+  delays nothing and its order doubles), then central differences (``numpy.gradient``). Each
+  end is padded with its odd reflection, long enough for the filter's start-up to die down.
+* ``savgol``: a Savitzky-Golay filter, a least-squares polynomial of ``polyorder`` over a
+  window of ``window_s`` seconds (the nearest odd number of frames); its 0th, 1st and 2nd
+  derivatives are the smoothed angle, the velocity and the acceleration
+  (``scipy.signal.savgol_filter`` with ``deriv`` and ``delta = 1 / fps``).
+* ``none``: central differences of the raw angles.
+
+Why Butterworth at 6 Hz, order 4. The keyframe step looks for static states where a velocity
+changes sign, so jitter must not make sign changes inside a pause. Measured on the demo routine
+with 2 mm Gaussian jitter on every coordinate, over the frames of its holds (true velocity 0),
+per arm bone (``tests/test_angles.py`` checks these):
+
+    =====================  =======================  ==========================
+    smoothing              sign changes / s          velocity rms, deg/s
+                           30 fps     120 fps        30 fps     120 fps
+    =====================  =======================  ==========================
+    none                   13.8       59.6           17.9       73.4
+    savgol 0.25 s, cubic   11.8       17.5           13.1        5.0
+    butterworth 6 Hz       8.3        8.9             9.0        5.3
+    butterworth 3 Hz       4.3        4.7             3.9        2.3
+    =====================  =======================  ==========================
+
+Noise left inside a low-pass band crosses zero about 1.5 x ``cutoff_hz`` times a second
+(Rice's formula for the derivative of band-limited noise), whatever the frame rate, so the
+Butterworth filter's sign changes are set by its cutoff alone, while a cubic Savitzky-Golay
+filter's leaky stop band lets more through as the frame rate rises. No filter removes sign
+changes from a pause altogether (that takes a dead band on the velocity, which is the keyframe
+step's job); a lower cutoff trades them for the motion itself. On real recordings (CMU 01_01 at
+120 fps; Bandai punch, kick and dance at 30 fps) the bones' peak velocities keep a median
+92-97 % of the raw differences' at 6 Hz, 82-89 % at 4 Hz and 69-79 % at 3 Hz (Savitzky-Golay
+0.25 s: 89-102 %). 6 Hz is also the cutoff most used for human movement (Winter). On the
+demo's side swings (peak 159 deg/s) the default's velocity is within 1.1 deg/s of the analytic
+one without jitter, 9.5 deg/s rms with it (Savitzky-Golay: 0.5 and 13.5).
+
+Short takes. A Savitzky-Golay window never exceeds the take: it shrinks to the largest odd
+number of frames the take has, and where that is no more than ``polyorder`` (3 frames for a
+cubic) the rates come from central differences of the raw angles. A Butterworth filter pads no
+more than the take has; a take of no more than ``3 (order + 1)`` frames (15, scipy's own
+padding) is too short to filter, and a cutoff at or above the Nyquist frequency (``fps / 2``)
+removes nothing, so in both cases the raw angles are differenced. ``BoneAngles.smoothing``
+records what was applied. A single frame has zero rates.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from typing import Literal
+
+import numpy as np
+from scipy.signal import butter, filtfilt, savgol_filter
+
+from motionscope.errors import OptionError, RoleError
+from motionscope.motion import Motion
+from motionscope.roles import ROLE_NAMES
+
+DEFAULT_BONES: dict[str, tuple[str, str]] = {
+    f"{side}_{bone}": (f"{side}_{proximal}", f"{side}_{distal}")
+    for side in ("left", "right")
+    for bone, proximal, distal in (
+        ("upper_arm", "shoulder", "elbow"),
+        ("forearm", "elbow", "wrist"),
+        ("thigh", "hip", "knee"),
+        ("shank", "knee", "ankle"),
+    )
+}
+"""Xiao et al.'s major limb bones: name -> (proximal role, distal role)."""
+
+CENTRE: tuple[str, str] = ("back", "waist")
+"""The centre vector's (from, to) roles: ``B_c = waist - back`` points down the trunk."""
+
+
+@dataclass(frozen=True)
+class Smoothing:
+    """How bone angles are smoothed before their rates are taken (see the module docstring).
+
+    Attributes:
+        method: ``"butterworth"``, ``"savgol"`` or ``"none"``.
+        window_s: Savitzky-Golay window, seconds (the nearest odd number of frames; as
+            applied, a whole number of frames over ``fps``).
+        polyorder: Savitzky-Golay polynomial order, at least 2.
+        cutoff_hz: Butterworth cutoff frequency, Hz.
+        order: Butterworth order (doubled by running it forwards and backwards).
+    """
+
+    method: Literal["butterworth", "savgol", "none"] = "butterworth"
+    window_s: float = 0.25
+    polyorder: int = 3
+    cutoff_hz: float = 6.0
+    order: int = 4
+
+    def __post_init__(self) -> None:
+        if self.method not in ("butterworth", "savgol", "none"):
+            raise OptionError(f"smoothing method must be butterworth, savgol or none, got {self.method!r}")
+        if not (self.window_s > 0 and self.cutoff_hz > 0):
+            raise OptionError(f"window_s and cutoff_hz must be positive, got {self.window_s} and {self.cutoff_hz}")
+        if self.polyorder < 2 or self.order < 1:
+            raise OptionError(
+                f"polyorder must be >= 2 (the acceleration is the fit's 2nd derivative) and order >= 1, "
+                f"got {self.polyorder} and {self.order}"
+            )
+
+
+@dataclass(frozen=True)
+class BoneAngles:
+    """Bone angles over a take and their rates, all ``(F, K)`` for the K bones in ``names``.
+
+    Attributes:
+        names: the bones, in column order.
+        angles_deg: smoothed angles, degrees.
+        velocity_deg_s: their first time derivative, deg/s.
+        acceleration_deg_s2: their second time derivative, deg/s^2.
+        raw_deg: the angles before smoothing, degrees.
+        smoothing: the smoothing applied (the window as shrunk to the take, or ``none``).
+        fps: frames per second.
+    """
+
+    names: tuple[str, ...]
+    angles_deg: np.ndarray
+    velocity_deg_s: np.ndarray
+    acceleration_deg_s2: np.ndarray
+    raw_deg: np.ndarray
+    smoothing: Smoothing
+    fps: float
+
+
+def _joint(motion: Motion, name: str) -> int:
+    """The index of the joint playing role ``name``, or else of the joint called ``name``."""
+    if name in ROLE_NAMES:
+        return motion.roles.index(name)
+    if name in motion.joint_names:
+        return motion.joint_names.index(name)
+    close = difflib.get_close_matches(name, ROLE_NAMES + motion.joint_names, n=3)
+    hint = f" (did you mean {', '.join(close)}?)" if close else ""
+    raise RoleError(name, f"'{name}' is neither a body role nor a joint of {motion.source.path or 'this motion'}{hint}")
+
+
+def _vectors(motion: Motion, pair: tuple[str, str]) -> np.ndarray:
+    """``(F, 3)`` metres from the first joint of ``pair`` to the second."""
+    start, end = (_joint(motion, name) for name in pair)
+    return motion.positions[:, end] - motion.positions[:, start]
+
+
+def bone_angles(
+    motion: Motion, bones: Mapping[str, tuple[str, str]] | None = None
+) -> tuple[tuple[str, ...], np.ndarray]:
+    """Eq. 1: every bone's angle to the centre vector, unsmoothed.
+
+    Args:
+        motion: the take.
+        bones: bone name -> (proximal, distal), each a role name or else a joint name;
+            default ``DEFAULT_BONES``.
+
+    Returns:
+        The bone names and a ``(F, K)`` array of angles in degrees, in [0, 180].
+
+    Raises:
+        RoleError: a role the bones or the centre vector need is not resolved, or a name is
+            neither a role nor a joint.
+        ValueError: a bone or the centre vector has zero length in some frame.
+        OptionError: ``bones`` is empty.
+    """
+    bones = DEFAULT_BONES if bones is None else bones
+    names = tuple(bones)
+    if not names:
+        raise OptionError("no bones to measure: give at least one (name -> (proximal, distal))")
+    segments = {"centre vector": _vectors(motion, CENTRE)}
+    segments.update((name, _vectors(motion, bones[name])) for name in names)
+    for name, vectors in segments.items():
+        short = np.flatnonzero(np.linalg.norm(vectors, axis=-1) < 1e-9)
+        if short.size:
+            raise ValueError(f"{name} has zero length (its two joints coincide) in frame {short[0]}")
+    centre = segments.pop("centre vector")
+    limbs = np.stack([segments[name] for name in names], axis=1)
+    cross = np.linalg.norm(np.cross(limbs, centre[:, None]), axis=-1)
+    dot = np.einsum("fkc,fc->fk", limbs, centre)
+    return names, np.degrees(np.arctan2(cross, dot))
+
+
+def _applicable(smoothing: Smoothing, frames: int, fps: float) -> Smoothing:
+    """``smoothing`` as a take of ``frames`` frames allows it (see "Short takes" above)."""
+    if smoothing.method == "savgol":
+        window = min(_window_frames(smoothing.window_s, fps), frames if frames % 2 else frames - 1)
+        return replace(smoothing, window_s=window / fps) if window > smoothing.polyorder else Smoothing("none")
+    if smoothing.method == "butterworth" and (
+        smoothing.cutoff_hz >= fps / 2 or frames <= 3 * (smoothing.order + 1)
+    ):
+        return Smoothing("none")
+    return smoothing
+
+
+def _window_frames(window_s: float, fps: float) -> int:
+    """The odd number of frames nearest to ``window_s`` seconds (ties go up)."""
+    return 2 * int(np.floor(window_s * fps / 2)) + 1
+
+
+def _padding(smoothing: Smoothing, fps: float, frames: int) -> int:
+    """Frames to pad each end with before ``filtfilt``: enough for the filter's slowest pole
+    to die down to 1e-6 (``ln(1e6) / (2 pi f_c sin(pi / 2n))`` s: 6 / ``cutoff_hz`` at order
+    4), but no more than the take has."""
+    decay_s = np.log(1e6) / (2 * np.pi * smoothing.cutoff_hz * np.sin(np.pi / (2 * smoothing.order)))
+    return min(int(np.ceil(decay_s * fps)), frames - 1)
+
+
+def _differences(angles: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
+    """Central-difference velocity and acceleration of ``(F, K)`` angles; zeros for one frame."""
+    if len(angles) < 2:
+        return np.zeros_like(angles), np.zeros_like(angles)
+    velocity = np.gradient(angles, 1 / fps, axis=0)
+    return velocity, np.gradient(velocity, 1 / fps, axis=0)
+
+
+def bone_angle_rates(
+    motion: Motion,
+    bones: Mapping[str, tuple[str, str]] | None = None,
+    smoothing: Smoothing = Smoothing(),
+) -> BoneAngles:
+    """Bone angles smoothed, with their velocity (deg/s) and acceleration (deg/s^2).
+
+    ``bones`` as for ``bone_angles``; ``smoothing`` as described in the module docstring,
+    shrunk to what the take allows (the result's ``smoothing`` says what was applied).
+    """
+    names, raw = bone_angles(motion, bones)
+    fps = motion.fps
+    smoothing = _applicable(smoothing, len(raw), fps)
+    if smoothing.method == "savgol":
+        window = _window_frames(smoothing.window_s, fps)
+        smoothed, velocity, acceleration = (
+            savgol_filter(raw, window, smoothing.polyorder, deriv=d, delta=1 / fps, axis=0)
+            for d in (0, 1, 2)
+        )
+    else:
+        smoothed = raw
+        if smoothing.method == "butterworth":
+            b, a = butter(smoothing.order, smoothing.cutoff_hz, fs=fps)
+            smoothed = filtfilt(b, a, raw, axis=0, padlen=_padding(smoothing, fps, len(raw)))
+        velocity, acceleration = _differences(smoothed, fps)
+    return BoneAngles(names, smoothed, velocity, acceleration, raw, smoothing, fps)
