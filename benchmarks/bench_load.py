@@ -488,7 +488,8 @@ def main() -> None:
     text = report(results, differences, args, machine())
     print(text)
     if args.write_results:
-        RESULTS.write_text(text)
+        others = RESULTS.read_text().partition("\n# Features benchmark")[1:] if RESULTS.exists() else ()
+        RESULTS.write_text(text + "".join(others))  # keeps bench_features.py's section
 
 
 if __name__ == "__main__":

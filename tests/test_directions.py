@@ -136,3 +136,25 @@ def test_sphere_trace_lies_on_the_sphere():
     centre = motion.position("back")
     points = sphere_trace(hand_direction(motion, "left"), centre, 0.5)
     np.testing.assert_allclose(np.linalg.norm(points - centre, axis=1), 0.5)
+
+
+@pytest.mark.parametrize("mode", ["per_frame", "global"])
+def test_frontal_plane_equals_the_facing_normalized_motion(data_dir, mode):
+    from motionscope.features.symmetry import frontal_plane
+
+    motion = motionscope.load(data_dir / "bvh/bandai-2/dataset-2_walk-turn-right_normal_001.bvh")
+    faced = face_front(motion, mode)
+    plane = frontal_plane(motion, mode)
+    np.testing.assert_allclose(plane.right, faced.position("right_wrist") - faced.position("back"), atol=1e-9)
+    np.testing.assert_allclose(plane.left, faced.position("left_wrist") - faced.position("back"), atol=1e-9)
+
+
+def test_moved_positions_equal_forward_kinematics_of_the_new_channels(data_dir):
+    from motionscope.kinematics import forward_kinematics
+
+    motion = motionscope.load(data_dir / "asf_amc/cmu/02_01.amc")
+    moved = move_rigidly(motion, np.linspace(0, 2, motion.frames), np.array([0.5, 1.0, 0.0]))
+    positions, _ = forward_kinematics(
+        moved.skeleton, moved.channel_values, root_rotation=moved.to_canonical, scale=moved.source.metres_per_unit
+    )
+    np.testing.assert_allclose(moved.positions, positions, atol=1e-9)

@@ -117,3 +117,13 @@ def test_canonical_orientations_carry_each_child_offset(data_dir, relative):
     assert checked >= 5
     up = motion.position("head") - motion.position("waist")
     assert np.mean(up[:, 2] > 0) > 0.9  # canonical Z is up
+
+
+@pytest.mark.parametrize("relative", ["bvh/cmu/01_01.bvh", "asf_amc/cmu/02_01.amc"])
+def test_chain_orientations_equal_the_full_ones(data_dir, relative):
+    import motionscope
+
+    motion = motionscope.load(data_dir / relative)
+    wrist = motion.orientation("left_wrist")  # computed on its chain alone
+    np.testing.assert_allclose(wrist, motion.orientations[:, motion.roles.index("left_wrist")], atol=1e-12)
+    np.testing.assert_allclose(motion.orientation(motion.joint_names[-1]), motion.orientations[:, -1], atol=1e-12)

@@ -156,3 +156,30 @@ def _translation(skeleton: Skeleton, values: np.ndarray, joint: int) -> np.ndarr
 def _apply(frame: np.ndarray, vector: np.ndarray) -> np.ndarray:
     """``(3, 3, F)`` matrices times ``(3, F)`` or ``(3, 1)`` vectors -> ``(3, F)``."""
     return frame[:, 0] * vector[0] + frame[:, 1] * vector[1] + frame[:, 2] * vector[2]
+
+
+def chain_orientations(
+    skeleton: Skeleton,
+    channel_values: np.ndarray,
+    joints: list[int],
+    *,
+    root_rotation: np.ndarray | None = None,
+) -> np.ndarray:
+    """``(F, len(joints), 3, 3)`` global orientations of a few joints, computing only them and
+    their ancestors (a hand needs its arm and spine, not the legs)."""
+    keep = sorted({j for joint in joints for j in [joint, *skeleton.ancestors(joint)]})
+    index = {joint: position for position, joint in enumerate(keep)}
+    columns = np.concatenate(
+        [np.arange(skeleton.channel_starts[j], skeleton.channel_starts[j] + len(skeleton.channels[j])) for j in keep]
+    ).astype(np.intp)
+    chain = Skeleton(
+        names=tuple(skeleton.names[j] for j in keep),
+        parents=np.array([-1 if skeleton.parents[j] < 0 else index[skeleton.parents[j]] for j in keep]),
+        offsets=skeleton.offsets[keep],
+        channels=tuple(skeleton.channels[j] for j in keep),
+        end_sites=skeleton.end_sites[keep],
+        rotation_orders=tuple(skeleton.rotation_orders[j] for j in keep),
+        axes=None if skeleton.axes is None else skeleton.axes[keep],
+    )
+    _, orientations = forward_kinematics(chain, np.asarray(channel_values)[:, columns], root_rotation=root_rotation)
+    return orientations[:, [index[j] for j in joints]]

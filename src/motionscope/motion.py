@@ -175,6 +175,21 @@ class Motion:
     height_m: float
     to_canonical: np.ndarray
 
+    def orientation(self, role: str) -> np.ndarray:
+        """``(F, 3, 3)`` global orientation of the joint playing ``role`` (or so named),
+        canonical frame; computes only its chain unless all orientations are at hand."""
+        joint = self.roles.index(role) if role in self.roles else self.skeleton.index(role)
+        if "orientations" in self.__dict__:
+            return self.orientations[:, joint]
+        cache = self.__dict__.setdefault("_chain_orientations", {})
+        if joint not in cache:
+            from motionscope.kinematics import chain_orientations
+
+            cache[joint] = chain_orientations(
+                self.skeleton, self.channel_values, [joint], root_rotation=self.to_canonical
+            )[:, 0]
+        return cache[joint]
+
     @cached_property
     def orientations(self) -> np.ndarray:
         from motionscope.kinematics import forward_kinematics

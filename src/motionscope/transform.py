@@ -10,7 +10,6 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFormatError
-from motionscope.kinematics import forward_kinematics
 from motionscope.motion import POSITION_CHANNELS, Motion
 
 
@@ -24,13 +23,26 @@ def about_vertical(angles: np.ndarray) -> np.ndarray:
     return turns
 
 
+def turned_about_vertical(points: np.ndarray, angles: np.ndarray | float) -> np.ndarray:
+    """``(F, N, 3)`` points turned about the Z axis by ``(F,)`` (or scalar) ``angles``, radians."""
+    angles = np.broadcast_to(np.asarray(angles, dtype=np.float64), points.shape[:1])[:, None]
+    cos, sin = np.cos(angles), np.sin(angles)
+    turned = np.empty(points.shape)
+    turned[..., 0] = cos * points[..., 0] - sin * points[..., 1]
+    turned[..., 1] = sin * points[..., 0] + cos * points[..., 1]
+    turned[..., 2] = points[..., 2]
+    return turned
+
+
 def move_rigidly(motion: Motion, yaw: np.ndarray | float, shift: np.ndarray) -> Motion:
     """The motion with every frame turned about the vertical and then shifted.
 
     ``p' = Rz(yaw) @ p + shift`` for every joint, in the canonical frame; ``yaw`` is ``(F,)``
     or a scalar in radians, ``shift`` is ``(F, 3)`` or ``(3,)`` in metres. The root's channels
     are rewritten (it needs three position and three rotation channels, as BVH and ASF roots
-    have), so the new motion's local channels, positions and orientations all agree.
+    have), so the new motion's local channels, positions and orientations all agree (the
+    positions are turned directly; forward kinematics of the new channels gives the same to
+    rounding, which the tests check).
     """
     skeleton = motion.skeleton
     frames = motion.frames
@@ -62,5 +74,5 @@ def move_rigidly(motion: Motion, yaw: np.ndarray | float, shift: np.ndarray) -> 
     root = values[:, position_columns]
     values[:, position_columns] = np.einsum("fab,fb->fa", turn_source, root) + shift @ to_canonical / scale
 
-    positions, _ = forward_kinematics(skeleton, values, root_rotation=to_canonical, scale=scale, with_orientations=False)
-    return dataclasses.replace(motion, channel_values=values, positions=np.ascontiguousarray(positions))
+    positions = turned_about_vertical(motion.positions, yaw) + shift[:, None, :]
+    return dataclasses.replace(motion, channel_values=values, positions=positions)

@@ -49,8 +49,7 @@ def hand_bone(motion: Motion, side: str) -> np.ndarray:
 
 def hand_direction(motion: Motion, side: str) -> np.ndarray:
     """``(F, 3)`` unit vector the ``side`` ("left"/"right") hand points along, canonical frame."""
-    wrist = motion.roles.index(f"{side}_wrist")
-    return motion.orientations[:, wrist] @ hand_bone(motion, side)
+    return motion.orientation(f"{side}_wrist") @ hand_bone(motion, side)
 
 
 def body_front(motion: Motion, method: Literal["waist", "hips"] = "waist") -> np.ndarray:
@@ -58,7 +57,7 @@ def body_front(motion: Motion, method: Literal["waist", "hips"] = "waist") -> np
     left, right = motion.roles.index("left_hip"), motion.roles.index("right_hip")
     if method == "waist":
         rest = rest_positions(motion)
-        across = motion.orientations[:, motion.roles.index("waist")] @ (rest[right] - rest[left])
+        across = motion.orientation("waist") @ (rest[right] - rest[left])
     elif method == "hips":
         across = motion.positions[:, right] - motion.positions[:, left]
     else:

@@ -14,9 +14,10 @@ from typing import Literal
 import numpy as np
 from scipy.signal import savgol_filter
 
+from motionscope.errors import OptionError
 from motionscope.features.directions import body_front
 from motionscope.motion import Motion
-from motionscope.transform import about_vertical, move_rigidly
+from motionscope.transform import move_rigidly, turned_about_vertical
 
 
 def facing_yaw(motion: Motion, smooth_s: float | None = None) -> np.ndarray:
@@ -30,15 +31,27 @@ def facing_yaw(motion: Motion, smooth_s: float | None = None) -> np.ndarray:
     return yaw
 
 
+def facing_heading(
+    motion: Motion, mode: Literal["per_frame", "global"] = "per_frame", smooth_s: float | None = None
+) -> np.ndarray:
+    """``(F,)`` the heading (radians) that facing normalization removes from each frame."""
+    yaw = facing_yaw(motion, smooth_s)
+    if mode == "global":
+        return np.full_like(yaw, np.arctan2(np.sin(yaw).mean(), np.cos(yaw).mean()))
+    if mode != "per_frame":
+        raise OptionError(f"facing mode '{mode}': expected 'per_frame' or 'global'")
+    return yaw
+
+
 def face_front(
     motion: Motion, mode: Literal["per_frame", "global"] = "per_frame", smooth_s: float | None = None
 ) -> Motion:
-    """The motion turned to face +X and centred horizontally on the waist."""
-    yaw = facing_yaw(motion, smooth_s)
-    if mode == "global":
-        yaw = np.full_like(yaw, np.arctan2(np.sin(yaw).mean(), np.cos(yaw).mean()))
-    elif mode != "per_frame":
-        raise ValueError(f"facing mode '{mode}': expected 'per_frame' or 'global'")
-    waist = motion.position("waist") * [1.0, 1.0, 0.0]
-    shift = -np.einsum("fab,fb->fa", about_vertical(-yaw), waist)
+    """The motion turned to face +X and centred horizontally on the waist.
+
+    For body-relative vectors alone (back to hand, ...) it is cheaper to turn them by
+    ``-facing_heading(...)`` with ``turned_about_vertical``: they do not depend on the centring.
+    """
+    yaw = facing_heading(motion, mode, smooth_s)
+    waist = motion.position("waist")[:, None, :] * [1.0, 1.0, 0.0]
+    shift = -turned_about_vertical(waist, -yaw)[:, 0]
     return move_rigidly(motion, -yaw, shift)

@@ -39,8 +39,9 @@ import numpy as np
 from scipy.signal import correlate, correlation_lags
 
 from motionscope.errors import OptionError
-from motionscope.features.facing import face_front
+from motionscope.features.facing import facing_heading
 from motionscope.motion import Motion
+from motionscope.transform import turned_about_vertical
 
 MAX_LAG_S = 1.0
 """The longest lag looked for, seconds."""
@@ -119,14 +120,13 @@ def arm_length(motion: Motion) -> float:
 def frontal_plane(
     motion: Motion, facing: Literal["per_frame", "global"] = "per_frame", smooth_s: float | None = None
 ) -> FrontalPlane:
-    """The take's back-to-hand vectors after ``face_front(motion, facing, smooth_s)``."""
-    normalized = face_front(motion, facing, smooth_s)
-    back = normalized.position("back")
-    return FrontalPlane(
-        right=normalized.position("right_wrist") - back,
-        left=normalized.position("left_wrist") - back,
-        arm_length_m=arm_length(motion),
-    )
+    """The take's back-to-hand vectors as ``face_front(motion, facing, smooth_s)`` has them
+    (turned by the removed heading; being differences, they need no centring)."""
+    heading = facing_heading(motion, facing, smooth_s)
+    back = motion.position("back")
+    hands = np.stack([motion.position("right_wrist") - back, motion.position("left_wrist") - back], axis=1)
+    right, left = np.moveaxis(turned_about_vertical(hands, -heading), 1, 0)
+    return FrontalPlane(right=right, left=left, arm_length_m=arm_length(motion))
 
 
 def symmetry_index(plane: FrontalPlane, frames: slice = slice(None)) -> float:

@@ -1,0 +1,102 @@
+"""Features cost against loading: every feature of a 10,000-frame, 31-joint take.
+
+Generates the same CMU-style BVH as ``bench_load.py`` and times, in one run, motionscope's
+load, each feature group and the whole feature table (medians of several runs after a
+warm-up), and pybvh's load as the outside reference. The issue's goal: all features cost less
+than loading.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.metadata
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import motionscope
+from bench_load import machine, write_cmu_bvh
+from motionscope.features.angles import bone_angle_rates
+from motionscope.features.directions import angular_speed, body_front, hand_direction
+from motionscope.features.facing import face_front
+from motionscope.features.speed import hand_speed
+from motionscope.features.symmetry import frontal_plane
+from motionscope.features.table import feature_table
+
+
+def median_time(function, runs: int, setup=lambda: None) -> float:
+    """Median seconds of ``function(setup())`` over ``runs`` after a warm-up; setup untimed."""
+    function(setup())
+    times = []
+    for _ in range(runs):
+        prepared = setup()
+        start = time.perf_counter()
+        function(prepared)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--frames", type=int, default=10_000)
+    parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--write-results", action="store_true", help="add the table to benchmarks/RESULTS.md")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "bench.bvh"
+        write_cmu_bvh(path, args.frames)
+        motion = motionscope.load(path)
+
+        import pybvh
+
+        steps = {
+            "motionscope load (parse + positions)": lambda _: motionscope.load(path),
+            "pybvh load (parse + positions)": lambda _: pybvh.read_bvh_file(str(path)).node_positions(),
+            "hand directions + angular speed": lambda _: [angular_speed(hand_direction(motion, s), motion.fps) for s in ("left", "right")],
+            "body front": lambda _: body_front(motion),
+            "facing normalization": lambda _: face_front(motion),
+            "frontal plane + symmetry measures": lambda _: frontal_plane(motion),
+            "bone angles + velocity + acceleration": lambda _: bone_angle_rates(motion),
+            "hand speeds": lambda _: [hand_speed(motion, s) for s in ("left", "right")],
+        }
+        times = {name: median_time(step, args.runs) for name, step in steps.items()}
+        # orientations are computed on first use, so time them on motions loaded untimed
+        fresh = lambda: motionscope.load(path)  # noqa: E731  (loaded untimed, nothing cached yet)
+        times["all joints' orientations (first use)"] = median_time(lambda m: m.orientations, args.runs, fresh)
+        times["whole feature table"] = median_time(feature_table, args.runs, fresh)
+        load = times["motionscope load (parse + positions)"]
+
+    info = machine()
+    lines = [
+        "# Features benchmark",
+        "",
+        f"`python benchmarks/bench_features.py {' '.join(sys.argv[1:])}`, {info['date']}: a generated "
+        f"{args.frames:,}-frame, 31-joint CMU-style BVH (as in `bench_load.py`); medians of "
+        f"{args.runs} runs after a warm-up, in one process; ratio = time / motionscope's load.",
+        "",
+        "| step | seconds | / load |",
+        "|---|---:|---:|",
+        *[f"| {name} | {seconds:.3f} | {seconds / load:.2f} |" for name, seconds in times.items()],
+        "",
+        f"- **Goal, all features cost less than loading: "
+        f"{'met' if times['whole feature table'] < load else 'NOT met'}** "
+        f"({times['whole feature table'] / load:.2f} x load). The feature steps above it are timed "
+        "on a motion whose orientations are already computed; the whole table on a fresh one, "
+        "so it includes the orientations it needs (the arms' and the waist's chains).",
+        f"- motionscope {importlib.metadata.version('motionscope')}, pybvh {importlib.metadata.version('pybvh')}; "
+        f"Python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}, pyarrow {info['pyarrow']}.",
+        f"- {info['cpu']} ({info['simd']}), {info['cores']} cores, {info['ram_gib']:.1f} GiB RAM; {info['os']}.",
+        "",
+    ]
+    text = "\n".join(lines)
+    print(text)
+    if args.write_results:
+        results = Path(__file__).parent / "RESULTS.md"
+        kept = results.read_text().split("\n# Features benchmark")[0].rstrip("\n") if results.exists() else ""
+        results.write_text(kept + "\n\n" + text)
+
+
+if __name__ == "__main__":
+    main()
