@@ -128,3 +128,26 @@ def test_demo_writes_a_bvh_that_reads_back(tmp_path):
     written = tmp_path / "demo" / "demo.bvh"
     assert f"wrote {written}" in result.stdout and "1.70 m" in result.stdout
     assert motionscope.load(written).frames == 1099
+
+
+def test_plot_command_writes_a_figure_and_rejects_bad_windows(data_dir, tmp_path):
+    path = data_dir / "bvh/bandai-2/dataset-2_raise-up-left-hand_normal_001.bvh"
+    out = tmp_path / "frontal.png"
+    result = run("plot", path, "--kind", "frontal", "-o", out, "--frames", "10:")
+    assert result.exit_code == 0, result.output
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    for args, message in [
+        (["--kind", "frontal", "--frames", "50"], "expected START:STOP"),
+        (["--kind", "frontal", "--frames", "90:20"], "empty or outside the take"),
+        (["--kind", "sideways"], "unknown figure kind 'sideways'"),
+    ]:
+        bad = run("plot", path, "-o", tmp_path / "x.png", *args)
+        assert bad.exit_code == 2 and message in bad.stderr, bad.stderr
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_demo_writes_its_figures(tmp_path):
+    result = run("demo", "-o", tmp_path)
+    assert result.exit_code == 0, result.output
+    for kind in ("directions", "facing", "frontal", "angles"):
+        assert (tmp_path / f"demo-{kind}.png").stat().st_size > 10_000

@@ -181,15 +181,15 @@ def symmetry(
     Console().print(table)
 
 
-def parse_frames(text: str | None) -> tuple[int, int] | None:
-    """``"A:B"`` -> (A, B), frames A to B-1; either side may be empty."""
+def parse_frames(text: str | None) -> tuple[int | None, int | None] | None:
+    """``"A:B"`` -> (A, B): frames A to B-1, 0-based; either side may be left empty."""
     if text is None:
         return None
     start, colon, stop = text.partition(":")
     try:
         if not colon:
             raise ValueError
-        return (int(start) if start else 0, int(stop) if stop else -1)
+        return (int(start) if start.strip() else None, int(stop) if stop.strip() else None)
     except ValueError:
         raise OptionError(f"--frames {text}: expected START:STOP, e.g. 120:480") from None
 
@@ -222,11 +222,18 @@ def plot(
 def demo(
     output: Annotated[Path, typer.Option("-o", "--output", help="Folder to write the demo into.")] = Path("motionscope-demo"),
 ) -> None:
-    """Write the built-in demo routine (a radio-calisthenics-like take) and show its facts."""
-    from motionscope.demo import write_demo
+    """Write the built-in demo routine (a radio-calisthenics-like take) with its figures."""
+    from motionscope.demo import routine, write_demo
+    from motionscope.viz import KINDS, plot as draw, save_figure
 
     bvh = write_demo(output)
     typer.echo(f"wrote {bvh}")
+    motion, truth = routine()
+    first_stretch = (truth.movements[0].start, truth.movements[1].stop)  # one raise and lowering
+    windows = {"directions": first_stretch, "facing": first_stretch}
+    for kind in KINDS:
+        figure = save_figure(draw(motion, kind, frames=windows.get(kind)), output / f"demo-{kind}.png")
+        typer.echo(f"wrote {figure}")
     print_info(motion_info(load(bvh)), Console())
 
 
