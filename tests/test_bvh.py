@@ -208,3 +208,14 @@ def test_row_spacing_dialects_read_the_same(tmp_path, spacing):
     path = tmp_path / "spaced.bvh"
     path.write_text(head + "Frame Time: " + time_line + "\n" + "\n".join(spacing(r) for r in rows) + "\n\n")
     np.testing.assert_array_equal(read_bvh(path).channel_values, values)
+
+
+def test_outputs_are_readable_by_others_as_umask_allows(tmp_path, data_dir):
+    raw = read_bvh(data_dir / "bvh/misc/example.bvh")
+    out = tmp_path / "shared.bvh"
+    write_bvh(out, raw.skeleton, raw.channel_values, raw.fps.value)
+    import os
+
+    mask = os.umask(0o022)
+    os.umask(mask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~mask

@@ -1,0 +1,79 @@
+"""``plot(motion, kind, frames)`` and ``save_figure(fig, path)``: the figures of METHOD.md 2.
+
+Every figure is a ``matplotlib.figure.Figure`` made without pyplot (no global state, no GUI):
+titled with the file's name, what it shows and its frames, axes labelled with units, a legend
+wherever there is more than one series. The paper's colours are kept (right hand red, left
+green, body front blue); every other colour is colour-blind-safe.
+
+Speed: features are computed once over the whole take and only the window is drawn; a long
+window gets at most ``MAX_DOTS`` dots per trajectory (``style.py``), so a 10,000-frame take
+plots in a few seconds.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from matplotlib.figure import Figure
+
+from motionscope.errors import OptionError
+from motionscope.io.atomic import atomic_output
+from motionscope.motion import Motion
+from motionscope.viz import angles, directions, facing, frontal
+from motionscope.viz.style import span_label
+
+KINDS = ("directions", "facing", "frontal", "angles")
+FORMATS = ("png", "svg", "pdf")
+PNG_DPI = 150
+
+_FIGURES = {  # kind -> (draw, what it shows, size in inches)
+    "directions": (directions.draw, "hand directions and body front on the direction sphere", (13, 7)),
+    "facing": (facing.draw, "facing normalization seen from above", (12, 6)),
+    "frontal": (frontal.draw, "frontal-plane trajectories of both hands", (13, 6)),
+    "angles": (angles.draw, "bone angles and their velocity", (12, 7)),
+}
+
+
+def frame_window(motion: Motion, frames: tuple[int | None, int | None] | None) -> range:
+    """The frames ``(start, stop)`` (0-based, ``stop`` exclusive; None for the take's start or
+    end) as a range; ``OptionError`` (a ``ValueError``) unless ``0 <= start < stop <= F``."""
+    start, stop = frames or (None, None)
+    start = 0 if start is None else start
+    stop = motion.frames if stop is None else stop
+    if not 0 <= start < stop <= motion.frames:
+        raise OptionError(
+            f"frames {start}:{stop} is empty or outside the take: expected A:B with "
+            f"0 <= A < B <= {motion.frames} (0-based, B exclusive; the take has frames 0 to {motion.frames - 1})"
+        )
+    return range(start, stop)
+
+
+def plot(motion: Motion, kind: str, frames: tuple[int | None, int | None] | None = None) -> Figure:
+    """The ``kind`` figure (one of ``KINDS``) of ``motion`` over ``frames`` (default: all).
+
+    Raises:
+        OptionError: an unknown kind, or a window that is empty or outside the take.
+        RoleError: the figure needs a body role the skeleton lacks.
+    """
+    if kind not in _FIGURES:
+        raise OptionError(f"unknown figure kind '{kind}': expected one of {', '.join(KINDS)}")
+    window = frame_window(motion, frames)
+    draw, what, size = _FIGURES[kind]
+    fig = Figure(figsize=size, layout="constrained")
+    draw(fig, motion, window)
+    name = Path(motion.source.path).name if motion.source.path else "demo"
+    fig.suptitle(f"{name}: {what}\n{span_label(motion, window)}")
+    return fig
+
+
+def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Write ``fig`` to ``path`` as PNG, SVG or PDF (by its suffix), atomically: a failure leaves
+    an existing file as it was. Returns the path."""
+    path = Path(path)
+    kind = path.suffix.lower().lstrip(".")
+    if kind not in FORMATS:
+        raise OptionError(f"{path}: expected a figure file ending in {', '.join('.' + f for f in FORMATS)}")
+    with atomic_output(path, "wb") as handle:
+        fig.savefig(handle, format=kind, dpi=PNG_DPI)
+    return path

@@ -1,0 +1,60 @@
+"""The paper's Fig. 3: the hands' frontal-plane trajectories, and where their heights differ.
+
+Left, the back-to-hand vectors ``v_R`` (red) and ``v_L`` (green) on the frontal plane of the
+facing-normalized body (Y, + = the body's left; Z up; the back at the origin), and the left
+mirrored, ``(-y_L, z_L)``, dashed: for a mirror-symmetric movement it lies on the right's.
+Right, the height difference ``z_R - z_L`` over time. Stretches where the heights differ by
+more than ``HEIGHT_TOLERANCE`` of the arm length are marked on both.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from motionscope.features.symmetry import frontal_plane
+from motionscope.motion import Motion
+from motionscope.viz.style import LEFT, OKABE_ITO, RIGHT, end_handles, mark_ends, single_point
+
+HEIGHT_TOLERANCE = 0.10
+"""Heights that differ by more than this fraction of the arm length are marked."""
+MARK = OKABE_ITO[0]
+
+
+def draw(fig: Figure, motion: Motion, window: range) -> None:
+    plane = frontal_plane(motion)
+    frames = slice(window.start, window.stop)
+    right, left, mirrored = plane.right_yz[frames], plane.left_yz[frames], plane.mirrored_left_yz[frames]
+    height = plane.height_difference_m[frames]
+    tolerance = HEIGHT_TOLERANCE * plane.arm_length_m
+    differs = np.abs(height) > tolerance
+    marked = f"heights differ by > {HEIGHT_TOLERANCE:.0%} of arm length ({tolerance:.2f} m)"
+    plane_ax, time_ax = fig.subplots(1, 2, width_ratios=(1, 1.4))
+
+    both_hands = np.concatenate([right, [[np.nan, np.nan]], left])  # one line, broken between the hands
+    stretches = np.where(np.concatenate([differs, [False], differs])[:, None], both_hands, np.nan)
+    plane_ax.plot(*stretches.T, color=MARK, linewidth=7, alpha=0.6, solid_capstyle="round", label=marked)
+    plane_ax.plot(*right.T, color=RIGHT, linewidth=3, label="right hand $v_R$", gid="right_hand.trace")
+    plane_ax.plot(*left.T, color=LEFT, linewidth=3, label="left hand $v_L$", gid="left_hand.trace")
+    plane_ax.plot(*mirrored.T, "--", color=LEFT, linewidth=1.2, label="left mirrored $(-y_L, z_L)$",
+                  gid="left_hand.mirrored")
+    mark_ends(plane_ax, right, RIGHT, "right_hand")
+    mark_ends(plane_ax, left, LEFT, "left_hand")
+    plane_ax.plot(0, 0, "+", color="black", markersize=10, label="back")
+    plane_ax.set_aspect("equal", adjustable="datalim")
+    plane_ax.set(title="frontal plane, seen from behind", xlabel="Y (m), + = body's left",
+                 ylabel="Z (m), up from the back")
+    plane_ax.grid(alpha=0.3)
+
+    times = motion.times[frames]
+    time_ax.fill_between(times, 0, 1, where=differs, color=MARK, alpha=0.35, linewidth=0,
+                         transform=time_ax.get_xaxis_transform())
+    time_ax.plot(times, height, color="black", label="height difference $z_R - z_L$ (+ = right hand higher)",
+                 **single_point(window))
+    for bound in (-tolerance, tolerance):
+        time_ax.axhline(bound, color="0.5", linestyle=":", linewidth=1)
+    time_ax.set(title="height difference of the hands", xlabel="time (s)", ylabel="$z_R - z_L$ (m)")
+    time_ax.grid(alpha=0.3)
+    handles = [*plane_ax.get_legend_handles_labels()[0], *end_handles(motion, window),
+               *time_ax.get_legend_handles_labels()[0]]
+    fig.legend(handles=handles, loc="outside lower center", ncols=4, fontsize=8)
