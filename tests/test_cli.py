@@ -151,3 +151,13 @@ def test_demo_writes_its_figures(tmp_path):
     assert result.exit_code == 0, result.output
     for kind in ("directions", "facing", "frontal", "angles"):
         assert (tmp_path / f"demo-{kind}.png").stat().st_size > 10_000
+
+
+def test_symmetry_per_given_segments(data_dir):
+    path = data_dir / "bvh/bandai-2/dataset-2_raise-up-left-hand_normal_001.bvh"
+    result = run("symmetry", path, "--json", "--segments", "0:25,25:")
+    assert result.exit_code == 0, result.output
+    segments = json.loads(result.stdout)["segments"]
+    assert [(s["start"], s["end"]) for s in segments] == [(0, 25), (25, motionscope.load(path).frames)]
+    bad = run("symmetry", path, "--segments", "5")
+    assert bad.exit_code == 2 and "--segments 5: expected START:STOP" in bad.stderr

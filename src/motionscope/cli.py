@@ -155,6 +155,11 @@ def symmetry(
     path: MotionPath,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
     facing: Annotated[str, typer.Option("--facing", help="per_frame (the paper's) or global.")] = "per_frame",
+    segments: Annotated[
+        Optional[str],
+        typer.Option("--segments", help="'keyframes' (between static states) or frame ranges A:B,C:D."),
+    ] = None,
+    method: Annotated[str, typer.Option("--method", help="keyframe method for --segments keyframes.")] = "robust",
     skeleton: SkeletonOption = None,
     roles: RolesOption = None,
     up: UpOption = None,
@@ -166,7 +171,8 @@ def symmetry(
 
     if facing not in ("per_frame", "global"):
         raise OptionError(f"--facing {facing}: expected per_frame or global")
-    summary = symmetry_summary(_load(path, skeleton, roles, up, units, fps), facing=facing)
+    motion = _load(path, skeleton, roles, up, units, fps)
+    summary = symmetry_summary(motion, segments=_segments(motion, segments, method), facing=facing)
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
         return
@@ -177,11 +183,34 @@ def symmetry(
     table.add_row("mean mirrored distance", f"{summary['mean_mirror_distance_m'] * 100:.1f} cm "
                   f"({summary['mean_mirror_distance_rel'] * 100:.0f} % of arm length)")
     table.add_row("symmetry index", f"{summary['symmetry_index']:.3f} (1 = mirror-symmetric)")
-    table.add_row("timing lag", f"{summary['lag_s']:+.3f} s (positive: left lags right)")
+    table.add_row("timing lag", f"{summary['lag_s']:+.3f} s (positive: left lags right; "
+                  f"correlation {summary['lag_correlation']:.2f}, low means the lag says little)")
     Console().print(table)
+    if summary["segments"]:
+        parts = Table(title="per segment", title_justify="left")
+        for column in ("frames", "mean |height diff| (cm)", "mirror distance (% arm)", "index", "lag (s)"):
+            parts.add_column(column, justify="right")
+        for part in summary["segments"]:
+            parts.add_row(
+                f"{part['start']}-{part['end']}", f"{part['mean_abs_height_diff_m'] * 100:.1f}",
+                f"{part['mean_mirror_distance_rel'] * 100:.0f}", f"{part['symmetry_index']:.3f}", f"{part['lag_s']:+.3f}",
+            )
+        Console().print(parts)
 
 
-def parse_frames(text: str | None) -> tuple[int | None, int | None] | None:
+def _segments(motion: Motion, text: str | None, method: str) -> list[tuple[int, int]] | None:
+    """``--segments``: None, ``keyframes`` (the intervals between static states) or ``A:B,C:D``."""
+    if text is None:
+        return None
+    if text == "keyframes":
+        from motionscope.keyframes import extract_keyframes
+
+        return extract_keyframes(motion, method).segments()
+    ranges = [parse_frames(part, "--segments") for part in text.split(",")]
+    return [(start or 0, motion.frames if stop is None else stop) for start, stop in ranges]
+
+
+def parse_frames(text: str | None, option: str = "--frames") -> tuple[int | None, int | None] | None:
     """``"A:B"`` -> (A, B): frames A to B-1, 0-based; either side may be left empty."""
     if text is None:
         return None
@@ -191,7 +220,7 @@ def parse_frames(text: str | None) -> tuple[int | None, int | None] | None:
             raise ValueError
         return (int(start) if start.strip() else None, int(stop) if stop.strip() else None)
     except ValueError:
-        raise OptionError(f"--frames {text}: expected START:STOP, e.g. 120:480") from None
+        raise OptionError(f"{option} {text}: expected START:STOP, e.g. 120:480") from None
 
 
 @app.command()

@@ -1,6 +1,38 @@
 """Keyframes (METHOD.md section 3): static and action states from bone angles, the paper's
-rule and ours, and Xiao et al.'s layered curve simplification."""
+rule and ours, and Xiao et al.'s layered curve simplification.
 
+``extract_keyframes(motion, method)`` runs one of ``METHODS``; each returns a ``Keyframes``.
+"""
+
+from __future__ import annotations
+
+from motionscope.errors import OptionError
 from motionscope.keyframes.result import Keyframes
+from motionscope.motion import Motion
 
-__all__ = ["Keyframes"]
+METHODS = ("paper", "robust", "simplify")
+
+
+def extract_keyframes(
+    motion: Motion, method: str = "robust", *, rate: float | None = None, count: int | None = None
+) -> Keyframes:
+    """Keyframes of ``motion`` by ``method``; ``rate`` (share of frames) or ``count`` set how
+    many ``simplify`` keeps (default 10 %); the other methods decide for themselves."""
+    if method not in METHODS:
+        raise OptionError(f"keyframe method '{method}': expected one of {', '.join(METHODS)}")
+    if method != "simplify" and (rate is not None or count is not None):
+        raise OptionError(f"--rate and --count go with method simplify, not {method}")
+    if method == "paper":
+        from motionscope.keyframes.candidates import paper_keyframes
+
+        return paper_keyframes(motion)
+    if method == "robust":
+        from motionscope.keyframes.candidates import robust_keyframes
+
+        return robust_keyframes(motion)
+    from motionscope.keyframes.simplify import simplify_keyframes
+
+    return simplify_keyframes(motion, rate=rate, count=count)
+
+
+__all__ = ["METHODS", "Keyframes", "extract_keyframes"]
