@@ -161,3 +161,23 @@ def test_symmetry_per_given_segments(data_dir):
     assert [(s["start"], s["end"]) for s in segments] == [(0, 25), (25, motionscope.load(path).frames)]
     bad = run("symmetry", path, "--segments", "5")
     assert bad.exit_code == 2 and "--segments 5: expected START:STOP" in bad.stderr
+
+
+@pytest.mark.parametrize("method", ["paper", "robust"])
+def test_keyframes_command(data_dir, tmp_path, method):
+    path = data_dir / "bvh/bandai-2/dataset-2_raise-up-both-hands_normal_001.bvh"
+    result = run("keyframes", path, "--method", method, "--json")
+    assert result.exit_code == 0, result.output
+    found = json.loads(result.stdout)
+    assert {"method", "fps", "static", "action", "keyframes", "segments"} <= set(found)
+    assert found["method"] == method and sorted(found["static"] + found["action"]) == found["keyframes"]
+    assert [(s["start"], s["end"]) for s in found["segments"]] == list(zip(found["static"][:-1], found["static"][1:])) or len(found["static"]) < 2
+    out = tmp_path / "keys.csv"
+    assert run("keyframes", path, "--method", method, "-o", out).exit_code == 0
+    rows = out.read_text().splitlines()
+    assert rows[0] == "frame,time_s,kind,score" and len(rows) == 1 + len(found["keyframes"])
+    figure = tmp_path / "keys.png"
+    assert run("plot", path, "--kind", "keyframes", "--method", method, "-o", figure).exit_code == 0
+    assert figure.stat().st_size > 10_000
+    bad = run("keyframes", path, "--method", method, "--rate", "0.1")
+    assert bad.exit_code == 2 and "go with method simplify" in bad.stderr

@@ -210,6 +210,45 @@ def _segments(motion: Motion, text: str | None, method: str) -> list[tuple[int, 
     return [(start or 0, motion.frames if stop is None else stop) for start, stop in ranges]
 
 
+@app.command()
+@user_errors
+def keyframes(
+    path: MotionPath,
+    method: Annotated[str, typer.Option("--method", help="paper, robust (ours) or simplify (Xiao et al.)")] = "robust",
+    rate: Annotated[Optional[float], typer.Option("--rate", help="simplify: share of frames to keep (default 0.1)")] = None,
+    count: Annotated[Optional[int], typer.Option("--count", help="simplify: number of keyframes to keep")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the keyframes as JSON.")] = False,
+    output: Annotated[Optional[Path], typer.Option("-o", "--output", help="Write OUT.json or OUT.csv")] = None,
+    skeleton: SkeletonOption = None,
+    roles: RolesOption = None,
+    up: UpOption = None,
+    units: UnitsOption = None,
+    fps: FpsOption = None,
+) -> None:
+    """Keyframes: static states (pauses), action states (largest motion between them), and
+    for simplify the frames that follow the bone-angle curves."""
+    from motionscope.keyframes import extract_keyframes
+
+    found = extract_keyframes(_load(path, skeleton, roles, up, units, fps), method, rate=rate, count=count)
+    if output is not None:
+        found.write(output)
+        typer.echo(f"wrote {output}", err=as_json)
+    if as_json:
+        typer.echo(json.dumps(found.as_dict(), indent=2))
+        return
+    if output is None:
+        table = Table(title=f"{found.method} keyframes of {path.name}", title_justify="left")
+        for column in ("frame", "time (s)", "kind", "score"):
+            table.add_column(column, justify="right")
+        for frame, time, kind, score in zip(found.frames, found.times, found.kinds, found.scores):
+            table.add_row(str(frame), f"{time:.3f}", kind, f"{score:.3g}")
+        Console().print(table)
+    typer.echo(
+        f"{len(found.frames)} keyframes ({len(found.static)} static, {len(found.action)} action) "
+        f"in {found.n_frames} frames; {len(found.segments())} segments between static states"
+    )
+
+
 def parse_frames(text: str | None, option: str = "--frames") -> tuple[int | None, int | None] | None:
     """``"A:B"`` -> (A, B): frames A to B-1, 0-based; either side may be left empty."""
     if text is None:
@@ -227,22 +266,25 @@ def parse_frames(text: str | None, option: str = "--frames") -> tuple[int | None
 @user_errors
 def plot(
     path: MotionPath,
-    kind: Annotated[str, typer.Option("--kind", help="directions, facing, frontal or angles")],
+    kind: Annotated[str, typer.Option("--kind", help="directions, facing, frontal, angles or keyframes")],
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.png, OUT.svg or OUT.pdf")],
     frames: Annotated[Optional[str], typer.Option("--frames", help="START:STOP frame window")] = None,
+    method: Annotated[str, typer.Option("--method", help="keyframe method of --kind keyframes")] = "robust",
     skeleton: SkeletonOption = None,
     roles: RolesOption = None,
     up: UpOption = None,
     units: UnitsOption = None,
     fps: FpsOption = None,
 ) -> None:
-    """Draw a figure of the motion (the paper's Figs. 1-3, and bone angles)."""
+    """Draw a figure of the motion (the paper's Figs. 1-5, and bone angles)."""
+    from motionscope.keyframes import extract_keyframes
     from motionscope.viz import plot as draw
     from motionscope.viz import save_figure
 
     window = parse_frames(frames)
     motion = _load(path, skeleton, roles, up, units, fps)
-    save_figure(draw(motion, kind, frames=window), output)
+    found = extract_keyframes(motion, method) if kind == "keyframes" else None
+    save_figure(draw(motion, kind, frames=window, keyframes=found), output)
     typer.echo(f"wrote {output}")
 
 

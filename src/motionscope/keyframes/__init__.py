@@ -23,11 +23,11 @@ def extract_keyframes(
     if method != "simplify" and (rate is not None or count is not None):
         raise OptionError(f"--rate and --count go with method simplify, not {method}")
     if method == "paper":
-        from motionscope.keyframes.candidates import paper_keyframes
+        from motionscope.keyframes.paper import paper_keyframes
 
         return paper_keyframes(motion)
     if method == "robust":
-        from motionscope.keyframes.candidates import robust_keyframes
+        from motionscope.keyframes.robust import robust_keyframes
 
         return robust_keyframes(motion)
     from motionscope.keyframes.simplify import simplify_keyframes

@@ -20,10 +20,12 @@ from matplotlib.figure import Figure
 from motionscope.errors import OptionError
 from motionscope.io.atomic import atomic_output
 from motionscope.motion import Motion
+from motionscope.keyframes import Keyframes, extract_keyframes
 from motionscope.viz import angles, directions, facing, frontal
+from motionscope.viz import keyframes as keyframe_figure
 from motionscope.viz.style import span_label
 
-KINDS = ("directions", "facing", "frontal", "angles")
+KINDS = ("directions", "facing", "frontal", "angles", "keyframes")
 FORMATS = ("png", "svg", "pdf")
 PNG_DPI = 150
 
@@ -32,6 +34,7 @@ _FIGURES = {  # kind -> (draw, what it shows, size in inches)
     "facing": (facing.draw, "facing normalization seen from above", (12, 6)),
     "frontal": (frontal.draw, "frontal-plane trajectories of both hands", (13, 6)),
     "angles": (angles.draw, "bone angles and their velocity", (12, 7)),
+    "keyframes": (keyframe_figure.draw, "keyframes", (13, 10)),
 }
 
 
@@ -49,8 +52,16 @@ def frame_window(motion: Motion, frames: tuple[int | None, int | None] | None) -
     return range(start, stop)
 
 
-def plot(motion: Motion, kind: str, frames: tuple[int | None, int | None] | None = None) -> Figure:
+def plot(
+    motion: Motion,
+    kind: str,
+    frames: tuple[int | None, int | None] | None = None,
+    *,
+    keyframes: Keyframes | None = None,
+) -> Figure:
     """The ``kind`` figure (one of ``KINDS``) of ``motion`` over ``frames`` (default: all).
+
+    ``keyframes`` are what the ``keyframes`` figure marks (default: method ``robust``'s).
 
     Raises:
         OptionError: an unknown kind, or a window that is empty or outside the take.
@@ -61,7 +72,10 @@ def plot(motion: Motion, kind: str, frames: tuple[int | None, int | None] | None
     window = frame_window(motion, frames)
     draw, what, size = _FIGURES[kind]
     fig = Figure(figsize=size, layout="constrained")
-    draw(fig, motion, window)
+    if kind == "keyframes":
+        draw(fig, motion, window, keyframes or extract_keyframes(motion))
+    else:
+        draw(fig, motion, window)
     name = Path(motion.source.path).name if motion.source.path else "demo"
     fig.suptitle(f"{name}: {what}\n{span_label(motion, window)}")
     return fig

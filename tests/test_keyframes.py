@@ -1,0 +1,373 @@
+"""Keyframes by the paper's rules and by ours (METHOD.md section 3), against motions whose
+static and action states are known by construction, and on every real recording.
+
+Scoring (``keyframes/evaluate.py``): a found frame matches a true one within
+``TOLERANCE_S`` (one to one); precision, recall and F1 follow. The demo's true static frames
+are its holds' middles (``Hold.frame``, the convention both methods follow by default), its
+true action frames the movements' peaks.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import re
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+from scipy.signal import find_peaks
+from scipy.spatial.transform import Rotation
+
+import motionscope
+from motionscope.assemble import assemble
+from motionscope.demo import HIPS_STANDING_CM, JOINT_CHANNELS, routine, skeleton
+from motionscope.features.angles import bone_angles
+from motionscope.io.raw import RawMotion
+from motionscope.keyframes.evaluate import boundary_recall, match_events
+from motionscope.keyframes.paper import paper_keyframes, sign_changes
+from motionscope.keyframes.robust import robust_keyframes
+from motionscope.motion import Decided
+from tests.test_angles import jittered
+from tests.test_corpus import recordings
+
+TOLERANCE_S = 0.1
+METHODS = {"paper": paper_keyframes, "robust": robust_keyframes}
+
+
+def f1(found, truth, fps: float) -> float:
+    """F1 of ``found`` frames against ``truth`` within ``TOLERANCE_S``."""
+    return match_events(found, truth, round(TOLERANCE_S * fps))["f1"]
+
+
+# --- synthetic takes on the demo's body (BVH axes: Y up, its left toward +X) -------------
+
+ARMS_DOWN = np.array([-85.0, 0.0, 0.0])  # the left shoulder's Zrotation Xrotation Yrotation
+ARMS_OUT = np.array([0.0, 0.0, 0.0])  # a T
+CONE_DEG = 60.0  # the circling arm's angle from the trunk axis
+
+
+def mirrored(channels: np.ndarray) -> np.ndarray:
+    """The right shoulder's channels for the mirror image of the left's (as ``demo.py``)."""
+    return channels * np.array([-1.0, 1.0, -1.0])
+
+
+def arm_take(fps: float, left: np.ndarray, right: np.ndarray | None = None):
+    """The demo's body standing still but for its shoulders' ``(F, 3)`` channels (degrees);
+    the right mirrors the left unless given."""
+    body = skeleton()
+    values = np.zeros((len(left), body.n_channels))
+    values[:, body.channel_column(0, "Yposition")] = HIPS_STANDING_CM[1]
+    for joint, channels in (("LeftArm", left), ("RightArm", mirrored(left) if right is None else right)):
+        for column, name in enumerate(JOINT_CHANNELS):
+            values[:, body.channel_column(body.index(joint), name)] = channels[:, column]
+    return assemble(RawMotion(body, values, Decided(float(fps), "given"), None, "synthetic"))
+
+
+Piece = tuple[str, float, Callable[[np.ndarray], np.ndarray]]
+"""(kind, seconds, channels of t): ``channels`` maps ``(n,)`` t in [0, 1) to ``(n, 3)``."""
+
+
+def scripted(fps: float, pieces: list[Piece]) -> tuple[np.ndarray, list[tuple[str, int, int]]]:
+    """One shoulder's channels, piece after piece, and each piece's (kind, start, stop) frames."""
+    rows, spans, start = [], [], 0
+    for kind, seconds, channels in pieces:
+        n = round(seconds * fps)
+        rows.append(channels(np.arange(n) / n))
+        spans.append((kind, start, start + n))
+        start += n
+    return np.concatenate(rows), spans
+
+
+def hold(pose: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    return lambda t: np.tile(pose, (len(t), 1))
+
+
+def move(start: np.ndarray, end: np.ndarray, profile=lambda t: t**3 * (10 - 15 * t + 6 * t**2)):
+    """From ``start`` to ``end`` along ``profile`` (minimum jerk by default)."""
+    return lambda t: start + profile(t)[:, None] * (end - start)
+
+
+def circle(turns: float) -> Callable[[np.ndarray], np.ndarray]:
+    """The left arm ``CONE_DEG`` from the trunk axis, turning about it at constant speed."""
+    def channels(t: np.ndarray) -> np.ndarray:
+        about_vertical = np.column_stack((360.0 * turns * t, np.full(len(t), CONE_DEG - 90.0)))
+        return Rotation.from_euler("YZ", about_vertical, degrees=True).as_euler("ZXY", degrees=True)
+    return channels
+
+
+CONE_START = circle(1)(np.zeros(1))[0]
+
+
+def cone_take(fps: float, arm: str):
+    """One arm raised into a cone, circling twice at constant speed, lowered; holds between."""
+    channels, spans = scripted(fps, [
+        ("hold", 1.0, hold(ARMS_DOWN)),
+        ("move", 1.0, move(ARMS_DOWN, CONE_START)),
+        ("hold", 0.6, hold(CONE_START)),
+        ("circle", 3.0, circle(2)),
+        ("hold", 0.6, hold(CONE_START)),
+        ("move", 1.0, move(CONE_START, ARMS_DOWN)),
+        ("hold", 1.0, hold(ARMS_DOWN)),
+    ])
+    down = hold(ARMS_DOWN)(np.zeros(len(channels)))
+    left, right = (channels, down) if arm == "left" else (down, channels)
+    return arm_take(fps, left, mirrored(right)), spans
+
+
+def constant_speed_take(fps: float):
+    """Both arms from down to a T at constant angular speed (42.5 deg/s), holds either side."""
+    return scripted(fps, [
+        ("hold", 1.0, hold(ARMS_DOWN)),
+        ("move", 2.0, move(ARMS_DOWN, ARMS_OUT, profile=lambda t: t)),
+        ("hold", 1.0, hold(ARMS_OUT)),
+    ])
+
+
+def middles(spans, kind: str) -> list[int]:
+    return [(start + stop - 1) // 2 for k, start, stop in spans if k == kind]
+
+
+def inside(frames: np.ndarray, start: int, stop: int) -> np.ndarray:
+    return frames[(frames >= start) & (frames < stop)]
+
+
+# --- the demo ----------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def demos():
+    return {fps: routine(fps=fps) for fps in (30, 120)}
+
+
+# Measured (static F1, action F1), jitter seed 0:
+#                      30 fps clean   30 fps jitter   120 fps clean   120 fps jitter
+#   paper              1.00 / 0.00    0.92 / 0.16     1.00 / 0.00     0.25 / 0.13
+#   robust             1.00 / 1.00    1.00 / 1.00     1.00 / 1.00     1.00 / 1.00
+# The paper's action state, the maximum acceleration, falls near a movement's start or end
+# (a minimum-jerk movement accelerates hardest at 21 % and 79 % of it), never at its peak;
+# without smoothing, jitter at 120 fps floods it with sign changes.
+@pytest.mark.parametrize("fps", [30, 120])
+@pytest.mark.parametrize("noisy", [False, True])
+def test_demo_robust_finds_holds_and_peaks_and_beats_paper(demos, fps, noisy):
+    motion, truth = demos[fps]
+    motion = jittered(motion) if noisy else motion
+    scores = {}
+    for name, method in METHODS.items():
+        found = method(motion)
+        scores[name] = (
+            f1(found.static, truth.static_frames, fps), f1(found.action, truth.action_frames, fps)
+        )
+    assert scores["robust"][0] >= 0.95 and scores["robust"][1] >= 0.95, scores
+    assert scores["robust"][0] >= scores["paper"][0], scores
+    assert scores["robust"][1] > scores["paper"][1] + 0.5, scores
+
+
+# Measured robust (static F1, action F1) with jitter: half speed 0.95 / 1.00 (the first hold,
+# which starts the take, is placed 0.15 s late: the slow raise after it lingers under the
+# threshold), double speed 1.00 / 1.00.
+@pytest.mark.parametrize(("fps", "played_at"), [(120, 60.0), (30, 60.0)])
+def test_slow_and_fast_performers_need_no_new_thresholds(fps, played_at):
+    """The demo played at half speed (120 fps frames at 60 fps) and at double (30 at 60)."""
+    motion, truth = routine(fps=fps)
+    found = robust_keyframes(jittered(dataclasses.replace(motion, fps=played_at)))
+    assert f1(found.static, truth.static_frames, played_at) >= 0.9
+    assert f1(found.action, truth.action_frames, played_at) >= 0.95
+
+
+def test_holds_as_start_end_pairs(demos):
+    motion, truth = demos[30]
+    found = robust_keyframes(jittered(motion), pair_s=0.4)
+    static = found.static
+    assert len(static) == 2 * len(truth.holds)
+    for hold, (first, last) in zip(truth.holds, static.reshape(-1, 2)):
+        assert first <= hold.frame <= last
+        assert hold.start - 0.2 * motion.fps <= first and last <= hold.stop - 1 + 0.2 * motion.fps
+    assert f1(found.action, truth.action_frames, motion.fps) == 1.0
+    assert found.parameters["pair_s"] == 0.4
+
+
+# --- the paper's failure cases -----------------------------------------------------------
+
+@pytest.mark.parametrize("fps", [30, 120])
+@pytest.mark.parametrize("noisy", [False, True])
+def test_cone_circling_is_not_a_pause(fps, noisy):
+    """The right arm circles at a constant angle to the trunk: its bone angles stand still.
+    The paper's unrefined candidates fall inside the circling, its refined ones and ours not."""
+    motion, spans = cone_take(fps, arm="right")
+    motion = jittered(motion) if noisy else motion
+    (_, start, stop), = [span for span in spans if span[0] == "circle"]
+    assert len(inside(paper_keyframes(motion, refine=False).static, start, stop))
+    assert not len(inside(paper_keyframes(motion).static, start, stop))
+    robust = robust_keyframes(motion)
+    assert not len(inside(robust.static, start, stop))
+    assert f1(robust.static, middles(spans, "hold"), fps) == 1.0  # measured 1.00
+
+
+def test_cone_circling_with_the_left_arm_needs_both_hands():
+    """The paper refines with the right hand only, so a left arm circling slips through."""
+    motion, spans = cone_take(30, arm="left")
+    (_, start, stop), = [span for span in spans if span[0] == "circle"]
+    assert len(inside(paper_keyframes(motion).static, start, stop))
+    assert not len(inside(robust_keyframes(motion).static, start, stop))
+
+
+@pytest.mark.parametrize("fps", [30, 120])
+@pytest.mark.parametrize("noisy", [False, True])
+def test_constant_speed_action_is_the_middle(fps, noisy):
+    channels, spans = constant_speed_take(fps)
+    motion = arm_take(fps, channels)
+    motion = jittered(motion) if noisy else motion
+    (middle,) = middles(spans, "move")
+    robust, paper = robust_keyframes(motion), paper_keyframes(motion)
+    assert f1(robust.static, middles(spans, "hold"), fps) == 1.0
+    assert len(robust.action) == 1 and abs(robust.action[0] - middle) <= TOLERANCE_S * fps
+    # maximum acceleration is where the speed jumps, at either end of the movement (at 120 fps
+    # with jitter the paper loses the holds to hand-speed noise, so it has no movement at all)
+    assert not np.any(np.abs(paper.action - middle) <= 0.5 * fps)
+
+
+@pytest.mark.parametrize("fps", [30, 120])
+def test_a_turn_without_a_pause_is_a_static_state(fps):
+    """Both arms swing out and back without stopping, the right 0.15 s behind the left, so
+    the pose never stands still; each turn is a static state, midway between the arms'."""
+    period_s, lag_s, seconds = 2.0, 0.15, 6.0
+    t = np.arange(round(seconds * fps)) / fps
+
+    def swing(time):
+        out = (1 - np.cos(2 * np.pi * time / period_s)) / 2
+        return ARMS_DOWN + out[:, None] * (ARMS_OUT - ARMS_DOWN)
+
+    motion = jittered(arm_take(fps, swing(t), mirrored(swing(t - lag_s))))
+    turns = (np.arange(1, 6) * period_s / 2 + lag_s / 2) * fps
+    found = robust_keyframes(motion)
+    away_from_ends = inside(found.static, round(0.5 * fps), len(t) - round(0.5 * fps))
+    assert f1(away_from_ends, np.rint(turns), fps) == 1.0
+    assert f1(found.action, np.rint(turns[:-1] + period_s / 4 * fps), fps) == 1.0
+
+
+# --- real data ---------------------------------------------------------------------------
+
+def raise_tops(motion, path) -> np.ndarray:
+    """Frames where a raised hand (both for ``raise-up-both-hands``) is highest: peaks of its
+    wrist's height at least 0.1 m above the lower of the valleys either side."""
+    which = re.search(r"raise-up-(\w+?)-hands?_", path.name).group(1)
+    sides = ("left", "right") if which == "both" else (which,)
+    return np.concatenate([
+        find_peaks(motion.position(f"{side}_wrist")[:, 2], prominence=0.1)[0] for side in sides
+    ])
+
+
+# Measured over the 42 takes (56 tops): robust 0.50, paper 0.41. Many tops are the overshoot
+# as the arm arrives at the start of a long hold overhead, whose static state is its middle;
+# with holds as start/end pairs (pair_s=0.4) robust finds 0.84 (paper 0.75).
+def test_bandai_raise_tops_are_static(data_dir):
+    paths = sorted((data_dir / "bvh/bandai-2").glob("dataset-2_raise-up-*_*.bvh"))
+    assert len(paths) == 42
+    hits, total = {name: 0 for name in METHODS}, 0
+    for path in paths:
+        motion = motionscope.load(path)
+        tops = raise_tops(motion, path)
+        total += len(tops)
+        for name, method in METHODS.items():
+            found = boundary_recall(method(motion).static, tops, round(0.2 * motion.fps))
+            hits[name] += len(tops) * found
+    recall = {name: hit / total for name, hit in hits.items()}
+    assert total == 56
+    assert recall["robust"] >= 0.48 and recall["robust"] >= recall["paper"], recall
+
+
+def check(found, motion) -> None:
+    """What every result promises: frames inside the take, one action between each two
+    consecutive pauses at most, and parameters that survive JSON."""
+    assert found.n_frames == motion.frames and found.fps == motion.fps
+    static, action = found.static, found.action
+    assert np.all(np.diff(static) > 0)
+    assert len(action) < max(len(static), 1)
+    assert all(((static > frame).any() and (static < frame).any()) for frame in action)
+    assert np.isfinite(found.scores).all()
+    json.dumps(found.as_dict(), allow_nan=False)
+
+
+# Measured robust static states per second on the five CMU exercise takes: 0.80 to 1.22
+# (paper 0.52 to 0.85); over all 308 recordings the median is 0.63 (waving: up to 4.7).
+def test_every_recording_gives_keyframes(data_dir):
+    for path, options in recordings(data_dir):
+        motion = motionscope.load(path, **options)
+        for method in METHODS.values():
+            check(method(motion), motion)
+        if "cmu_exercise" in str(path):
+            assert 0.5 <= len(robust_keyframes(motion).static) / motion.duration_s <= 1.5, path.name
+
+
+# --- results ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", METHODS)
+def test_deterministic_and_every_parameter_recorded(demos, name):
+    motion = jittered(demos[30][0])
+    first, second = METHODS[name](motion), METHODS[name](motion)
+    assert np.array_equal(first.frames, second.frames) and first.kinds == second.kinds
+    assert np.array_equal(first.scores, second.scores) and first.parameters == second.parameters
+    keywords = METHODS[name].__kwdefaults__
+    assert set(keywords) <= set(first.parameters)
+    assert first.parameters["smoothing"]["method"] == ("none" if name == "paper" else "butterworth")
+    assert json.loads(json.dumps(first.parameters)) == first.parameters
+
+
+def test_scores_are_pause_lengths_and_pose_distances(demos):
+    motion, truth = demos[30]
+    robust = robust_keyframes(motion)
+    is_static = np.array([kind == "static" for kind in robust.kinds])
+    hold_s = np.array([(hold.stop - hold.start) / motion.fps for hold in truth.holds])
+    # a pause is its hold and the slow tails of the movements either side (measured +0.07 to
+    # +0.33 s)
+    pause_s = robust.scores[is_static]
+    assert np.all(pause_s >= hold_s) and np.all(pause_s <= hold_s + 0.4)
+    # halfway in pose between the holds either side, to within a frame's step (measured 2.0)
+    angles = bone_angles(motion)[1]
+    halfway = [
+        np.linalg.norm(angles[after.frame] - angles[before.frame]) / 2
+        for before, after in zip(truth.holds[:-1], truth.holds[1:])
+    ]
+    assert np.allclose(robust.scores[~is_static], halfway, atol=3.0)
+    paper = paper_keyframes(motion)
+    assert np.all(paper.scores[[kind == "action" for kind in paper.kinds]] > 100)  # deg/s^2
+
+
+def test_sign_changes_mark_the_frame_nearer_zero():
+    velocity = np.array([[3.0, -1.0], [1.0, -2.0], [-2.0, 0.5], [-1.0, 0.0], [2.0, 0.0]])
+    assert sign_changes(velocity).tolist() == [
+        [False, False], [True, False], [False, True], [True, False], [False, False],
+    ]
+
+
+@pytest.mark.parametrize("fps", [30, 120])
+def test_standing_still_with_jitter_is_one_pause(fps):
+    motion = arm_take(fps, hold(ARMS_DOWN)(np.zeros(5 * fps)))
+    for seed in range(5):
+        found = robust_keyframes(jittered(motion, seed))
+        assert len(found.static) == 1 and abs(found.static[0] - 2.5 * fps) <= TOLERANCE_S * fps
+        assert not len(found.action)
+
+
+@pytest.mark.parametrize("name", METHODS)
+def test_degenerate_takes(demos, name):
+    motion, truth = demos[30]
+    method = METHODS[name]
+
+    def frames(selection):
+        return dataclasses.replace(
+            motion,
+            positions=motion.positions[selection],
+            channel_values=motion.channel_values[selection],
+        )
+
+    one = method(frames(slice(0, 1)))  # a single frame: one pause
+    assert one.static.tolist() == [0] and not len(one.action)
+    still = method(frames(slice(0, truth.holds[0].stop)))  # the first hold alone
+    assert still.static.tolist() == [truth.holds[0].frame] and not len(still.action)
+    peak = truth.movements[0].peak
+    moving = frames(slice(peak - 5, peak + 5))  # shorter than the filter, never slowing down
+    short = method(moving)
+    assert short.parameters["smoothing"]["method"] == "none"
+    assert not len(short.frames)
+    check(short, moving)
