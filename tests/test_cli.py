@@ -149,7 +149,7 @@ def test_plot_command_writes_a_figure_and_rejects_bad_windows(data_dir, tmp_path
 def test_demo_writes_its_figures(tmp_path):
     result = run("demo", "-o", tmp_path)
     assert result.exit_code == 0, result.output
-    for kind in ("directions", "facing", "frontal", "angles"):
+    for kind in ("directions", "facing", "frontal", "angles", "keyframes"):
         assert (tmp_path / f"demo-{kind}.png").stat().st_size > 10_000
 
 
