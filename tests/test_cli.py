@@ -181,3 +181,21 @@ def test_keyframes_command(data_dir, tmp_path, method):
     assert figure.stat().st_size > 10_000
     bad = run("keyframes", path, "--method", method, "--rate", "0.1")
     assert bad.exit_code == 2 and "go with method simplify" in bad.stderr
+
+
+def test_symmetry_per_keyframe_segment_finds_the_lopsided_raise(tmp_path):
+    from motionscope.demo import routine
+
+    run("demo", "-o", tmp_path)
+    result = run("symmetry", tmp_path / "demo.bvh", "--json", "--segments", "keyframes")
+    assert result.exit_code == 0, result.output
+    segments = json.loads(result.stdout)["segments"]
+    _, truth = routine()
+    lopsided = [m for m in truth.movements if m.asymmetric]
+    for part in segments:
+        holds_lopsided = any(part["start"] <= m.peak < part["end"] for m in lopsided)
+        symmetric_raise = not holds_lopsided and part["end"] <= truth.movements[6].start
+        if holds_lopsided:
+            assert part["mean_abs_height_diff_m"] > 0.08
+        elif symmetric_raise:
+            assert part["mean_abs_height_diff_m"] < 1e-6
