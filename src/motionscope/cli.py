@@ -226,7 +226,7 @@ def keyframes(
     fps: FpsOption = None,
 ) -> None:
     """Keyframes: static states (pauses), action states (largest motion between them), and
-    for simplify the frames that follow the bone-angle curves."""
+    for simplify the frames that follow the motion's curves (Xiao et al.)."""
     from motionscope.keyframes import extract_keyframes
 
     found = extract_keyframes(_load(path, skeleton, roles, up, units, fps), method, rate=rate, count=count)

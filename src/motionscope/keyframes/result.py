@@ -15,7 +15,7 @@ from motionscope.io.atomic import atomic_output
 Kind = Literal["static", "action", "shape"]
 """``static``: a pause dividing movements (METHOD.md 3); ``action``: the posture of largest
 motion between two static states; ``shape``: added by curve simplification to follow the
-bone-angle curves (method ``simplify``)."""
+motion's curves (method ``simplify``: joint positions by default, or bone angles)."""
 
 
 @dataclass(frozen=True, eq=False)
