@@ -94,8 +94,11 @@ def main() -> None:
     print(text)
     if args.write_results:
         results = Path(__file__).parent / "RESULTS.md"
-        kept = results.read_text().split("\n# Features benchmark")[0].rstrip("\n") if results.exists() else ""
-        results.write_text(kept + "\n\n" + text)
+        before, after = "", ""
+        if results.exists():
+            before, _, rest = results.read_text().partition("\n# Features benchmark")
+            after = rest[rest.find("\n# "):] if "\n# " in rest else ""  # the sections that follow
+        results.write_text(before.rstrip("\n") + "\n\n" + text + after)
 
 
 if __name__ == "__main__":

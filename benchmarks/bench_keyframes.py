@@ -1,0 +1,690 @@
+"""Keyframe quality: each method against truth by construction, real events, labels and speed.
+
+The measures of METHOD.md section 3 ("How keyframes are judged"), explained for users in
+``docs/keyframes.md``:
+
+1. **Truth by construction.** The demo routine (its holds and movement peaks) and the paper's
+   failure cases on the demo's body: an arm circling in a cone (its bone angles stand still
+   while it moves) and both arms raised at constant speed. Clean, and with 2 mm of Gaussian
+   jitter on every position (several seeds), at 30 and 120 fps: precision, recall and F1 of
+   static and action states within +-0.1 s.
+2. **Bandai raise tops.** In the ``raise-up-*`` takes of bandai-2, where a raised hand's wrist
+   is highest is a reversal, so a static state should lie within 0.2 s of it.
+3. **Reconstruction.** Keep K frames, rebuild the others (``evaluate.reconstruct``), and
+   measure the joint position error against the take, beside uniform sampling at the same K.
+4. **Labelled segments.** In the CMU exercise takes, the label boundaries with a static state
+   within 0.5 s, beside the static states per second and what as many random frames would find.
+5. **Speed.** Each method on the 10,000-frame file of ``bench_load.py``, against loading it.
+
+Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
+
+    python benchmarks/bench_keyframes.py [--write-results] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import importlib.metadata
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.signal import find_peaks
+from scipy.spatial.transform import Rotation
+
+import motionscope
+from bench_features import median_time
+from bench_load import machine, write_cmu_bvh
+from motionscope.assemble import assemble
+from motionscope.demo import HIPS_STANDING_CM, JOINT_CHANNELS, routine, skeleton
+from motionscope.io.raw import RawMotion
+from motionscope.keyframes import METHODS, Keyframes, extract_keyframes
+from motionscope.keyframes.evaluate import boundary_recall, match_events, reconstruction_error, uniform_frames
+from motionscope.keyframes.paper import paper_keyframes
+from motionscope.keyframes.robust import robust_keyframes
+from motionscope.motion import POSITION_CHANNELS, Decided, Motion
+
+REPO = Path(__file__).resolve().parents[1]
+RESULTS = Path(__file__).with_name("RESULTS.md")
+SECTION = "# Keyframes quality"
+DATA = Path(os.environ.get("MOTIONSCOPE_DATA", REPO.parent / "shared" / "data"))
+CMU_SKELETON = DATA / "asf_amc/cmu/02.asf"  # for the exercise AMCs, which have no ASF of their own
+
+FPS_RATES = (30, 120)
+JITTER_M = 0.002
+SEEDS = (0, 1, 2, 3, 4)
+EVENT_TOLERANCE_S = 0.1  # measure 1
+TOP_TOLERANCE_S = 0.2  # measure 2
+TOP_PROMINENCE_M = 0.1  # a wrist-height peak counts as a top if it rises this far above its valleys
+KEEP_RATES = (0.05, 0.10, 0.20)  # measure 3
+GOAL_RATE, GOAL_RATIO = 0.10, 0.6  # the issue: at 10 %, simplify's median error <= 0.6x uniform's
+BOUNDARY_TOLERANCE_S = 0.5  # measure 4
+LABEL_STEP_FRAMES = 12  # one exercise label per 12 AMC frames
+TIMING_FRAMES = 10_000
+
+Method = Callable[[Motion], Keyframes]
+METHOD_RUNS: dict[str, Method] = {
+    name: (lambda motion, name=name: extract_keyframes(motion, name)) for name in METHODS
+}
+"""Every method with its defaults (``simplify`` keeps 10 % of frames; its static and action
+states are the robust candidates it kept)."""
+
+
+# ---------------------------------------------------------------- 1. truth by construction
+# The demo's body stands still but for its shoulders; each shoulder's channels (Zrotation,
+# Xrotation, Yrotation, degrees, from the T rest pose) are scripted phase by phase.
+
+ARMS_DOWN = np.array([-85.0, 0.0, 0.0])  # the left arm at the side (the demo's rest pose)
+ARMS_OUT = np.array([0.0, 0.0, 0.0])  # the left arm out to the side: a T
+CONE_DEG = 60.0  # the circling arm's angle from the trunk axis
+CIRCLE_TURNS, CIRCLE_S = 2, 3.0
+
+
+@dataclass(frozen=True)
+class Phase:
+    """``seconds`` of one shoulder's motion: ``channels(t)`` maps ``(n,)`` t in [0, 1) to
+    ``(n, 3)`` channels. ``kind`` is ``hold``, ``move`` (its peak is its middle) or ``circle``."""
+
+    kind: str
+    seconds: float
+    channels: Callable[[np.ndarray], np.ndarray]
+
+
+def held(pose: np.ndarray, seconds: float) -> Phase:
+    return Phase("hold", seconds, lambda t: np.tile(pose, (len(t), 1)))
+
+
+def minimum_jerk(t: np.ndarray) -> np.ndarray:
+    return t**3 * (10 - 15 * t + 6 * t**2)
+
+
+def moved(start: np.ndarray, end: np.ndarray, seconds: float, profile=minimum_jerk) -> Phase:
+    return Phase("move", seconds, lambda t: start + profile(t)[:, None] * (end - start))
+
+
+def cone_channels(turns: np.ndarray) -> np.ndarray:
+    """``(n, 3)`` channels of the left arm ``CONE_DEG`` from the vertical trunk (lowered from
+    the T by ``90 - CONE_DEG``), turned ``(n,)`` ``turns`` about the vertical: every bone
+    angle to the trunk stays the same."""
+    about_vertical = np.column_stack((360.0 * turns, np.full(len(turns), CONE_DEG - 90.0)))
+    return Rotation.from_euler("YZ", about_vertical, degrees=True).as_euler("ZXY", degrees=True)
+
+
+CONE_START = cone_channels(np.zeros(1))[0]
+
+
+def circled(turns: float, seconds: float) -> Phase:
+    """Round the cone ``turns`` times at constant speed."""
+    return Phase("circle", seconds, lambda t: cone_channels(turns * t))
+
+
+def mirrored(channels: np.ndarray) -> np.ndarray:
+    """The right shoulder's channels for the mirror image of the left's (as in ``demo.py``)."""
+    return channels * np.array([-1.0, 1.0, -1.0])
+
+
+@dataclass(frozen=True)
+class Synthetic:
+    """A generated take and its truth; ``circling``: the ``(start, stop)`` frames of the cone."""
+
+    name: str
+    motion: Motion
+    static: np.ndarray
+    action: np.ndarray
+    circling: tuple[int, int] | None = None
+
+
+def standing_body(fps: float, left_arm: np.ndarray, right_arm: np.ndarray) -> Motion:
+    """The demo's body standing, its shoulders turned by ``(F, 3)`` channels each."""
+    body = skeleton()
+    values = np.zeros((len(left_arm), body.n_channels))
+    for axis, value in zip(POSITION_CHANNELS, HIPS_STANDING_CM):
+        values[:, body.channel_column(0, axis)] = value
+    for joint, channels in (("LeftArm", left_arm), ("RightArm", right_arm)):
+        for column, name in enumerate(JOINT_CHANNELS):
+            values[:, body.channel_column(body.index(joint), name)] = channels[:, column]
+    return assemble(RawMotion(body, values, Decided(float(fps), "given", "synthetic"), None, "synthetic"))
+
+
+def scripted(name: str, fps: float, phases: list[Phase], arm: str = "both") -> Synthetic:
+    """The take of one shoulder's ``phases`` on the ``left`` or ``right`` arm (the other arm
+    hanging) or on ``both`` (the right mirroring the left); static truth: each hold's middle,
+    action truth: each move's middle."""
+    rows, spans, start = [], [], 0
+    for phase in phases:
+        n = round(phase.seconds * fps)
+        rows.append(phase.channels(np.arange(n) / n))
+        spans.append((phase.kind, start, start + n))
+        start += n
+    scripted_arm = np.concatenate(rows)
+    hanging = np.tile(ARMS_DOWN, (len(scripted_arm), 1))
+    left, right = {"both": (scripted_arm, scripted_arm), "left": (scripted_arm, hanging),
+                   "right": (hanging, scripted_arm)}[arm]
+    truth = {kind: np.array([middle(k, a, b) for k, a, b in spans if k == kind]) for kind in ("hold", "move")}
+    circling = next(((a, b) for k, a, b in spans if k == "circle"), None)
+    return Synthetic(name, standing_body(fps, left, mirrored(right)), truth["hold"], truth["move"], circling)
+
+
+def middle(kind: str, start: int, stop: int) -> int:
+    """A hold's middle frame (as ``Hold.frame``); a move's frame at t = 1/2, its peak speed."""
+    return (start + stop - (kind == "hold")) // 2
+
+
+def cone_take(fps: float, arm: str) -> Synthetic:
+    """One arm raised into the cone, circling ``CIRCLE_TURNS`` times in ``CIRCLE_S``, lowered;
+    holds between."""
+    return scripted(f"cone, {arm} arm", fps, [
+        held(ARMS_DOWN, 1.0), moved(ARMS_DOWN, CONE_START, 1.0), held(CONE_START, 0.6),
+        circled(CIRCLE_TURNS, CIRCLE_S), held(CONE_START, 0.6), moved(CONE_START, ARMS_DOWN, 1.0),
+        held(ARMS_DOWN, 1.0),
+    ], arm)
+
+
+def constant_speed_take(fps: float) -> Synthetic:
+    """Both arms from the sides to a T at constant angular speed (2 s), held before and after."""
+    return scripted("constant speed", fps, [
+        held(ARMS_DOWN, 1.0), moved(ARMS_DOWN, ARMS_OUT, 2.0, profile=lambda t: t), held(ARMS_OUT, 1.0),
+    ])
+
+
+def demo_take(fps: float) -> Synthetic:
+    motion, truth = routine(fps)
+    return Synthetic("demo routine", motion, np.array(truth.static_frames), np.array(truth.action_frames))
+
+
+def synthetic_takes(fps: float) -> list[Synthetic]:
+    return [demo_take(fps), cone_take(fps, "right"), cone_take(fps, "left"), constant_speed_take(fps)]
+
+
+def jittered(motion: Motion, seed: int) -> Motion:
+    rng = np.random.default_rng(seed)
+    return dataclasses.replace(motion, positions=motion.positions + rng.normal(0, JITTER_M, motion.positions.shape))
+
+
+def outside(frames: np.ndarray, span: tuple[int, int] | None) -> np.ndarray:
+    return frames if span is None else frames[(frames < span[0]) | (frames >= span[1])]
+
+
+def movement_around(span: tuple[int, int] | None, static: np.ndarray) -> tuple[int, int] | None:
+    """The movement holding ``span``: from the true static state before it to the one after."""
+    return None if span is None else (static[static < span[0]].max(), static[static >= span[1]].min() + 1)
+
+
+@dataclass(frozen=True)
+class Condition:
+    fps: int
+    noisy: bool
+
+    @property
+    def label(self) -> str:
+        return f"{self.fps} fps, {'2 mm jitter' if self.noisy else 'clean'}"
+
+
+CONDITIONS = [Condition(fps, noisy) for fps in FPS_RATES for noisy in (False, True)]
+
+
+def scores(take: Synthetic, found: Keyframes) -> dict[str, np.ndarray]:
+    """``static`` and ``action`` (precision, recall, F1); ``hold_offset_s``: the largest
+    distance from a true static state to the nearest found one (s; NaN if none was found), which
+    tells a hold found a little off from one missed; ``in_circling``: how many static states lie
+    inside the cone's circling. The movement that circles has no posture of largest motion, so
+    action states in it are not scored."""
+    tolerance = round(EVENT_TOLERANCE_S * take.motion.fps)
+    scored_action = outside(found.action, movement_around(take.circling, take.static))
+    measured = {
+        "static": match_events(found.static, take.static, tolerance),
+        "action": match_events(scored_action, take.action, tolerance),
+    }
+    nearest = np.abs(take.static[:, None] - found.static[None, :]).min(axis=1) if len(found.static) else np.nan
+    return {kind: np.array([m["precision"], m["recall"], m["f1"]]) for kind, m in measured.items()} | {
+        "hold_offset_s": np.max(nearest) / take.motion.fps,
+        "in_circling": len(found.static) - len(outside(found.static, take.circling)),
+    }
+
+
+def truth_by_construction(seeds: tuple[int, ...]) -> dict:
+    """``results[take][method][condition]``: scores over the seeds when jittered (the mean;
+    for ``hold_offset_s`` the worst); for the cone, the paper's method without its refinement too."""
+    unrefined = {"paper, unrefined": lambda motion: paper_keyframes(motion, refine=False)}
+    results: dict = {}
+    for fps in FPS_RATES:
+        for take in synthetic_takes(fps):
+            methods = METHOD_RUNS | (unrefined if take.circling else {})
+            for noisy in (False, True):
+                motions = [jittered(take.motion, seed) for seed in seeds] if noisy else [take.motion]
+                for name, method in methods.items():
+                    runs = [scores(take, method(motion)) for motion in motions]
+                    results.setdefault(take.name, {}).setdefault(name, {})[Condition(fps, noisy)] = {
+                        key: (np.max if key == "hold_offset_s" else np.mean)([run[key] for run in runs], axis=0)
+                        for key in runs[0]
+                    }
+    return results
+
+
+def report_truth(results: dict, seeds: tuple[int, ...]) -> list[str]:
+    header = ["take", "method", *(c.label for c in CONDITIONS)]
+    lines = [
+        "## 1. Truth by construction",
+        "",
+        f"Precision / recall / F1 within +-{EVENT_TOLERANCE_S} s (one to one, `match_events`); jitter: "
+        f"{JITTER_M * 1000:.0f} mm Gaussian on every position, mean over seeds {', '.join(map(str, seeds))}. "
+        "Truth: the demo's hold middles and movement peaks; for the other takes each hold's "
+        "middle and each movement's middle (its peak speed; at constant speed, its middle). In the cone "
+        "takes an action state in the movement that circles (between the holds either side) is "
+        "not scored: no posture there moves more than another.",
+        "",
+    ]
+    for kind in ("static", "action"):
+        rows = [
+            [take, method, *(" / ".join(f"{v:.2f}" for v in cells[c][kind]) for c in CONDITIONS)]
+            for take, by_method in results.items()
+            for method, cells in by_method.items() if method in METHODS
+        ]
+        lines += [f"**{kind.capitalize()} states** (P / R / F1)", "", *markdown_table(header, rows), ""]
+    rows = [
+        [take, method, *(f"{cells[c]['hold_offset_s']:.2f}" for c in CONDITIONS)]
+        for take, by_method in results.items()
+        for method, cells in by_method.items() if method in METHODS
+    ]
+    lines += [
+        "**Static timing**: the largest distance from a true static state to the nearest found one, "
+        "s (the worst seed; nan: none found). Above 0.1 s a hold counts as missed above, however "
+        "near it was found.",
+        "",
+        *markdown_table(header, rows),
+        "",
+    ]
+    rows = [
+        [take, method, *(f"{cells[c]['in_circling']:.1f}" for c in CONDITIONS)]
+        for take, by_method in results.items() if take.startswith("cone")
+        for method, cells in by_method.items()
+    ]
+    lines += [
+        f"**Static states inside the circling** (the cone: {CIRCLE_TURNS} turns in {CIRCLE_S:g} s at "
+        f"{CONE_DEG:.0f} degrees from the trunk; mean per take; should be 0)",
+        "",
+        *markdown_table(header, rows),
+        "",
+    ]
+    return lines
+
+
+# ---------------------------------------------------------------- 2 and 4. events found by static states
+
+
+@dataclass
+class EventRecall:
+    """Events (tops, label boundaries) found by a method's static states over several takes,
+    and what as many static frames drawn at random would find."""
+
+    events: int = 0
+    found: float = 0.0
+    chance: float = 0.0
+    static: int = 0
+    seconds: float = 0.0
+
+    def add(self, static: np.ndarray, events: np.ndarray, motion: Motion, tolerance_s: float) -> None:
+        tolerance = round(tolerance_s * motion.fps)
+        self.static += len(static)
+        self.seconds += motion.duration_s
+        if len(events):
+            self.events += len(events)
+            self.found += boundary_recall(static, events, tolerance) * len(events)
+            self.chance += chance_recall(events, motion.frames, len(static), tolerance) * len(events)
+
+    def row(self) -> list[str]:
+        return [
+            f"{round(self.found)} of {self.events}", f"{self.found / self.events:.2f}",
+            f"{self.static / self.seconds:.2f}", f"{self.chance / self.events:.2f}",
+        ]
+
+
+EVENT_HEADER = ["method", "found", "recall", "static states / s", "chance recall at that density"]
+
+
+def chance_recall(events: np.ndarray, n_frames: int, n_static: int, tolerance: int) -> float:
+    """The expected ``boundary_recall`` of ``n_static`` distinct frames drawn uniformly at random
+    from the take: an event is missed when none falls among the ``w`` frames within
+    ``tolerance`` of it, with probability C(F - w, S) / C(F, S) = prod_i (F - w - i) / (F - i)."""
+    near = np.minimum(events + tolerance, n_frames - 1) - np.maximum(events - tolerance, 0) + 1
+    drawn = np.arange(n_static)
+    missed = np.prod(np.clip((n_frames - near[:, None] - drawn) / (n_frames - drawn), 0, None), axis=1)
+    return float(np.mean(1 - missed))
+
+
+RAISED_HANDS = {"both-hands": ("left", "right"), "left-hand": ("left",), "right-hand": ("right",)}
+
+
+def raise_tops(motion: Motion, path: Path) -> np.ndarray:
+    """Frames where a raised hand is highest: peaks of its wrist's height (canonical Z up, m)
+    rising ``TOP_PROMINENCE_M`` above the higher of the valleys either side; both hands' for a
+    both-hands take."""
+    raised = re.search(r"raise-up-(both-hands|left-hand|right-hand)_", path.name).group(1)
+    return np.concatenate([
+        find_peaks(motion.position(f"{side}_wrist")[:, 2], prominence=TOP_PROMINENCE_M)[0]
+        for side in RAISED_HANDS[raised]
+    ])
+
+
+def raise_top_recall() -> tuple[dict[str, EventRecall], int]:
+    """Per method (and with holds as first/last pairs): tops found, over every raise-up take."""
+    methods = METHOD_RUNS | {
+        f"{name}, pair_s=0.4": (lambda motion, method=method: method(motion, pair_s=0.4))
+        for name, method in (("paper", paper_keyframes), ("robust", robust_keyframes))
+    }
+    paths = sorted((DATA / "bvh/bandai-2").glob("dataset-2_raise-up-*.bvh"))
+    recall = {name: EventRecall() for name in methods}
+    for path in paths:
+        motion = motionscope.load(path)
+        tops = raise_tops(motion, path)
+        for name, method in methods.items():
+            recall[name].add(method(motion).static, tops, motion, TOP_TOLERANCE_S)
+    return recall, len(paths)
+
+
+def report_raise_tops(recall: dict[str, EventRecall], takes: int) -> list[str]:
+    return [
+        "## 2. Bandai raise tops",
+        "",
+        f"The {takes} `bvh/bandai-2/dataset-2_raise-up-*` takes; a top is a peak of the raised "
+        f"wrist's height at least {TOP_PROMINENCE_M * 100:.0f} cm above the higher valley either "
+        f"side (both wrists for both-hands takes); found: a static state within {TOP_TOLERANCE_S} s. "
+        "Chance: the expected recall of as many frames drawn uniformly at random per take. "
+        "`pair_s=0.4`: a pause of 0.4 s or more gives its first and last frame instead of its "
+        "middle (Python API).",
+        "",
+        *markdown_table(EVENT_HEADER, [[name, *r.row()] for name, r in recall.items()]),
+        "",
+    ]
+
+
+def label_boundaries(path: Path) -> np.ndarray:
+    """The AMC frames where the exercise label changes (the first frame of the new label's step)."""
+    labels = np.loadtxt(path, dtype=int).ravel()
+    return LABEL_STEP_FRAMES * (np.flatnonzero(np.diff(labels)) + 1)
+
+
+def exercise_takes() -> list[tuple[Path, Path]]:
+    """(AMC, its labels) of the CMU exercise takes."""
+    folder = DATA / "asf_amc/cmu_exercise"
+    return [(amc, folder / "truelabels" / f"{amc.stem}.txt") for amc in sorted((folder / "amc").glob("*.amc"))]
+
+
+def boundary_recall_by_method() -> tuple[dict[str, EventRecall], list[str]]:
+    recall = {name: EventRecall() for name in METHOD_RUNS}
+    takes = exercise_takes()
+    for amc, labels in takes:
+        motion = motionscope.load(amc, skeleton=CMU_SKELETON)
+        boundaries = label_boundaries(labels)
+        for name, method in METHOD_RUNS.items():
+            recall[name].add(method(motion).static, boundaries, motion, BOUNDARY_TOLERANCE_S)
+    return recall, [amc.stem for amc, _ in takes]
+
+
+def report_boundaries(recall: dict[str, EventRecall], takes: list[str]) -> list[str]:
+    return [
+        "## 4. Labelled segments (CMU exercise)",
+        "",
+        f"The CMU exercise AMCs {', '.join(takes)} (skeleton `asf_amc/cmu/02.asf`, 120 fps); a "
+        f"boundary is a change of label in `truelabels/` (one label per {LABEL_STEP_FRAMES} frames); "
+        f"found: a static state within {BOUNDARY_TOLERANCE_S} s. Chance: the expected recall of "
+        "as many frames drawn uniformly at random per take, so density alone does not count as finding.",
+        "",
+        *markdown_table(EVENT_HEADER, [[name, *r.row()] for name, r in recall.items()]),
+        "",
+    ]
+
+
+# ---------------------------------------------------------------- 3. reconstruction
+
+
+@dataclass(frozen=True)
+class Rebuilt:
+    """One take rebuilt from keyframes: how many (the first and last frame included) and the
+    joint position error, cm, beside uniform sampling with as many."""
+
+    keys: int
+    mean_cm: float
+    max_cm: float
+    uniform_mean_cm: float
+    uniform_max_cm: float
+
+
+def rebuilt(motion: Motion, frames: np.ndarray) -> Rebuilt:
+    error = reconstruction_error(motion, frames)
+    uniform = reconstruction_error(motion, uniform_frames(motion.frames, error["keyframes"]))
+    return Rebuilt(error["keyframes"], error["mean_cm"], error["max_cm"], uniform["mean_cm"], uniform["max_cm"])
+
+
+def reconstruction_takes() -> dict[str, list[tuple[Path, dict]]]:
+    """The fixed set, by collection: (path, load options)."""
+    return {
+        "bandai-1": [(p, {}) for p in sorted((DATA / "bvh/bandai-1").glob("*_normal_001.bvh"))],
+        "bandai-2": [(p, {}) for p in sorted((DATA / "bvh/bandai-2").glob("*_normal_00[12].bvh"))],
+        "CMU BVH": [(DATA / "bvh/cmu/01_01.bvh", {})],
+        "CMU AMC": [(p, {}) for p in sorted((DATA / "asf_amc/cmu").glob("*.amc"))],
+        "CMU exercise AMC": [(amc, {"skeleton": CMU_SKELETON}) for amc, _ in exercise_takes()],
+    }
+
+
+def long_enough(motion: Motion) -> bool:
+    """Every rate keeps at least 3 frames (2 would be the first and the last, for every method)."""
+    return round(min(KEEP_RATES) * motion.frames) >= 3
+
+
+@dataclass
+class TakeErrors:
+    collection: str
+    frames: int
+    by_selection: dict[str, Rebuilt] = field(default_factory=dict)
+
+
+def simplify_at(rate: float) -> str:
+    return f"simplify {rate:.0%}"
+
+
+def reconstruction(every: int) -> tuple[list[TakeErrors], list[str]]:
+    """Each take of ``reconstruction_takes`` (every ``every``-th) rebuilt from simplify's
+    keyframes at each rate and from paper's and robust's own; the names of the takes left out."""
+    takes, skipped = [], []
+    for collection, entries in reconstruction_takes().items():
+        for path, options in entries[::every]:
+            motion = motionscope.load(path, **options)
+            if not long_enough(motion):
+                skipped.append(path.stem)
+                continue
+            errors = TakeErrors(collection, motion.frames)
+            for rate in KEEP_RATES:
+                found = extract_keyframes(motion, "simplify", rate=rate)
+                errors.by_selection[simplify_at(rate)] = rebuilt(motion, found.frames)
+            for name in ("paper", "robust"):
+                errors.by_selection[name] = rebuilt(motion, METHOD_RUNS[name](motion).frames)
+            takes.append(errors)
+    return takes, skipped
+
+
+def median_of(takes: Iterable[TakeErrors], selection: str, value: Callable[[Rebuilt], float]) -> float:
+    return float(np.median([value(take.by_selection[selection]) for take in takes]))
+
+
+def to_uniform(rebuilt: Rebuilt) -> float:
+    """A take's mean error over uniform sampling's with as many keyframes."""
+    return rebuilt.mean_cm / rebuilt.uniform_mean_cm
+
+
+def ratio_of_medians(takes: list[TakeErrors], selection: str) -> float:
+    return median_of(takes, selection, lambda r: r.mean_cm) / median_of(takes, selection, lambda r: r.uniform_mean_cm)
+
+
+def error_row(takes: list[TakeErrors], selection: str) -> list[str]:
+    """Median keys (share of frames), median mean error and uniform's, the ratios, how many
+    takes beat uniform, and the median max error and uniform's."""
+    share = np.median([take.by_selection[selection].keys / take.frames for take in takes])
+    better = sum(to_uniform(take.by_selection[selection]) < 1 for take in takes)
+    return [
+        selection, f"{share:.1%}",
+        f"{median_of(takes, selection, lambda r: r.mean_cm):.2f}",
+        f"{median_of(takes, selection, lambda r: r.uniform_mean_cm):.2f}",
+        f"{ratio_of_medians(takes, selection):.2f}", f"{median_of(takes, selection, to_uniform):.2f}",
+        f"{better} of {len(takes)}",
+        f"{median_of(takes, selection, lambda r: r.max_cm):.1f}",
+        f"{median_of(takes, selection, lambda r: r.uniform_max_cm):.1f}",
+    ]
+
+
+def collection_row(takes: list[TakeErrors], collection: str) -> list[str]:
+    """Simplify's median ratio to uniform at each rate, over one collection's takes."""
+    group = [take for take in takes if take.collection == collection]
+    ratios = (median_of(group, simplify_at(rate), to_uniform) for rate in KEEP_RATES)
+    return [collection, str(len(group)), *(f"{ratio:.2f}" for ratio in ratios)]
+
+
+def report_reconstruction(takes: list[TakeErrors], skipped: list[str], every: int) -> list[str]:
+    selections = [simplify_at(rate) for rate in KEEP_RATES] + ["paper", "robust"]
+    header = [
+        "keyframes", "K (median share)", "mean cm", "uniform mean cm", "ratio of medians",
+        "median ratio per take", "better than uniform", "max cm", "uniform max cm",
+    ]
+    goal = simplify_at(GOAL_RATE)
+    ratio, per_take = ratio_of_medians(takes, goal), median_of(takes, goal, to_uniform)
+    collections = dict.fromkeys(take.collection for take in takes)
+    return [
+        "## 3. Reconstruction error",
+        "",
+        f"{len(takes)} takes{f' (every {every}th, --quick)' if every > 1 else ''}: bandai-1 `*_normal_001`, bandai-2 `*_normal_001` and `_002`, CMU BVH "
+        "01_01, every CMU AMC in `asf_amc/cmu` (01_01, 02_01-02_10, 11_01) and the five CMU "
+        f"exercise AMCs; left out as too short (fewer than 3 keyframes at {min(KEEP_RATES):.0%}): "
+        f"{', '.join(skipped) or 'none'}. Keep K frames (the first and last always among them), rebuild "
+        "the others (`evaluate.reconstruct`: root position lerp, joint rotations slerp, forward "
+        "kinematics), and measure every joint's (end sites included) distance from the take, cm: "
+        "mean and max per take, then the median over the takes. Uniform: `uniform_frames` with the "
+        "same K on the same take. `simplify` keeps K = the rate; `paper` and `robust` choose their "
+        "own K (static and action states). Ratio below 1: fewer centimetres than uniform sampling.",
+        "",
+        *markdown_table(header, [error_row(takes, selection) for selection in selections]),
+        "",
+        f"- **Goal, simplify at {GOAL_RATE:.0%} with a median error at most {GOAL_RATIO}x uniform "
+        f"sampling's: {'met' if ratio <= GOAL_RATIO else 'NOT met'}: {ratio:.2f}x** "
+        f"(median per-take ratio {per_take:.2f}).",
+        "- pybvh 0.9.0 has no keyframe selection to compare: its only simplification is "
+        "`pybvh.signal.ramer_douglas_peucker(curve, eps)`, a generic polyline tool that returns the "
+        "kept points for a distance tolerance, not frames for a count.",
+        "",
+        "Simplify's median ratio per take (mean error / uniform's) by collection:",
+        "",
+        *markdown_table(
+            ["collection", "takes", *(f"{rate:.0%}" for rate in KEEP_RATES)],
+            [collection_row(takes, collection) for collection in collections],
+        ),
+        "",
+    ]
+
+
+# ---------------------------------------------------------------- 5. speed
+
+
+def speed(runs: int) -> dict[str, float]:
+    """Median seconds of loading the 10,000-frame file and of each method on it."""
+    with tempfile.TemporaryDirectory(prefix="bench_keyframes_") as folder:
+        path = Path(folder) / "cmu_style.bvh"
+        write_cmu_bvh(path, TIMING_FRAMES)
+        times = {"motionscope.load": median_time(lambda _: motionscope.load(path), runs)}
+        motion = motionscope.load(path)
+    return times | {f"keyframes, {name}": median_time(lambda _: run(motion), runs) for name, run in METHOD_RUNS.items()}
+
+
+def report_speed(times: dict[str, float], runs: int) -> list[str]:
+    load = times["motionscope.load"]
+    slowest = max(seconds for name, seconds in times.items() if name != "motionscope.load")
+    return [
+        "## 5. Speed",
+        "",
+        f"The {TIMING_FRAMES:,}-frame, 31-joint CMU-style BVH of `bench_load.py` (`write_cmu_bvh`); "
+        f"medians of {runs} runs after a warm-up, in one process, before the other measures; each "
+        "method on the loaded motion with its defaults (`simplify`: 10 %, finding its robust "
+        "candidates too).",
+        "",
+        *markdown_table(["step", "seconds", "/ load"], [[n, f"{s:.3f}", f"{s / load:.2f}"] for n, s in times.items()]),
+        "",
+        f"- **Goal, keyframes by each method in less time than loading: "
+        f"{'met' if slowest < load else 'NOT met'}** (slowest {slowest / load:.2f} x load).",
+        "",
+    ]
+
+
+# ---------------------------------------------------------------- report
+
+
+def markdown_table(header: list[str], rows: list[list[str]]) -> list[str]:
+    """A table with the first column left-aligned and the others right-aligned."""
+    return [
+        "| " + " | ".join(header) + " |",
+        "|---|" + "---:|" * (len(header) - 1),
+        *("| " + " | ".join(row) + " |" for row in rows),
+    ]
+
+
+def commit() -> str:
+    done = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    return done.stdout.strip() or "unknown"
+
+
+def header_lines(info: dict) -> list[str]:
+    return [
+        SECTION,
+        "",
+        f"`python benchmarks/bench_keyframes.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit "
+        f"{commit()}; methods with their defaults; "
+        "`docs/keyframes.md` explains the measures and how to read them.",
+        f"motionscope {importlib.metadata.version('motionscope')}; Python {info['python']}, numpy "
+        f"{info['numpy']}, scipy {info['scipy']}; {info['cpu']} ({info['simd']}), {info['cores']} "
+        f"cores, {info['ram_gib']:.1f} GiB RAM; {info['os']}.",
+        "",
+    ]
+
+
+def write_section(text: str) -> None:
+    """Put ``text`` at the end of RESULTS.md in place of an earlier keyframes section, keeping
+    every other section as it is."""
+    kept = RESULTS.read_text().partition("\n" + SECTION)[0].rstrip("\n") if RESULTS.exists() else ""
+    RESULTS.write_text(kept + "\n\n" + text if kept else text)
+
+
+def progress(measure: str) -> None:
+    print(f"measuring {measure} ...", file=sys.stderr, flush=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--write-results", action="store_true", help=f"write the section into {RESULTS.name}")
+    parser.add_argument("--quick", action="store_true", help="one seed, every 4th reconstruction take, 2 timed runs")
+    args = parser.parse_args()
+    if args.quick and args.write_results:
+        parser.error("--quick results are not written; run without --quick to write them")
+    seeds, every, runs = (SEEDS[:1], 4, 2) if args.quick else (SEEDS, 1, 5)
+
+    progress("speed")
+    times = speed(runs)  # first, in a fresh process: after the other measures it varies more
+    progress("truth by construction")
+    lines = header_lines(machine()) + report_truth(truth_by_construction(seeds), seeds)
+    progress("Bandai raise tops")
+    lines += report_raise_tops(*raise_top_recall())
+    progress("reconstruction")
+    lines += report_reconstruction(*reconstruction(every), every)
+    progress("CMU exercise labels")
+    lines += report_boundaries(*boundary_recall_by_method()) + report_speed(times, runs)
+    text = "\n".join(lines)
+    print(text)
+    if args.write_results:
+        write_section(text)
+
+
+if __name__ == "__main__":
+    main()
