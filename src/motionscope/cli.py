@@ -10,7 +10,7 @@ from __future__ import annotations
 import functools
 import json
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 from rich.console import Console
@@ -32,16 +32,16 @@ app = typer.Typer(
 
 MotionPath = Annotated[Path, typer.Argument(help="A motion file: .bvh, or .amc (with its .asf).")]
 SkeletonOption = Annotated[
-    Optional[Path], typer.Option("--skeleton", help="The .asf skeleton of an .amc (default: the one beside it).")
+    Path | None, typer.Option("--skeleton", help="The .asf skeleton of an .amc (default: the one beside it).")
 ]
 RolesOption = Annotated[
-    Optional[Path], typer.Option("--roles", help="TOML/JSON file of role = joint name overrides.")
+    Path | None, typer.Option("--roles", help="TOML/JSON file of role = joint name overrides.")
 ]
-UpOption = Annotated[Optional[str], typer.Option("--up", help="The source's up axis (+Y, z, ...) instead of inferring it.")]
+UpOption = Annotated[str | None, typer.Option("--up", help="The source's up axis (+Y, z, ...) instead of inferring it.")]
 UnitsOption = Annotated[
-    Optional[str], typer.Option("--units", help="The source's length unit (cm, m, mm, in, asf) or metres per unit.")
+    str | None, typer.Option("--units", help="The source's length unit (cm, m, mm, in, asf) or metres per unit.")
 ]
-FpsOption = Annotated[Optional[float], typer.Option("--fps", help="Frames per second instead of the file's.")]
+FpsOption = Annotated[float | None, typer.Option("--fps", help="Frames per second instead of the file's.")]
 
 
 def user_errors(command):
@@ -156,7 +156,7 @@ def symmetry(
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
     facing: Annotated[str, typer.Option("--facing", help="per_frame (the paper's) or global.")] = "per_frame",
     segments: Annotated[
-        Optional[str],
+        str | None,
         typer.Option("--segments", help="'keyframes' (between static states) or frame ranges A:B,C:D."),
     ] = None,
     method: Annotated[str, typer.Option("--method", help="keyframe method for --segments keyframes.")] = "robust",
@@ -215,10 +215,10 @@ def _segments(motion: Motion, text: str | None, method: str) -> list[tuple[int, 
 def keyframes(
     path: MotionPath,
     method: Annotated[str, typer.Option("--method", help="paper, robust (ours) or simplify (Xiao et al.)")] = "robust",
-    rate: Annotated[Optional[float], typer.Option("--rate", help="simplify: share of frames to keep (default 0.1)")] = None,
-    count: Annotated[Optional[int], typer.Option("--count", help="simplify: number of keyframes to keep")] = None,
+    rate: Annotated[float | None, typer.Option("--rate", help="simplify: share of frames to keep (default 0.1)")] = None,
+    count: Annotated[int | None, typer.Option("--count", help="simplify: number of keyframes to keep")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the keyframes as JSON.")] = False,
-    output: Annotated[Optional[Path], typer.Option("-o", "--output", help="Write OUT.json or OUT.csv")] = None,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="Write OUT.json or OUT.csv")] = None,
     skeleton: SkeletonOption = None,
     roles: RolesOption = None,
     up: UpOption = None,
@@ -268,7 +268,7 @@ def plot(
     path: MotionPath,
     kind: Annotated[str, typer.Option("--kind", help="directions, facing, frontal, angles or keyframes")],
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.png, OUT.svg or OUT.pdf")],
-    frames: Annotated[Optional[str], typer.Option("--frames", help="START:STOP frame window")] = None,
+    frames: Annotated[str | None, typer.Option("--frames", help="START:STOP frame window")] = None,
     method: Annotated[str, typer.Option("--method", help="keyframe method of --kind keyframes")] = "robust",
     skeleton: SkeletonOption = None,
     roles: RolesOption = None,
