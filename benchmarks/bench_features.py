@@ -18,6 +18,7 @@ from pathlib import Path
 
 import motionscope
 from bench_load import machine, write_cmu_bvh
+from results import write_section
 from motionscope.features.angles import bone_angle_rates
 from motionscope.features.directions import angular_speed, body_front, hand_direction
 from motionscope.features.facing import face_front
@@ -93,12 +94,7 @@ def main() -> None:
     text = "\n".join(lines)
     print(text)
     if args.write_results:
-        results = Path(__file__).parent / "RESULTS.md"
-        before, after = "", ""
-        if results.exists():
-            before, _, rest = results.read_text().partition("\n# Features benchmark")
-            after = rest[rest.find("\n# "):] if "\n# " in rest else ""  # the sections that follow
-        results.write_text(before.rstrip("\n") + "\n\n" + text + after)
+        write_section(text)
 
 
 if __name__ == "__main__":

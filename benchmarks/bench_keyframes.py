@@ -42,6 +42,7 @@ from scipy.spatial.transform import Rotation
 import motionscope
 from bench_features import median_time
 from bench_load import machine, write_cmu_bvh
+from results import RESULTS, write_section
 from motionscope.assemble import assemble
 from motionscope.demo import HIPS_STANDING_CM, JOINT_CHANNELS, routine, skeleton
 from motionscope.io.raw import RawMotion
@@ -52,7 +53,6 @@ from motionscope.keyframes.robust import robust_keyframes
 from motionscope.motion import POSITION_CHANNELS, Decided, Motion
 
 REPO = Path(__file__).resolve().parents[1]
-RESULTS = Path(__file__).with_name("RESULTS.md")
 SECTION = "# Keyframes quality"
 DATA = Path(os.environ.get("MOTIONSCOPE_DATA", REPO.parent / "shared" / "data"))
 CMU_SKELETON = DATA / "asf_amc/cmu/02.asf"  # for the exercise AMCs, which have no ASF of their own
@@ -597,7 +597,7 @@ def speed(runs: int) -> dict[str, float]:
         write_cmu_bvh(path, TIMING_FRAMES)
         times = {"motionscope.load": median_time(lambda _: motionscope.load(path), runs)}
         motion = motionscope.load(path)
-    return times | {f"keyframes, {name}": median_time(lambda _: run(motion), runs) for name, run in METHOD_RUNS.items()}
+    return times | {f"keyframes, {name}": median_time(lambda _, run=run: run(motion), runs) for name, run in METHOD_RUNS.items()}
 
 
 def report_speed(times: dict[str, float], runs: int) -> list[str]:
@@ -648,13 +648,6 @@ def header_lines(info: dict) -> list[str]:
         f"cores, {info['ram_gib']:.1f} GiB RAM; {info['os']}.",
         "",
     ]
-
-
-def write_section(text: str) -> None:
-    """Put ``text`` at the end of RESULTS.md in place of an earlier keyframes section, keeping
-    every other section as it is."""
-    kept = RESULTS.read_text().partition("\n" + SECTION)[0].rstrip("\n") if RESULTS.exists() else ""
-    RESULTS.write_text(kept + "\n\n" + text if kept else text)
 
 
 def progress(measure: str) -> None:

@@ -44,8 +44,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+from results import RESULTS, write_section
 
-RESULTS = Path(__file__).with_name("RESULTS.md")
 LIBRARIES = ("motionscope", "pybvh", "bvhio")
 REFERENCE = "pybvh"
 FPS = 120
@@ -488,8 +488,7 @@ def main() -> None:
     text = report(results, differences, args, machine())
     print(text)
     if args.write_results:
-        others = RESULTS.read_text().partition("\n# Features benchmark")[1:] if RESULTS.exists() else ()
-        RESULTS.write_text(text + "".join(others))  # keeps bench_features.py's section
+        write_section(text)
 
 
 if __name__ == "__main__":

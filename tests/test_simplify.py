@@ -186,7 +186,8 @@ def test_beats_uniform_sampling_on_real_takes(real_ratios):
     assert real_ratios.max() <= 1.1
 
 
-@pytest.mark.xfail(strict=True, reason="the issue's goal is not met: median 0.83; choosing the "
-                   "best frames for interpolation outright reaches only about 0.73 (see simplify.py)")
+@pytest.mark.xfail(strict=True, reason="the issue's goal is not met: median 0.83 here, 0.81x over "
+                   "47 takes; the best possible keyframes reach 0.58x on short Bandai takes "
+                   "(benchmarks/bound_keyframes.py), so it is open work, not out of reach")
 def test_issue_goal_on_real_takes(real_ratios):
     assert np.median(real_ratios) <= 0.6

@@ -58,10 +58,10 @@ The same-time distance beat the perpendicular one on 19 of the 23 takes at 10 %.
 layer costs accuracy: a static state sits in the middle of its pause, where a key adds little,
 and splits are confined to candidates while a segment has them (pass candidates with no frames
 to simplify without layers). On the demo, bone angles barely see the side bends and rebuild it
-4x worse than evenly spaced keys at 10 %, positions 0.83x. Hardly any choice of keyframes gets
-to 0.6x uniform sampling's error on such takes: the best ``count`` frames for interpolation
-(exact dynamic programming on the positions' linear-interpolation error; 7 takes of 51-358
-frames at 10 %, no candidates) came to 0.67-0.93 of it, median 0.73.
+4x worse than evenly spaced keys at 10 %, positions 0.83x. How far a choice of keyframes can
+go: ``benchmarks/bound_keyframes.py`` finds the best possible ones exactly (dynamic
+programming) on nine short Bandai takes: 0.58x uniform's error comparing medians, 0.74x as
+the median per-take ratio, where this method reaches 0.72x and 0.95x.
 
 Speed: a 10,000-frame, 38-joint take at 10 % takes 37 ms with the candidates given (56 ms
 finding them with ``robust_keyframes``); 29 and 64 ms at 5 and 20 %. A segment costs two

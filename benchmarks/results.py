@@ -1,0 +1,31 @@
+"""RESULTS.md is written by several scripts, a section each (a top-level ``# `` heading).
+``write_section`` replaces one script's section and keeps the others as they are."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+RESULTS = Path(__file__).with_name("RESULTS.md")
+
+
+def write_section(text: str) -> None:
+    """Put ``text`` (starting with its ``# heading`` line) in RESULTS.md: where a section of
+    that heading stands, in its place; else at the end."""
+    heading = text.splitlines()[0]
+    sections = _sections(RESULTS.read_text()) if RESULTS.exists() else []
+    headings = [section.splitlines()[0] for section in sections]
+    if heading in headings:
+        sections[headings.index(heading)] = text
+    else:
+        sections.append(text)
+    RESULTS.write_text("\n\n".join(section.strip("\n") for section in sections) + "\n")
+
+
+def _sections(document: str) -> list[str]:
+    """The document cut before every line that starts with ``# ``."""
+    sections: list[list[str]] = []
+    for line in document.splitlines():
+        if line.startswith("# ") or not sections:
+            sections.append([])
+        sections[-1].append(line)
+    return ["\n".join(lines) for lines in sections]
