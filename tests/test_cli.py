@@ -199,3 +199,16 @@ def test_symmetry_per_keyframe_segment_finds_the_lopsided_raise(tmp_path):
             assert part["mean_abs_height_diff_m"] > 0.08
         elif symmetric_raise:
             assert part["mean_abs_height_diff_m"] < 1e-6
+
+
+@pytest.mark.parametrize("command", [["features", "-o", "OUT.csv"], ["symmetry"], ["keyframes"], ["plot", "--kind", "directions", "-o", "OUT.png"]])
+def test_a_skeleton_without_the_needed_roles_gets_one_line(tmp_path, command):
+    from tests.bvh_text import chain_bvh
+
+    path = tmp_path / "chain.bvh"
+    path.write_text(chain_bvh("ZXY", frames=30)[0])
+    args = [str(tmp_path / a) if a.startswith("OUT") else a for a in command]
+    result = run(command[0], path, *args[1:])
+    assert result.exit_code == 2, result.output
+    assert "is not resolved" in result.stderr and "--roles FILE" in result.stderr
+    assert "Traceback" not in result.output

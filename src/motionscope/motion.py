@@ -178,7 +178,9 @@ class Motion:
     def orientation(self, role: str) -> np.ndarray:
         """``(F, 3, 3)`` global orientation of the joint playing ``role`` (or so named),
         canonical frame; computes only its chain unless all orientations are at hand."""
-        joint = self.roles.index(role) if role in self.roles else self.skeleton.index(role)
+        from motionscope.roles import ROLE_NAMES
+
+        joint = self.roles.index(role) if role in ROLE_NAMES else self.skeleton.index(role)
         if "orientations" in self.__dict__:
             return self.orientations[:, joint]
         cache = self.__dict__.setdefault("_chain_orientations", {})
