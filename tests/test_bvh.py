@@ -219,3 +219,15 @@ def test_outputs_are_readable_by_others_as_umask_allows(tmp_path, data_dir):
     mask = os.umask(0o022)
     os.umask(mask)
     assert out.stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+def test_a_non_finite_value_is_named_by_frame_and_channel(tmp_path):
+    text, _ = chain_bvh("ZXY", frames=4)
+    lines = text.splitlines()
+    row = lines[34].split()
+    row[6] = "nan"  # frame 2, joint A's first channel (after the root's six)
+    lines[34] = " ".join(row)
+    path = tmp_path / "nan.bvh"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(MotionFormatError, match=r"nan.bvh frame 2: Zrotation of joint 'A' is nan: expected a finite number"):
+        motionscope.load(path)

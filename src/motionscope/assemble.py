@@ -14,7 +14,7 @@ from motionscope.canonical import (
     standing_height,
     to_z_up,
 )
-from motionscope.errors import OptionError
+from motionscope.errors import MotionFormatError, OptionError
 from motionscope.io.raw import RawMotion
 from motionscope.kinematics import forward_kinematics
 from motionscope.motion import Decided, Motion, SourceInfo
@@ -36,6 +36,7 @@ def assemble(
     inferred; the motion's ``source`` records which way each was decided.
     """
     skeleton = raw.skeleton
+    _check_finite(raw)
     source_positions, _ = forward_kinematics(skeleton, raw.channel_values, with_orientations=False)
     resolved = resolve_roles(skeleton, roles, source=raw.path)
 
@@ -78,6 +79,21 @@ def assemble(
         height_m=height * metres_per_unit,
         to_canonical=rotation,
     )
+
+
+def _check_finite(raw: RawMotion) -> None:
+    """A NaN or infinite channel would poison every inference silently: name the first one."""
+    bad = ~np.isfinite(raw.channel_values)
+    if bad.any():
+        frame, column = (int(i[0]) for i in np.nonzero(bad))
+        joint = int(np.searchsorted(raw.skeleton.channel_starts, column, side="right")) - 1
+        channel = raw.skeleton.channels[joint][column - raw.skeleton.channel_starts[joint]]
+        raise MotionFormatError(
+            raw.path,
+            f"{channel} of joint '{raw.skeleton.names[joint]}' is {raw.channel_values[frame, column]}: "
+            "expected a finite number",
+            frame=frame,
+        )
 
 
 def _turned(positions: np.ndarray, rotation: np.ndarray, scale: float) -> np.ndarray:
