@@ -8,7 +8,9 @@ and exit status 2.
 from __future__ import annotations
 
 import functools
+import inspect
 import json
+import typing
 from pathlib import Path
 from typing import Annotated
 
@@ -58,24 +60,44 @@ def user_errors(command):
     return run
 
 
-def _load(path: Path, skeleton, roles, up, units, fps) -> Motion:
-    return load(path, skeleton=skeleton, roles=roles, up=up, units=units, fps=fps)
+LOAD_OPTIONS = {"skeleton": SkeletonOption, "roles": RolesOption, "up": UpOption, "units": UnitsOption, "fps": FpsOption}
+
+
+def reads_motion(command):
+    """Give a command the options of ``load`` (``--skeleton --roles --up --units --fps``); it
+    receives them gathered as ``load_options``, for ``load(path, **load_options)``."""
+    hints = typing.get_type_hints(command, include_extras=True)
+    shown = [
+        parameter.replace(annotation=hints[name])
+        for name, parameter in inspect.signature(command).parameters.items()
+        if name != "load_options"
+    ]
+    added = [
+        inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None, annotation=kind)
+        for name, kind in LOAD_OPTIONS.items()
+    ]
+
+    @functools.wraps(command)
+    def run(*args, **kwargs):
+        options = {name: kwargs.pop(name, None) for name in LOAD_OPTIONS}
+        return command(*args, load_options=options, **kwargs)
+
+    run.__signature__ = inspect.Signature(shown + added, return_annotation=None)
+    run.__annotations__ = {p.name: p.annotation for p in shown + added}
+    return run
 
 
 @app.command()
 @user_errors
+@reads_motion
 def info(
     path: MotionPath,
     as_json: Annotated[bool, typer.Option("--json", help="Print the facts as JSON.")] = False,
-    skeleton: SkeletonOption = None,
-    roles: RolesOption = None,
-    up: UpOption = None,
-    units: UnitsOption = None,
-    fps: FpsOption = None,
+    load_options: dict | None = None,
 ) -> None:
     """Format, frames, fps, duration, joints, body roles, source up axis and units (and how
     they were decided), standing height."""
-    facts = motion_info(_load(path, skeleton, roles, up, units, fps))
+    facts = motion_info(load(path, **load_options))
     if as_json:
         typer.echo(json.dumps(facts, indent=2))
         return
@@ -107,20 +129,17 @@ def print_info(facts: dict, console: Console) -> None:
 
 @app.command()
 @user_errors
+@reads_motion
 def export(
     path: MotionPath,
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.csv, OUT.parquet or OUT.bvh")],
-    skeleton: SkeletonOption = None,
-    roles: RolesOption = None,
-    up: UpOption = None,
-    units: UnitsOption = None,
-    fps: FpsOption = None,
+    load_options: dict | None = None,
 ) -> None:
     """Global joint positions (metres, Z up) per frame as CSV or Parquet, or the motion as BVH."""
     suffix = output.suffix.lower()
     if suffix not in (".csv", ".parquet", ".bvh"):
         raise OptionError(f"{output}: expected an output ending in .csv, .parquet, .bvh")
-    motion = _load(path, skeleton, roles, up, units, fps)
+    motion = load(path, **load_options)
     if suffix == ".bvh":
         write_bvh(output, motion.skeleton, motion.channel_values, motion.fps)
     else:
@@ -130,27 +149,25 @@ def export(
 
 @app.command()
 @user_errors
+@reads_motion
 def features(
     path: MotionPath,
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.csv or OUT.parquet")],
-    skeleton: SkeletonOption = None,
-    roles: RolesOption = None,
-    up: UpOption = None,
-    units: UnitsOption = None,
-    fps: FpsOption = None,
+    load_options: dict | None = None,
 ) -> None:
     """Every feature per frame: hand directions, body front, yaw, back-to-hand vectors,
     symmetry measures, bone angles with velocities and accelerations, hand speeds
     (columns: docs/features.md)."""
     from motionscope.features.table import feature_table
 
-    motion = _load(path, skeleton, roles, up, units, fps)
+    motion = load(path, **load_options)
     write_table(output, *feature_table(motion))
     typer.echo(f"wrote {output}")
 
 
 @app.command()
 @user_errors
+@reads_motion
 def symmetry(
     path: MotionPath,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
@@ -160,18 +177,14 @@ def symmetry(
         typer.Option("--segments", help="'keyframes' (between static states) or frame ranges A:B,C:D."),
     ] = None,
     method: Annotated[str, typer.Option("--method", help="keyframe method for --segments keyframes.")] = "robust",
-    skeleton: SkeletonOption = None,
-    roles: RolesOption = None,
-    up: UpOption = None,
-    units: UnitsOption = None,
-    fps: FpsOption = None,
+    load_options: dict | None = None,
 ) -> None:
     """How left/right symmetric the arms move, in the frontal plane (docs/symmetry.md)."""
     from motionscope.features.symmetry import symmetry_summary
 
     if facing not in ("per_frame", "global"):
         raise OptionError(f"--facing {facing}: expected per_frame or global")
-    motion = _load(path, skeleton, roles, up, units, fps)
+    motion = load(path, **load_options)
     summary = symmetry_summary(motion, segments=_segments(motion, segments, method), facing=facing)
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
@@ -212,6 +225,7 @@ def _segments(motion: Motion, text: str | None, method: str) -> list[tuple[int, 
 
 @app.command()
 @user_errors
+@reads_motion
 def keyframes(
     path: MotionPath,
     method: Annotated[str, typer.Option("--method", help="paper, robust (ours) or simplify (Xiao et al.)")] = "robust",
@@ -219,17 +233,13 @@ def keyframes(
     count: Annotated[int | None, typer.Option("--count", help="simplify: number of keyframes to keep")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the keyframes as JSON.")] = False,
     output: Annotated[Path | None, typer.Option("-o", "--output", help="Write OUT.json or OUT.csv")] = None,
-    skeleton: SkeletonOption = None,
-    roles: RolesOption = None,
-    up: UpOption = None,
-    units: UnitsOption = None,
-    fps: FpsOption = None,
+    load_options: dict | None = None,
 ) -> None:
     """Keyframes: static states (pauses), action states (largest motion between them), and
     for simplify the frames that follow the motion's curves (Xiao et al.)."""
     from motionscope.keyframes import extract_keyframes
 
-    found = extract_keyframes(_load(path, skeleton, roles, up, units, fps), method, rate=rate, count=count)
+    found = extract_keyframes(load(path, **load_options), method, rate=rate, count=count)
     if output is not None:
         found.write(output)
         typer.echo(f"wrote {output}", err=as_json)
@@ -264,17 +274,14 @@ def parse_frames(text: str | None, option: str = "--frames") -> tuple[int | None
 
 @app.command()
 @user_errors
+@reads_motion
 def plot(
     path: MotionPath,
     kind: Annotated[str, typer.Option("--kind", help="directions, facing, frontal, angles or keyframes")],
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.png, OUT.svg or OUT.pdf")],
     frames: Annotated[str | None, typer.Option("--frames", help="START:STOP frame window")] = None,
     method: Annotated[str, typer.Option("--method", help="keyframe method of --kind keyframes")] = "robust",
-    skeleton: SkeletonOption = None,
-    roles: RolesOption = None,
-    up: UpOption = None,
-    units: UnitsOption = None,
-    fps: FpsOption = None,
+    load_options: dict | None = None,
 ) -> None:
     """Draw a figure of the motion (the paper's Figs. 1-5, and bone angles)."""
     from motionscope.keyframes import extract_keyframes
@@ -282,7 +289,7 @@ def plot(
     from motionscope.viz import save_figure
 
     window = parse_frames(frames)
-    motion = _load(path, skeleton, roles, up, units, fps)
+    motion = load(path, **load_options)
     found = extract_keyframes(motion, method) if kind == "keyframes" else None
     save_figure(draw(motion, kind, frames=window, keyframes=found), output)
     typer.echo(f"wrote {output}")
