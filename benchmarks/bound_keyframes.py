@@ -1,21 +1,27 @@
 """Keyframes, the best possible: the least reconstruction error any K keyframes can reach.
 
 The issue's goal for ``simplify`` is a median reconstruction error at most 0.6x uniform
-sampling's at K = 10 % of the frames. This computes, on the Bandai-2 ``*_normal_001`` takes
-of at most ``MAX_FRAMES`` frames (9 of the 10, all in the reconstruction measure of
-``bench_keyframes.py``), the exact minimum of ``evaluate.reconstruction_error``'s mean over
-every choice of K = round(0.1 F) keyframes, the first and the last frame among them: no
-method can do better there. It takes about 2.5 minutes on one core.
+sampling's at K = 10 % of the frames. This computes the minimum of
+``evaluate.reconstruction_error``'s mean over choices of K = round(0.1 F) keyframes, the first
+and the last frame among them:
+
+- exactly, over every choice, on the Bandai-2 ``*_normal_001`` takes of at most ``MAX_FRAMES``
+  frames (9 of the 10), where the cost, which grows as F^3, is small;
+- banded, over every choice whose gaps between consecutive keys are at most ``BAND_SPACINGS``
+  times uniform sampling's F / K frames, on the 47 takes of the reconstruction measure of
+  ``bench_keyframes.py`` (the goal's own set): an upper bound on the true optimum, equal to it
+  when the true optimum's gaps fit the band. The short takes check it against the exact one.
 
 It is exact because ``evaluate.reconstruct`` rebuilds a frame from the two keys around it
 alone (translations lerp, local rotations slerp, forward kinematics): the error of frames
-a+1..b depends only on keys a and b. ``segment_costs`` rebuilds, for every pair a < b, the
-frames a+1..b (b itself, a key, is rebuilt exactly, to rounding) and sums their mean joint
-error; with frame 0's, each frame is counted once, so a key set's total cost over F is the
-mean over every frame and joint, the quantity ``reconstruction_error`` reports. A dynamic
-programme over the number of keys (``optimal_keys``) then finds the key set of least total.
-Both are checked on every take: the rebuild against ``evaluate.reconstruct`` (uniform keys,
-to ``TOLERANCE_M``) and the optimum's mean against ``reconstruction_error`` of its keys.
+a+1..b depends only on keys a and b. ``segment_costs`` rebuilds, for every segment of at most
+``band`` frames (all of the same length at once), the frames a+1..b (b itself, a key, is
+rebuilt exactly, to rounding) and sums their mean joint error; with frame 0's, each frame is
+counted once, so a key set's total cost over F is the mean over every frame and joint, the
+quantity ``reconstruction_error`` reports. A dynamic programme over the number of keys
+(``optimal_keys``) then finds the key set of least total. Both are checked on every take: the
+rebuild against ``evaluate.reconstruct`` (uniform keys, to ``TOLERANCE_M``) and the optimum's
+mean against ``reconstruction_error`` of its keys. The 47 takes run in ``WORKERS`` processes.
 
 Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
 
@@ -26,13 +32,16 @@ from __future__ import annotations
 
 import argparse
 import importlib.metadata
+import math
+import multiprocessing
 import sys
 import time
 from dataclasses import dataclass
 from itertools import pairwise
+from pathlib import Path
 
 import numpy as np
-from bench_keyframes import DATA, GOAL_RATE, GOAL_RATIO, commit
+from bench_keyframes import DATA, GOAL_RATE, GOAL_RATIO, commit, long_enough, reconstruction_takes
 from bench_load import machine
 from results import RESULTS, write_section
 from scipy.spatial.transform import Rotation
@@ -51,26 +60,19 @@ from motionscope.motion import Motion
 SECTION = "# Keyframes: the best possible"
 MAX_FRAMES = 250  # the cost of a take grows as F^3 (every segment, every frame in it)
 TOLERANCE_M = 1e-9
-
-
-def segment_frames(start: int, n_frames: int) -> tuple[np.ndarray, np.ndarray]:
-    """Every segment from key ``start`` to a later key ``end``, frame by frame: ``(P,)`` end
-    keys and ``(P,)`` frames, the frames ``start + 1 .. end`` of each end in turn."""
-    ends = np.arange(start + 1, n_frames)
-    end_of_frame = np.repeat(ends, ends - start)
-    first_of_end = np.cumsum(ends - start) - (ends - start)
-    frames = start + 1 + np.arange(len(end_of_frame)) - np.repeat(first_of_end, ends - start)
-    return end_of_frame, frames
+BAND_SPACINGS = 4  # the banded optimum's longest gap, in uniform sampling's spacings F / K
+WORKERS = 2
+CHUNK_FRAMES = 20_000  # rebuilt frames at a time: (J, chunk, 3, 3) matrices of some 50 MB each
 
 
 @dataclass(frozen=True)
 class KeyPoses:
     """Every frame of a take as a potential key: its ``(F, J, 3)`` local translations (metres)
-    and the local rotations of its ``rotated`` joints, ``(F * R)`` ``Rotation``, frame-major."""
+    and the local rotations of its ``rotated`` joints, ``(F, R, 3, 3)`` matrices."""
 
     translations: np.ndarray
     rotated: np.ndarray
-    rotations: Rotation
+    matrices: np.ndarray
 
     @classmethod
     def of(cls, motion: Motion) -> KeyPoses:
@@ -78,27 +80,30 @@ class KeyPoses:
         rotated = np.flatnonzero([bool(order) for order in skeleton.rotation_orders])
         matrices = local_rotations(skeleton, motion.channel_values)[:, rotated]
         translations = local_translations(skeleton, motion.channel_values) * motion.source.metres_per_unit
-        return cls(translations, rotated, Rotation.from_matrix(matrices.reshape(-1, 3, 3)))
+        return cls(translations, rotated, matrices)
 
-    def rotation(self, frames: np.ndarray) -> Rotation:
-        """``(P * R)`` the rotated joints' rotations at ``(P,)`` key frames, frame-major."""
-        return self.rotations[(frames[:, None] * len(self.rotated) + np.arange(len(self.rotated))).ravel()]
+    def turns(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+        """``(S, R, 3)`` rotation vectors of ``R_a^-1 R_b`` from keys ``starts`` to ``ends``."""
+        at, to = (Rotation.from_matrix(self.matrices[keys].reshape(-1, 3, 3)) for keys in (starts, ends))
+        return (at.inv() * to).as_rotvec().reshape(len(starts), len(self.rotated), 3)
 
 
-def rebuilt_from(motion: Motion, poses: KeyPoses, start: int, ends: np.ndarray, frames: np.ndarray) -> np.ndarray:
-    """``(P, J, 3)`` joint positions (metres) of ``frames`` rebuilt between key ``start`` and
-    keys ``ends``, as ``evaluate.reconstruct`` does: local translations lerp, local rotations
-    of the rotated joints slerp (as scipy's ``Slerp``: ``R_a * exp(t * log(R_a^-1 R_b))``), FK."""
+def rebuilt_from(
+    motion: Motion, poses: KeyPoses, starts: np.ndarray, ends: np.ndarray, offsets: np.ndarray
+) -> np.ndarray:
+    """``(S * n, J, 3)`` joint positions (metres) of frames ``starts + offsets`` rebuilt between
+    keys ``(S,)`` ``starts`` and ``ends``, segment by segment, ``(n,)`` offsets in each, as
+    ``evaluate.reconstruct`` does: local translations lerp, local rotations of the rotated
+    joints slerp (as scipy's ``Slerp``: ``R_a exp(t log(R_a^-1 R_b))``), forward kinematics."""
     skeleton = motion.skeleton
-    fraction = (frames - start) / (ends - start)  # (P,)
-    starts = np.full(len(frames), start)
-    at, to = poses.translations[start], poses.translations[ends]
+    fraction = (offsets / (ends - starts)[:, None]).ravel()  # (S * n,)
+    at, to = (np.repeat(poses.translations[keys], len(offsets), axis=0) for keys in (starts, ends))
     translations = at + fraction[:, None, None] * (to - at)
-    at_start = poses.rotation(starts)
-    turn = (at_start.inv() * poses.rotation(ends)).as_rotvec()
-    slerped = at_start * Rotation.from_rotvec(turn * np.repeat(fraction, len(poses.rotated))[:, None])
-    rotations = np.broadcast_to(np.eye(3), (skeleton.n_joints, len(frames), 3, 3)).copy()
-    rotations[poses.rotated] = slerped.as_matrix().reshape(len(frames), len(poses.rotated), 3, 3).swapaxes(0, 1)
+    turned = np.repeat(poses.turns(starts, ends), len(offsets), axis=0) * fraction[:, None, None]
+    partial = Rotation.from_rotvec(turned.reshape(-1, 3)).as_matrix().reshape(len(fraction), -1, 3, 3)
+    slerped = np.repeat(poses.matrices[starts], len(offsets), axis=0) @ partial
+    rotations = np.broadcast_to(np.eye(3), (skeleton.n_joints, len(fraction), 3, 3)).copy()
+    rotations[poses.rotated] = slerped.swapaxes(0, 1)
     return _global_positions(skeleton, rotations, translations.swapaxes(0, 1), motion.to_canonical)
 
 
@@ -107,32 +112,46 @@ def frame_errors_cm(motion: Motion, rebuilt: np.ndarray, frames: np.ndarray) -> 
     return 100 * np.linalg.norm(rebuilt - motion.positions[frames], axis=-1).mean(axis=1)
 
 
-def segment_costs(motion: Motion) -> np.ndarray:
-    """``(F, F)`` cost[a, b]: the summed mean joint error (cm) of frames a+1..b rebuilt between
-    keys a and b; infinite unless a < b."""
-    n_frames, poses = motion.frames, KeyPoses.of(motion)
-    cost = np.full((n_frames, n_frames), np.inf)
-    for start in range(n_frames - 1):
-        ends, frames = segment_frames(start, n_frames)
-        errors = frame_errors_cm(motion, rebuilt_from(motion, poses, start, ends, frames), frames)
-        cost[start, start + 1:] = np.bincount(ends - start - 1, weights=errors)
+def length_costs(motion: Motion, poses: KeyPoses, length: int) -> np.ndarray:
+    """``(F - length,)`` the summed mean joint error (cm) of frames a+1..a+length rebuilt between
+    keys a and a+length, for every a, in chunks of at most ``CHUNK_FRAMES`` rebuilt frames."""
+    starts = np.arange(motion.frames - length)
+    costs = []
+    offsets = np.arange(1, length + 1)
+    for chunk in np.array_split(starts, -(-len(starts) * length // CHUNK_FRAMES)):
+        frames = (chunk[:, None] + offsets).ravel()
+        rebuilt = rebuilt_from(motion, poses, chunk, chunk + length, offsets)
+        costs.append(frame_errors_cm(motion, rebuilt, frames).reshape(-1, length).sum(axis=1))
+    return np.concatenate(costs)
+
+
+def segment_costs(motion: Motion, band: int) -> np.ndarray:
+    """``(F, band)`` cost[b, L - 1]: the summed mean joint error (cm) of frames b-L+1..b rebuilt
+    between keys b-L and b, for segments of L = 1..band frames; infinite where b < L."""
+    poses = KeyPoses.of(motion)
+    cost = np.full((motion.frames, band), np.inf)
+    for length in range(1, band + 1):
+        cost[length:, length - 1] = length_costs(motion, poses, length)
     return cost
 
 
 def optimal_keys(cost: np.ndarray, first_error: float, count: int) -> tuple[float, np.ndarray]:
-    """The least total error over ``count`` keys, the first and the last frame among them, and
-    those keys: ``best[k][b] = min_a best[k-1][a] + cost[a, b]``, the k-th key at frame b."""
-    n_frames = len(cost)
+    """The least total error over ``count`` keys, the first and the last frame among them, no
+    two consecutive keys more than ``band`` frames apart, and those keys:
+    ``best[k][b] = min_L best[k-1][b-L] + cost[b, L-1]``, the k-th key at frame b."""
+    n_frames, band = cost.shape
+    before = np.arange(n_frames)[:, None] - np.arange(1, band + 1)  # (F, band) the key before b
+    reachable = np.maximum(before, 0)  # where b < L, cost is infinite anyway
     best = np.full(n_frames, np.inf)
     best[0] = first_error  # frame 0, a key, rebuilt as itself
     previous = []
     for _ in range(count - 1):
-        totals = best[:, None] + cost
-        previous.append(totals.argmin(axis=0))
-        best = totals.min(axis=0)
+        totals = best[reachable] + cost
+        previous.append(before[np.arange(n_frames), totals.argmin(axis=1)])
+        best = totals.min(axis=1)
     keys = [n_frames - 1]
-    for before in reversed(previous):
-        keys.append(int(before[keys[-1]]))
+    for key_before in reversed(previous):
+        keys.append(int(key_before[keys[-1]]))
     return float(best[-1]), np.array(keys[::-1])
 
 
@@ -142,22 +161,32 @@ def rebuild_gap_m(motion: Motion, keys: np.ndarray) -> float:
     rebuilt, poses = reconstruct(motion, keys), KeyPoses.of(motion)
     gap = 0.0
     for start, end in pairwise(keys):
-        frames = np.arange(start + 1, end + 1)
-        ours = rebuilt_from(motion, poses, start, np.full(len(frames), end), frames)
-        gap = max(gap, float(np.abs(ours - rebuilt[frames]).max()))
+        offsets = np.arange(1, end - start + 1)
+        ours = rebuilt_from(motion, poses, np.array([start]), np.array([end]), offsets)
+        gap = max(gap, float(np.abs(ours - rebuilt[start + offsets]).max()))
     return gap
 
 
 @dataclass(frozen=True)
 class Bound:
+    """One take's optimum over key sets whose gaps are at most ``band`` frames (``frames - 1``:
+    every key set, the exact optimum), its ``longest_gap`` and uniform's and simplify's error."""
+
     take: str
     frames: int
     keys: int
+    band: int
     optimal_cm: float
+    longest_gap: int
     uniform_cm: float
     simplify_cm: float
     gap_m: float
     seconds: float
+
+    @property
+    def spacing(self) -> float:
+        """Uniform sampling's frames per key, F / K."""
+        return self.frames / self.keys
 
     @property
     def optimal_ratio(self) -> float:
@@ -168,23 +197,36 @@ class Bound:
         return self.simplify_cm / self.uniform_cm
 
 
-def bound(motion: Motion, take: str) -> Bound:
-    """The optimum at ``GOAL_RATE`` on one take, beside uniform sampling and ``simplify``."""
+def key_count(n_frames: int) -> int:
+    return round(GOAL_RATE * n_frames)
+
+
+def band_of(n_frames: int, spacings: float | None) -> int:
+    """The longest gap allowed, ``spacings`` times uniform sampling's F / K frames (at most
+    F - 1); ``None``: F - 1, no restriction."""
+    if spacings is None:
+        return n_frames - 1
+    return min(n_frames - 1, math.ceil(spacings * n_frames / key_count(n_frames)))
+
+
+def bound(motion: Motion, take: str, spacings: float | None = None) -> Bound:
+    """The optimum at ``GOAL_RATE`` on one take with gaps of at most ``band_of(F, spacings)``
+    frames, beside uniform sampling and ``simplify``."""
     began = time.perf_counter()
-    count = round(GOAL_RATE * motion.frames)
+    count, band = key_count(motion.frames), band_of(motion.frames, spacings)
     uniform = uniform_frames(motion.frames, count)
     gap = rebuild_gap_m(motion, uniform)
     if gap > TOLERANCE_M:
         raise AssertionError(f"{take}: segment rebuild {gap:.1e} m from evaluate.reconstruct")
     first = np.zeros(1, dtype=np.intp)
-    first_error = frame_errors_cm(motion, rebuilt_from(motion, KeyPoses.of(motion), 0, first + 1, first), first)[0]
-    total, keys = optimal_keys(segment_costs(motion), first_error, count)
+    first_error = frame_errors_cm(motion, rebuilt_from(motion, KeyPoses.of(motion), first, first + 1, first), first)[0]
+    total, keys = optimal_keys(segment_costs(motion, band), first_error, count)
     optimal_cm = total / motion.frames
     checked = reconstruction_error(motion, keys)["mean_cm"]
     if not np.isclose(optimal_cm, checked, rtol=1e-9, atol=1e-12):
         raise AssertionError(f"{take}: optimum {optimal_cm} cm, reconstruction_error of its keys {checked} cm")
     return Bound(
-        take, motion.frames, count, optimal_cm,
+        take, motion.frames, count, band, optimal_cm, int(np.diff(keys).max()),
         reconstruction_error(motion, uniform)["mean_cm"],
         reconstruction_error(motion, simplify_keyframes(motion, count=count).frames)["mean_cm"],
         gap, time.perf_counter() - began,
@@ -201,7 +243,19 @@ def median(values) -> float:
     return float(np.median(list(values)))
 
 
-def verdict(bounds: list[Bound]) -> str:
+def goal_take_bound(entry: tuple[str, Path, dict]) -> Bound:
+    """The banded optimum on one take of section 3, loaded here (a worker process's task)."""
+    collection, path, options = entry
+    return bound(motionscope.load(path, **options), f"{path.stem} ({collection})", BAND_SPACINGS)
+
+
+def goal_takes() -> list[tuple[str, Path, dict]]:
+    """The 47 takes of section 3 of ``# Keyframes quality``: (collection, path, load options)."""
+    entries = [(collection, path, options) for collection, takes in reconstruction_takes().items() for path, options in takes]
+    return [entry for entry in entries if long_enough(motionscope.load(entry[1], **entry[2]))]
+
+
+def verdict(bounds: list[Bound], optimum: str) -> str:
     """Whether the optimum meets the goal by its measure (the ratio of the medians), and how
     much that hangs on the median take."""
     best = median(b.optimal_cm for b in bounds) / median(b.uniform_cm for b in bounds)
@@ -210,30 +264,92 @@ def verdict(bounds: list[Bound]) -> str:
     answer = "reachable" if best <= GOAL_RATIO else "NOT reachable"
     return (
         f"**Goal, a median error at most {GOAL_RATIO}x uniform sampling's at {GOAL_RATE:.0%}: {answer} on "
-        f"these takes by the best possible keyframes, {best:.2f}x** (ratio of medians); simplify reaches "
+        f"these takes by the {optimum}, {best:.2f}x** (ratio of medians); simplify reaches "
         f"{simplify:.2f}x. Per take the optimum is {median(b.optimal_ratio for b in bounds):.2f}x uniform's "
         f"(median ratio; simplify {median(b.simplify_ratio for b in bounds):.2f}); on {within} of "
-        f"{len(bounds)} takes alone is it at or below {GOAL_RATIO}x. The ratio of medians sets the "
-        "median take of one column against that of the other, so a method meets the goal only if it "
-        "comes that close to the optimum on the takes that set the medians."
+        f"{len(bounds)} takes alone is it at or below {GOAL_RATIO}x."
     )
 
 
-def report(bounds: list[Bound], info: dict, seconds: float) -> list[str]:
+def table(bounds: list[Bound], optimum: str) -> list[str]:
     optimal_median = median(b.optimal_cm for b in bounds)
     uniform_median = median(b.uniform_cm for b in bounds)
     simplify_median = median(b.simplify_cm for b in bounds)
     rows = [
-        f"| {b.take} | {b.frames} | {b.keys} | {b.optimal_cm:.3f} | {b.uniform_cm:.3f} | {b.simplify_cm:.3f} "
-        f"| {b.optimal_ratio:.2f} | {b.simplify_ratio:.2f} |"
+        f"| {b.take} | {b.frames} | {b.keys} | {b.band} | {b.longest_gap} | {b.optimal_cm:.3f} | {b.uniform_cm:.3f} "
+        f"| {b.simplify_cm:.3f} | {b.optimal_ratio:.2f} | {b.simplify_ratio:.2f} |"
         for b in bounds
     ]
+    return [
+        (
+            f"| take | frames | K | longest gap allowed | longest gap used | {optimum} mean cm | uniform mean cm "
+            f"| simplify mean cm | {optimum} / uniform | simplify / uniform |"
+        ),
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        *rows,
+        (
+            f"| **median** | | | | | {optimal_median:.3f} | {uniform_median:.3f} | {simplify_median:.3f} "
+            f"| {optimal_median / uniform_median:.2f} | {simplify_median / uniform_median:.2f} |"
+        ),
+    ]
+
+
+def banded_excess(exact: list[Bound], banded: list[Bound]) -> np.ndarray:
+    """Take by take, how far the banded optimum lies above the exact one (relative)."""
+    return np.array([b.optimal_cm / e.optimal_cm - 1 for e, b in zip(exact, banded, strict=True)])
+
+
+def banded_check(exact: list[Bound], checks: list[Bound]) -> str:
+    excess = banded_excess(exact, checks)
+    return (
+        f"Banded as below (no gap longer than {BAND_SPACINGS}x F / K frames), the optimum equals the exact "
+        f"one (to 1e-9) on {sum(excess < 1e-9)} of {len(exact)} takes and lies at most {excess.max():.1%} "
+        f"above it; the exact keys' longest gap is up to {max(b.longest_gap / b.spacing for b in exact):.1f}x "
+        "F / K."
+    )
+
+
+def banded_verdict(banded: list[Bound], exact: list[Bound], checks: list[Bound]) -> str:
+    """The goal on the 47 takes by the banded optimum, an upper bound on the true one: it shows
+    the goal reachable, or how much lower the true optimum would have to be."""
+    best = median(b.optimal_cm for b in banded) / median(b.uniform_cm for b in banded)
+    simplify = median(b.simplify_cm for b in banded) / median(b.uniform_cm for b in banded)
+    touching = sum(b.longest_gap == b.band for b in banded)
+    answer = (
+        "reachable: the banded optimum is itself a choice of keys that reaches it"
+        if best <= GOAL_RATIO
+        else "not reached even by the banded optimum"
+    )
+    return (
+        f"**Goal, a median error at most {GOAL_RATIO}x uniform sampling's at {GOAL_RATE:.0%}, on the goal's "
+        f"own {len(banded)} takes: {answer}, {best:.2f}x** (ratio of medians); simplify reaches "
+        f"{simplify:.2f}x. Per take the banded optimum is {median(b.optimal_ratio for b in banded):.2f}x "
+        f"uniform's (median ratio; simplify {median(b.simplify_ratio for b in banded):.2f}); on "
+        f"{sum(b.optimal_ratio <= GOAL_RATIO for b in banded)} of {len(banded)} takes alone is it at or "
+        f"below {GOAL_RATIO}x.\n"
+        f"- In plain words: the banded optimum is the best any keys can do when no two consecutive keys are "
+        f"more than {BAND_SPACINGS} uniform spacings apart. The true optimum can only be lower, and only by "
+        f"using longer gaps: the banded keys use the longest gap allowed on {touching} of {len(banded)} "
+        f"takes, and on the {len(exact)} short takes allowing every gap lowers the optimum by at most "
+        f"{1 - 1 / (1 + banded_excess(exact, checks).max()):.1%}."
+        + (
+            ""
+            if best <= GOAL_RATIO
+            else f" To meet the goal, the median error would have to fall {1 - GOAL_RATIO / best:.0%} below "
+            f"the banded optimum's (simplify's, {1 - GOAL_RATIO / simplify:.0%} below its own)."
+        )
+    )
+
+
+def report(exact: list[Bound], checks: list[Bound], banded: list[Bound], info: dict, seconds: float) -> list[str]:
+    every = exact + checks + banded
+    banded_time = sum(b.seconds for b in banded)
     return [
         SECTION,
         "",
         (
             f"`python benchmarks/bound_keyframes.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit "
-            f"{commit()}; {seconds:.0f} s in all."
+            f"{commit()}; {seconds:.0f} s in all ({WORKERS} processes)."
         ),
         (
             f"motionscope {importlib.metadata.version('motionscope')}; Python {info['python']}, numpy "
@@ -242,31 +358,44 @@ def report(bounds: list[Bound], info: dict, seconds: float) -> list[str]:
         ),
         "",
         (
-            f"{len(bounds)} takes: the Bandai-2 `*_normal_001` takes of at most {MAX_FRAMES} frames (all in "
-            f"section 3 of `# Keyframes quality`). K = round({GOAL_RATE} F) keyframes, the first and last "
-            "frame among them; error: `reconstruction_error`'s mean over every frame and joint (end sites "
-            "included), cm. Optimal: the exact minimum over every choice of K keys, by dynamic programming "
-            "over segments (the rebuild of the frames between two keys depends on those two keys alone); "
-            "checked per take: the segment rebuild is at most "
-            f"{max(b.gap_m for b in bounds):.1e} m from `evaluate.reconstruct` (uniform keys), and "
+            f"K = round({GOAL_RATE} F) keyframes, the first and last frame among them; error: "
+            "`reconstruction_error`'s mean over every frame and joint (end sites included), cm. The "
+            "optimum is found by dynamic programming over segments (the rebuild of the frames between "
+            "two keys depends on those two keys alone); checked per take: the segment rebuild is at most "
+            f"{max(b.gap_m for b in every):.1e} m from `evaluate.reconstruct` (uniform keys), and "
             "`reconstruction_error` of the keys found gives the optimum's mean. Uniform: `uniform_frames`; "
-            "simplify: `simplify_keyframes(motion, count=K)`."
+            "simplify: `simplify_keyframes(motion, count=K)`. Longest gap: the most frames from one key "
+            "to the next."
         ),
         "",
+        "## Exact, on the short takes",
+        "",
         (
-            "| take | frames | K | optimal mean cm | uniform mean cm | simplify mean cm | optimal / uniform "
-            "| simplify / uniform |"
+            f"{len(exact)} takes: the Bandai-2 `*_normal_001` takes of at most {MAX_FRAMES} frames. Optimal: "
+            "the exact minimum over every choice of K keys (every gap allowed: the cost grows as F^3)."
         ),
-        "|---|---:|---:|---:|---:|---:|---:|---:|",
-        *rows,
-        (
-            f"| **median** | | | {optimal_median:.3f} | {uniform_median:.3f} | {simplify_median:.3f} "
-            f"| {optimal_median / uniform_median:.2f} | {simplify_median / uniform_median:.2f} |"
-        ),
+        "",
+        *table(exact, "optimal"),
         "",
         "The median row's ratios are ratios of the medians, the goal's measure.",
         "",
-        f"- {verdict(bounds)}",
+        f"- {verdict(exact, 'best possible keyframes')}",
+        f"- {banded_check(exact, checks)}",
+        "",
+        "## Banded, on the goal's 47 takes",
+        "",
+        (
+            f"{len(banded)} takes, those of section 3 of `# Keyframes quality` (its goal's set), none "
+            f"subsampled. Banded optimal: the minimum over every choice of K keys, any frame a key, "
+            f"with no gap longer than the band, {BAND_SPACINGS}x uniform sampling's F / K frames (rounded up): "
+            f"F x band segment costs instead of F^2 / 2, in {banded_time:.0f} s of process time. It is an upper "
+            "bound on the true optimum (the true optimum can only be lower), and equal to it when the true "
+            "optimum has no gap longer than the band."
+        ),
+        "",
+        *table(banded, "banded optimal"),
+        "",
+        f"- {banded_verdict(banded, exact, checks)}",
     ]
 
 
@@ -275,11 +404,19 @@ def main() -> None:
     parser.add_argument("--write-results", action="store_true", help=f"write the section into {RESULTS.name}")
     args = parser.parse_args()
     began = time.perf_counter()
-    bounds = []
+    exact, checks = [], []
     for take, motion in short_takes():
-        bounds.append(bound(motion, take))
-        print(f"{take}: {bounds[-1].seconds:.1f} s", file=sys.stderr, flush=True)
-    text = "\n".join(report(bounds, machine(), time.perf_counter() - began))
+        exact.append(bound(motion, take))
+        checks.append(bound(motion, take, BAND_SPACINGS))
+        print(f"{take}: {exact[-1].seconds:.1f} s exact, {checks[-1].seconds:.1f} s banded", file=sys.stderr, flush=True)
+    entries = goal_takes()
+    with multiprocessing.Pool(WORKERS) as pool:  # the longest collections (the last) first, to share the work
+        banded = []
+        for result in pool.imap(goal_take_bound, entries[::-1]):
+            banded.append(result)
+            print(f"{result.take}: {result.seconds:.1f} s banded", file=sys.stderr, flush=True)
+    banded.reverse()
+    text = "\n".join(report(exact, checks, banded, machine(), time.perf_counter() - began))
     print(text)
     if args.write_results:
         write_section(text)

@@ -187,7 +187,7 @@ def test_beats_uniform_sampling_on_real_takes(real_ratios):
 
 
 @pytest.mark.xfail(strict=True, reason="the issue's goal is not met: median 0.83 here, 0.81x over "
-                   "47 takes; the best possible keyframes reach 0.58x on short Bandai takes "
-                   "(benchmarks/bound_keyframes.py), so it is open work, not out of reach")
+                   "47 takes, where the best keyframes found by dynamic programming reach only "
+                   "0.73x (benchmarks/bound_keyframes.py)")
 def test_issue_goal_on_real_takes(real_ratios):
     assert np.median(real_ratios) <= 0.6

@@ -59,9 +59,9 @@ layer costs accuracy: a static state sits in the middle of its pause, where a ke
 and splits are confined to candidates while a segment has them (pass candidates with no frames
 to simplify without layers). On the demo, bone angles barely see the side bends and rebuild it
 4x worse than evenly spaced keys at 10 %, positions 0.83x. How far a choice of keyframes can
-go: ``benchmarks/bound_keyframes.py`` finds the best possible ones exactly (dynamic
-programming) on nine short Bandai takes: 0.58x uniform's error comparing medians, 0.74x as
-the median per-take ratio, where this method reaches 0.72x and 0.95x.
+go: ``benchmarks/bound_keyframes.py`` finds the best ones by dynamic programming: on the 47
+takes of the keyframe benchmark, 0.73x uniform's error comparing medians (this method 0.81x);
+exactly on nine short Bandai takes, 0.58x (this method 0.72x).
 
 Speed: a 10,000-frame, 38-joint take at 10 % takes 37 ms with the candidates given (56 ms
 finding them with ``robust_keyframes``); 29 and 64 ms at 5 and 20 %. A segment costs two
