@@ -95,8 +95,10 @@ def info(
     as_json: Annotated[bool, typer.Option("--json", help="Print the facts as JSON.")] = False,
     load_options: dict | None = None,
 ) -> None:
-    """Format, frames, fps, duration, joints, body roles, source up axis and units (and how
-    they were decided), standing height."""
+    """Facts about a motion: frames, fps, joints, body roles, up axis, units, height.
+
+    The up axis, units and fps are given with how each was decided (read, inferred, given).
+    """
     facts = motion_info(load(path, **load_options))
     if as_json:
         typer.echo(json.dumps(facts, indent=2))
@@ -155,9 +157,11 @@ def features(
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.csv or OUT.parquet")],
     load_options: dict | None = None,
 ) -> None:
-    """Every feature per frame: hand directions, body front, yaw, back-to-hand vectors,
-    symmetry measures, bone angles with velocities and accelerations, hand speeds
-    (columns: docs/features.md)."""
+    """Every feature per frame as a table (columns: docs/features.md).
+
+    Hand directions, body front, yaw, back-to-hand vectors, symmetry measures, bone angles
+    with velocities and accelerations, hand speeds.
+    """
     from motionscope.features.table import feature_table
 
     motion = load(path, **load_options)
@@ -235,8 +239,10 @@ def keyframes(
     output: Annotated[Path | None, typer.Option("-o", "--output", help="Write OUT.json or OUT.csv")] = None,
     load_options: dict | None = None,
 ) -> None:
-    """Keyframes: static states (pauses), action states (largest motion between them), and
-    for simplify the frames that follow the motion's curves (Xiao et al.)."""
+    """Keyframes: pauses (static), largest motion between them (action), and more.
+
+    Method simplify (Xiao et al.) also keeps the frames that follow the motion's curves.
+    """
     from motionscope.keyframes import extract_keyframes
 
     found = extract_keyframes(load(path, **load_options), method, rate=rate, count=count)
