@@ -259,3 +259,9 @@ def bone_angle_rates(
             smoothed = filtfilt(b, a, raw, axis=0, padlen=_padding(smoothing, fps, len(raw)))
         velocity, acceleration = _differences(smoothed, fps)
     return BoneAngles(names, smoothed, velocity, acceleration, raw, smoothing, fps)
+
+
+def pose_speed(rates: BoneAngles) -> np.ndarray:
+    """``(F,)`` deg/s: how fast the whole posture changes, the norm of every bone's angular
+    velocity (the curve the keyframe figure and the viewer's timeline draw)."""
+    return np.linalg.norm(rates.velocity_deg_s, axis=1)

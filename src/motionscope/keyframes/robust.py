@@ -45,7 +45,7 @@ from collections.abc import Mapping
 import numpy as np
 from scipy.signal import find_peaks
 
-from motionscope.features.angles import Smoothing, bone_angle_rates
+from motionscope.features.angles import Smoothing, bone_angle_rates, pose_speed
 from motionscope.keyframes.candidates import (
     bone_parameters,
     covering,
@@ -140,11 +140,11 @@ def robust_keyframes(
         ValueError: a bone has zero length in some frame.
     """
     rates = bone_angle_rates(motion, bones, smoothing)
-    pose_speed = np.linalg.norm(rates.velocity_deg_s, axis=1)
+    speed = pose_speed(rates)
     hands = np.maximum(*(chord_speed(motion, side, hand_window_s) for side in ("left", "right")))
-    pose_scale = max(take_scale(pose_speed, scale_quantile), pose_scale_floor_deg_s)
+    pose_scale = max(take_scale(speed, scale_quantile), pose_scale_floor_deg_s)
     hand_scale = max(take_scale(hands, scale_quantile), hand_scale_floor * motion.height_m)
-    level = motion_level(pose_speed, hands, pose_scale, hand_scale)
+    level = motion_level(speed, hands, pose_scale, hand_scale)
     stillness = np.clip(1 - level / still, 0, None)
     runs = pauses(stillness > 0, frames_in(merge_s, motion.fps))
     turns = reversals(level, covering(runs, motion.frames), reversal_depth, reversal_ceiling)

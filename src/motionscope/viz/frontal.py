@@ -42,7 +42,7 @@ def draw(fig: Figure, motion: Motion, window: range) -> None:
     mark_ends(plane_ax, left, LEFT, "left_hand")
     plane_ax.plot(0, 0, "+", color="black", markersize=10, label="back")
     plane_ax.set_aspect("equal", adjustable="datalim")
-    plane_ax.set(title="frontal plane, seen from behind", xlabel="Y (m), + = body's left",
+    plane_ax.set(title="frontal plane, seen from the front", xlabel="Y (m), + = body's left",
                  ylabel="Z (m), up from the back")
     plane_ax.grid(alpha=0.3)
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from motionscope.features.angles import bone_angle_rates
+from motionscope.features.angles import bone_angle_rates, pose_speed
 from motionscope.features.facing import face_front
 from motionscope.keyframes import Keyframes
 from motionscope.keyframes.robust import POSE_SMOOTHING
@@ -31,7 +31,7 @@ KIND_STYLE = {  # kind -> (colour, marker): Okabe-Ito blue and vermilion, grey f
 
 def draw(fig: Figure, motion: Motion, window: range, keyframes: Keyframes) -> None:
     rates = bone_angle_rates(motion, smoothing=POSE_SMOOTHING)
-    pose_speed = np.linalg.norm(rates.velocity_deg_s, axis=1)
+    speed = pose_speed(rates)
     shown = slice(window.start, window.stop)
     times = motion.times[shown]
     inside = (keyframes.frames >= window.start) & (keyframes.frames < window.stop)
@@ -39,11 +39,11 @@ def draw(fig: Figure, motion: Motion, window: range, keyframes: Keyframes) -> No
 
     speed_ax, bones_ax, strip_ax = fig.subplots(3, 1, height_ratios=(1.1, 0.9, 1.5))
     speed_ax.sharex(bones_ax)
-    speed_ax.plot(times, pose_speed[shown], color="0.2", linewidth=1.2, label="pose speed")
+    speed_ax.plot(times, speed[shown], color="0.2", linewidth=1.2, label="pose speed")
     for kind, (colour, marker) in KIND_STYLE.items():
         at = frames[kinds == kind]
         if len(at):
-            speed_ax.plot(at / motion.fps, pose_speed[at], marker, color=colour, markersize=8,
+            speed_ax.plot(at / motion.fps, speed[at], marker, color=colour, markersize=8,
                           linestyle="", label=f"{kind} ({len(at)})", gid=f"keyframes.{kind}")
             for ax in (speed_ax, bones_ax):
                 ax.vlines(at / motion.fps, 0, 1, transform=ax.get_xaxis_transform(), color=colour,
