@@ -231,3 +231,17 @@ def test_a_non_finite_value_is_named_by_frame_and_channel(tmp_path):
     path.write_text("\n".join(lines) + "\n")
     with pytest.raises(MotionFormatError, match=r"nan.bvh frame 2: Zrotation of joint 'A' is nan: expected a finite number"):
         motionscope.load(path)
+
+
+def test_a_joint_name_with_spaces_runs_to_the_end_of_its_line(tmp_path):
+    text, values = chain_bvh("ZXY", frames=3)
+    text = text.replace("JOINT B", "JOINT Left Fore Arm", 1).replace("JOINT C\n", "JOINT <img src=x onerror=alert(1)>\n", 1)
+    path = tmp_path / "named.bvh"
+    path.write_text(text)
+    motion = motionscope.load(path)
+    assert motion.skeleton.names[:4] == ("Hips", "A", "Left Fore Arm", "Left Fore Arm_end")
+    assert "<img src=x onerror=alert(1)>" in motion.skeleton.names
+    write_bvh(tmp_path / "again.bvh", motion.skeleton, motion.channel_values, motion.fps)
+    again = motionscope.load(tmp_path / "again.bvh")
+    assert again.skeleton.names == motion.skeleton.names
+    np.testing.assert_allclose(again.channel_values, values, atol=1e-6)

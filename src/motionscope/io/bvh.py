@@ -103,6 +103,8 @@ def _parse_hierarchy(path: Path, text: str) -> Skeleton:
             name, line = take()
             if name in ("{", "}"):
                 raise MotionFormatError(path, "expected a joint name", line=line)
+            while position < len(tokens) and tokens[position][1] == line and peek() != "{":
+                name += " " + take()[0]  # a name with spaces runs to the end of its line
             if name in seen:
                 raise MotionFormatError(
                     path, f"duplicate joint name '{name}' (first at line {seen[name]})", line=line
