@@ -265,6 +265,37 @@ def keyframes(
     )
 
 
+@app.command()
+@user_errors
+@reads_motion
+def view(
+    path: MotionPath,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="The HTML file (default: PATH with .html).")] = None,
+    method: Annotated[str, typer.Option("--method", help="Keyframes to mark: paper, robust or simplify.")] = "robust",
+    open_page: Annotated[bool, typer.Option("--open", help="Open it in the default browser.")] = False,
+    load_options: dict | None = None,
+) -> None:
+    """The interactive viewer: one HTML file that works offline in any browser."""
+    from motionscope.keyframes import extract_keyframes
+    from motionscope.view import write_viewer
+
+    motion = load(path, **load_options)
+    page = write_viewer(motion, output or path.with_suffix(".html"), extract_keyframes(motion, method))
+    typer.echo(f"wrote {page}")
+    show(page, open_page)
+
+
+def show(page: Path, open_page: bool) -> None:
+    """Open ``page`` in the default browser if asked, else say how to."""
+    if open_page:
+        import webbrowser
+
+        if webbrowser.open(page.resolve().as_uri()):
+            return
+        typer.echo("no browser found here:", err=True)
+    typer.echo(f"open {page.resolve().as_uri()} in a browser to see it")
+
+
 def parse_frames(text: str | None, option: str = "--frames") -> tuple[int | None, int | None] | None:
     """``"A:B"`` -> (A, B): frames A to B-1, 0-based; either side may be left empty."""
     if text is None:
@@ -305,9 +336,11 @@ def plot(
 @user_errors
 def demo(
     output: Annotated[Path, typer.Option("-o", "--output", help="Folder to write the demo into.")] = Path("motionscope-demo"),
+    open_page: Annotated[bool, typer.Option("--open", help="Open the viewer in the default browser.")] = False,
 ) -> None:
-    """Write the built-in demo routine (a radio-calisthenics-like take) with its figures."""
+    """Write the built-in demo routine (a radio-calisthenics-like take), its figures and viewer."""
     from motionscope.demo import routine, write_demo
+    from motionscope.view import write_viewer
     from motionscope.viz import KINDS, plot as draw, save_figure
 
     bvh = write_demo(output)
@@ -318,7 +351,11 @@ def demo(
     for kind in KINDS:
         figure = save_figure(draw(motion, kind, frames=windows.get(kind)), output / f"demo-{kind}.png")
         typer.echo(f"wrote {figure}")
-    print_info(motion_info(load(bvh)), Console())
+    recorded = load(bvh)
+    page = write_viewer(recorded, output / "demo.html")
+    typer.echo(f"wrote {page}")
+    print_info(motion_info(recorded), Console())
+    show(page, open_page)
 
 
 def main() -> None:

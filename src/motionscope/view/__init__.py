@@ -1,0 +1,34 @@
+"""The interactive viewer: one self-contained HTML file showing a take's stick figure, hand
+directions and direction sphere, frontal-plane symmetry, pose speed and keyframes on one
+timeline."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from motionscope.io.atomic import atomic_output
+from motionscope.keyframes import Keyframes, extract_keyframes
+from motionscope.motion import Motion
+from motionscope.view.page import viewer_html
+from motionscope.view.payload import viewer_payload
+
+__all__ = ["write_viewer", "viewer_html", "viewer_payload"]
+
+
+def write_viewer(
+    motion: Motion,
+    path: str | os.PathLike[str],
+    keyframes: Keyframes | None = None,
+    name: str | None = None,
+) -> Path:
+    """Write the viewer of ``motion`` to ``path`` (atomically) and return the path.
+
+    ``keyframes``: those to mark (default: ``extract_keyframes(motion, "robust")``); ``name``:
+    the title shown (default: the source file's name).
+    """
+    keyframes = keyframes if keyframes is not None else extract_keyframes(motion, "robust")
+    page = viewer_html(viewer_payload(motion, keyframes, name))
+    with atomic_output(path) as handle:
+        handle.write(page)
+    return Path(path)

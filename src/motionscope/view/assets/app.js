@@ -1,0 +1,210 @@
+// The page: the header, the controls and keyboard, every panel drawn for the current frame,
+// and window.motionscope for scripts and tests.
+
+const take = loadTake(JSON.parse(document.getElementById("motionscope-data").textContent));
+const $ = (id) => document.getElementById(id);
+let colours = readColours();
+let facing = false;
+
+function fact(list, name, value) {
+  const item = document.createElement("div"), term = document.createElement("dt"), detail = document.createElement("dd");
+  term.textContent = name; detail.textContent = value;
+  item.append(term, detail); list.append(item);
+}
+
+const signed = (value, digits) => `${value >= 0 ? "+" : "−"}${Math.abs(value).toFixed(digits)}`;
+
+function fillHeader() {
+  $("file-name").textContent = take.name;
+  fact($("facts"), "frames", `${take.frames}`);
+  fact($("facts"), "rate", `${+take.fps.toFixed(3)} fps`);
+  fact($("facts"), "duration", `${take.durationS.toFixed(2)} s`);
+  fact($("facts"), "height", `${take.heightM.toFixed(2)} m`);
+  const counts = {};
+  for (const { kind } of take.keyframes) counts[kind] = (counts[kind] || 0) + 1;
+  fact($("facts"), `keyframes (${take.keyframeMethod})`,
+    Object.entries(counts).map(([kind, n]) => `${n} ${kind}`).join(", ") || "none");
+  const s = take.symmetry, list = $("symmetry");
+  const number = (value, format) => (value === null || value === undefined ? "n/a" : format(value));
+  fact(list, "symmetry index", number(s.symmetry_index, (v) => `${v.toFixed(2)} (1 = mirror-symmetric)`));
+  fact(list, "mean |z_R − z_L|", number(s.mean_abs_height_diff_m, (v) => `${v.toFixed(3)} m`));
+  fact(list, "mirror distance", number(s.mean_mirror_distance_m, (v) => `${v.toFixed(3)} m (${s.mean_mirror_distance_rel.toFixed(2)} arm)`));
+  fact(list, "lag", number(s.lag_s, (v) => `${signed(v, 2)} s${v > 0 ? " (left lags)" : v < 0 ? " (right lags)" : ""}`));
+  $("skeleton-summary").textContent = `Skeleton: ${take.joints} joints (${take.bones.length} bones drawn)`;
+  const roleOf = {};
+  for (const [role, joint] of Object.entries(take.roles)) (roleOf[joint] = roleOf[joint] || []).push(role);
+  take.jointNames.forEach((name, j) => {
+    const item = document.createElement("li");
+    item.textContent = name;
+    if (roleOf[j]) {
+      const role = document.createElement("span");
+      role.className = "role"; role.textContent = ` (${roleOf[j].join(", ")})`;
+      item.append(role);
+    }
+    $("joint-list").append(item);
+  });
+  $("trail-note").textContent = `dots: one per frame, last ${TRAIL_S} s`;
+  $("strip-note").textContent = take.keyframes.length ? "click a pose to go to it" : "no keyframes found";
+}
+
+const camera = new OrbitCamera({ distance: 1.7 * take.heightM + 0.8 });
+const frontal = new FrontalPlot(take);
+let figureScreen = [];
+const player = new Player(take, render);
+const timeline = new Timeline(take, $("timeline-canvas"), $("markers"), player);
+const strip = new KeyframeStrip(take, $("strip"), player);
+
+/** Face the camera three-quarters to the body's front, as it faces at the first frame. */
+function homeView() {
+  const front = facing ? [1, 0] : vectorAt(take.directions.world.front, 0);
+  camera.home.azimuth = Math.atan2(front[1], front[0]) - 0.5;
+}
+
+function render() {
+  const frame = player.frame;
+  figureScreen = drawFigure({ ...fitCanvas($("figure")), take, frame, faced: facing, camera, colours });
+  const speeds = drawSphere({ ...fitCanvas($("sphere")), take, frame, faced: facing, camera, colours });
+  const plane = frontal.draw({ ...fitCanvas($("frontal")), frame, colours });
+  timeline.draw({ ...fitCanvas($("timeline-canvas")), frame, colours });
+  timeline.mark.set(frame);
+  strip.highlight(frame);
+  const arm = take.frontal.armLengthM;
+  const higher = Math.abs(plane.heightDiffM) < 0.005 ? "level" : plane.heightDiffM > 0 ? "right hand higher" : "left hand higher";
+  $("height-diff").replaceChildren(readout("height difference z_R − z_L ", `${signed(plane.heightDiffM, 3)} m`),
+    ` (${signed(plane.heightDiffM / arm, 2)} arm, ${higher}) · mirror distance `, bold(`${plane.mirrorDistanceM.toFixed(3)} m`));
+  $("sphere-readout").replaceChildren(readout("turning: right ", `${speeds.right.toFixed(0)} °/s`), " · left ", bold(`${speeds.left.toFixed(0)} °/s`));
+  $("clock").replaceChildren(readout("", `${(frame / take.fps).toFixed(2)} s`), ` / ${take.durationS.toFixed(2)} s · frame `,
+    bold(`${frame}`), ` / ${take.frames - 1}`);
+  $("play").textContent = player.playing ? "❚❚" : "▶";
+  $("play").setAttribute("aria-label", player.playing ? "pause" : "play");
+  $("loop").setAttribute("aria-pressed", String(player.loop !== null));
+  $("loop").textContent = player.loop ? `loop ${(player.loop[0] / take.fps).toFixed(2)}–${(player.loop[1] / take.fps).toFixed(2)} s` : "loop segment";
+  $("speed").value = String(player.speed);
+}
+
+function bold(text) {
+  const element = document.createElement("b");
+  element.textContent = text;
+  return element;
+}
+
+function readout(label, value) {
+  const fragment = document.createDocumentFragment();
+  fragment.append(label, bold(value));
+  return fragment;
+}
+
+/** The keyframe after (direction +1) or before (-1) the current frame. */
+function keyframeFrom(direction) {
+  const frames = take.keyframes.map((k) => k.frame);
+  const found = direction > 0 ? frames.find((f) => f > player.frame) : frames.reverse().find((f) => f < player.frame);
+  if (found !== undefined) player.seek(found);
+}
+
+/** Loop between the static keyframes around the current frame (the whole take without them). */
+function loopSegment() {
+  if (player.loop) { player.setLoop(null); return; }
+  const statics = take.keyframes.filter((k) => k.kind === "static").map((k) => k.frame);
+  const start = [...statics].reverse().find((f) => f <= player.frame) ?? 0;
+  const end = statics.find((f) => f > player.frame) ?? take.frames - 1;
+  if (end > start) player.setLoop([start, end]);
+}
+
+function setFacing(value) {
+  facing = Boolean(value);
+  $("facing").checked = facing;
+  camera.pan = [0, 0, 0];
+  homeView();
+  render();
+}
+
+function stepSpeed(direction) {
+  const next = SPEEDS[SPEEDS.indexOf(player.speed) + direction];
+  if (next !== undefined) player.setSpeed(next);
+}
+
+function onKey(event) {
+  if (event.target instanceof HTMLSelectElement || event.ctrlKey || event.metaKey || event.altKey) return;
+  const second = Math.max(1, Math.round(take.fps));
+  const actions = {
+    " ": () => player.toggle(),
+    ArrowRight: () => player.step(event.shiftKey ? second : 1),
+    ArrowLeft: () => player.step(event.shiftKey ? -second : -1),
+    Home: () => player.seek(0),
+    End: () => player.seek(take.frames - 1),
+    "]": () => keyframeFrom(1), PageDown: () => keyframeFrom(1),
+    "[": () => keyframeFrom(-1), PageUp: () => keyframeFrom(-1),
+    l: loopSegment, L: loopSegment,
+    Escape: () => player.setLoop(null),
+    f: () => setFacing(!facing), F: () => setFacing(!facing),
+    "-": () => stepSpeed(-1), "+": () => stepSpeed(1), "=": () => stepSpeed(1),
+  };
+  const action = actions[event.key];
+  if (!action) return;
+  event.preventDefault();
+  action();
+}
+
+function wire() {
+  $("play").addEventListener("click", () => player.toggle());
+  $("step-back").addEventListener("click", () => player.step(-1));
+  $("step-forward").addEventListener("click", () => player.step(1));
+  $("prev-key").addEventListener("click", () => keyframeFrom(-1));
+  $("next-key").addEventListener("click", () => keyframeFrom(1));
+  $("loop").addEventListener("click", loopSegment);
+  $("speed").addEventListener("change", (event) => player.setSpeed(event.target.value));
+  $("facing").addEventListener("change", (event) => setFacing(event.target.checked));
+  document.addEventListener("keydown", onKey);
+  attachOrbitControls($("figure"), camera, render);
+  attachOrbitControls($("sphere"), camera, render, { orbitOnly: true });
+  const tooltip = $("tooltip");
+  $("figure").addEventListener("pointermove", (event) => {
+    const box = $("figure").getBoundingClientRect();
+    const joint = event.buttons ? -1 : nearestJoint(figureScreen, event.clientX - box.left, event.clientY - box.top, 8);
+    tooltip.hidden = joint < 0;
+    if (joint >= 0) {
+      tooltip.textContent = take.jointNames[joint];
+      tooltip.style.left = `${figureScreen[joint][0] + 10}px`;
+      tooltip.style.top = `${figureScreen[joint][1] - 24}px`;
+    }
+  });
+  $("figure").addEventListener("pointerleave", () => { tooltip.hidden = true; });
+  new ResizeObserver(() => render()).observe($("panels"));
+  matchMedia("(prefers-color-scheme: dark)").addEventListener("change", () => {
+    colours = readColours();
+    strip.draw(colours);
+    render();
+  });
+}
+
+fillHeader();
+homeView();
+camera.reset();
+wire();
+strip.draw(colours);
+render();
+
+window.motionscope = Object.freeze({
+  ready: true,
+  get frame() { return player.frame; },
+  frames: take.frames,
+  fps: take.fps,
+  jointNames: Object.freeze([...take.jointNames]),
+  keyframes: Object.freeze(take.keyframes.map((k) => Object.freeze({ ...k }))),
+  get playing() { return player.playing; },
+  get speed() { return player.speed; },
+  set speed(value) { player.setSpeed(value); },
+  get facing() { return facing; },
+  set facing(value) { setFacing(value); },
+  get loop() { return player.loop ? [...player.loop] : null; },
+  set loop(span) { player.setLoop(span); },
+  seek: (frame) => player.seek(frame),
+  step: (frames) => player.step(frames),
+  play: () => player.play(),
+  pause: () => player.pause(),
+  nextKeyframe: () => keyframeFrom(1),
+  previousKeyframe: () => keyframeFrom(-1),
+  /** Every joint's [x, y, z] in metres at `frame`; `faced`: facing-normalized. */
+  pose: (frame, faced = false) => Array.from({ length: take.joints },
+    (_, j) => jointAt(faced ? take.positions.faced : take.positions.world, take.joints, frame, j)),
+});

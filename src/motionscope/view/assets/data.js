@@ -1,0 +1,74 @@
+// The payload (see motionscope/view/payload.py) decoded into typed arrays, and the
+// facing-normalized copies of the figure and the directions.
+
+/** Float32Array of an entry {dtype, shape, data[, step, origin]}: int16 as origin + step * q. */
+function decodeArray(entry) {
+  const text = atob(entry.data);
+  const bytes = new Uint8Array(text.length);
+  for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
+  if (entry.dtype === "float32") return new Float32Array(bytes.buffer);
+  const steps = new Int16Array(bytes.buffer);
+  const out = new Float32Array(steps.length);
+  const width = entry.origin.length;
+  for (let i = 0; i < steps.length; i++) out[i] = entry.origin[i % width] + entry.step * steps[i];
+  return out;
+}
+
+/** Points (N*3, per frame `perFrame` of them) turned about Z by -heading[f] after removing
+ * `centre(f)` horizontally: the face-front transform of motionscope.features.facing. */
+function turnedToFront(points, heading, perFrame, centre) {
+  const out = new Float32Array(points.length);
+  for (let f = 0; f < heading.length; f++) {
+    const c = Math.cos(heading[f]), s = Math.sin(heading[f]);
+    const [cx, cy] = centre ? centre(f) : [0, 0];
+    for (let k = 0; k < perFrame; k++) {
+      const i = (f * perFrame + k) * 3;
+      const x = points[i] - cx, y = points[i + 1] - cy;
+      out[i] = c * x + s * y;
+      out[i + 1] = -s * x + c * y;
+      out[i + 2] = points[i + 2];
+    }
+  }
+  return out;
+}
+
+/** The take: metres, canonical frame (Z up), flat arrays indexed [frame][joint][xyz]. */
+function loadTake(payload) {
+  const frames = payload.frames, joints = payload.joints.length;
+  const world = decodeArray(payload.positions);
+  const heading = decodeArray(payload.heading_rad);
+  const waist = payload.roles.waist;
+  const waistAt = (f) => [world[(f * joints + waist) * 3], world[(f * joints + waist) * 3 + 1]];
+  const directions = {};
+  for (const name of ["right", "left", "front"]) directions[name] = decodeArray(payload.directions[name]);
+  const facedDirections = {};
+  for (const name of ["right", "left", "front"]) facedDirections[name] = turnedToFront(directions[name], heading, 1);
+  let floor = Infinity;
+  for (let i = 2; i < world.length; i += 3) floor = Math.min(floor, world[i]);
+  const keyframes = payload.keyframes.frames.map((frame, i) => ({ frame, kind: payload.keyframes.kinds[i] }));
+  return {
+    name: payload.name, format: payload.format, frames, fps: payload.fps,
+    durationS: payload.duration_s, heightM: payload.height_m,
+    jointNames: payload.joints, roles: payload.roles, bones: payload.bones, joints,
+    positions: { world, faced: turnedToFront(world, heading, joints, waistAt) },
+    directions: { world: directions, faced: facedDirections },
+    frontal: {
+      right: decodeArray(payload.frontal.right), left: decodeArray(payload.frontal.left),
+      armLengthM: payload.frontal.arm_length_m,
+    },
+    poseSpeed: decodeArray(payload.pose_speed_deg_s),
+    keyframes, keyframeMethod: payload.keyframes.method, symmetry: payload.symmetry,
+    floorZ: floor,
+  };
+}
+
+/** [x, y, z] of joint j at frame f in a flat positions array. */
+function jointAt(positions, joints, f, j) {
+  const i = (f * joints + j) * 3;
+  return [positions[i], positions[i + 1], positions[i + 2]];
+}
+
+/** [x, y, z] of the f-th vector in a flat (F*3) array. */
+function vectorAt(vectors, f) {
+  return [vectors[f * 3], vectors[f * 3 + 1], vectors[f * 3 + 2]];
+}

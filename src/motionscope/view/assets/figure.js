@@ -1,0 +1,88 @@
+// The 3-D view: the stick figure on a floor grid, the hands' pointing directions (red right,
+// green left) and the body front (blue), seen through the orbit camera.
+
+const GRID_STEP_M = 0.5;
+const GRID_HALF_M = 3;
+
+/** Where the camera looks at frame f: above the waist, at half the body's height. */
+function figureTarget(take, positions, f) {
+  const waist = jointAt(positions, take.joints, f, take.roles.waist);
+  return [waist[0], waist[1], take.floorZ + 0.5 * take.heightM];
+}
+
+function drawFloor(ctx, project, centre, floorZ, colours) {
+  const x0 = Math.round(centre[0] / GRID_STEP_M) * GRID_STEP_M, y0 = Math.round(centre[1] / GRID_STEP_M) * GRID_STEP_M;
+  ctx.strokeStyle = colours.grid; ctx.lineWidth = 1;
+  ctx.beginPath();
+  for (let k = -GRID_HALF_M; k <= GRID_HALF_M + 1e-9; k += GRID_STEP_M) {
+    for (const [a, b] of [
+      [[x0 + k, y0 - GRID_HALF_M, floorZ], [x0 + k, y0 + GRID_HALF_M, floorZ]],
+      [[x0 - GRID_HALF_M, y0 + k, floorZ], [x0 + GRID_HALF_M, y0 + k, floorZ]],
+    ]) {
+      // Split each line so a part behind the eye does not hide the rest.
+      let previous = null;
+      for (let t = 0; t <= 1.0001; t += 0.125) {
+        const p = project([a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, floorZ]);
+        if (p && previous) { ctx.moveTo(previous[0], previous[1]); ctx.lineTo(p[0], p[1]); }
+        previous = p;
+      }
+    }
+  }
+  ctx.stroke();
+}
+
+/** Draw frame f; returns the joints' screen points [x, y, depth] (or null) for hit-testing. */
+function drawFigure({ ctx, width, height, take, frame, faced, camera, colours }) {
+  const positions = faced ? take.positions.faced : take.positions.world;
+  const directions = faced ? take.directions.faced : take.directions.world;
+  const target = figureTarget(take, positions, frame);
+  const project = camera.projector(width, height, target);
+  ctx.clearRect(0, 0, width, height);
+  drawFloor(ctx, project, target, take.floorZ, colours);
+
+  const screen = [];
+  for (let j = 0; j < take.joints; j++) screen.push(project(jointAt(positions, take.joints, frame, j)));
+  // The shadow on the floor, then the bones.
+  ctx.strokeStyle = colours.grid; ctx.lineWidth = 3; ctx.lineCap = "round";
+  ctx.beginPath();
+  for (const [parent, child] of take.bones) {
+    const a = jointAt(positions, take.joints, frame, parent), b = jointAt(positions, take.joints, frame, child);
+    const pa = project([a[0], a[1], take.floorZ]), pb = project([b[0], b[1], take.floorZ]);
+    if (pa && pb) { ctx.moveTo(pa[0], pa[1]); ctx.lineTo(pb[0], pb[1]); }
+  }
+  ctx.stroke();
+  ctx.strokeStyle = colours.bone; ctx.lineWidth = 3.5;
+  ctx.beginPath();
+  for (const [parent, child] of take.bones) {
+    const a = screen[parent], b = screen[child];
+    if (a && b) { ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); }
+  }
+  ctx.stroke();
+  const head = screen[take.roles.head];
+  if (head) {
+    ctx.fillStyle = colours.bone;
+    ctx.beginPath(); ctx.arc(head[0], head[1], Math.max(3, project.focal * 0.05 * take.heightM / head[2]), 0, 2 * Math.PI); ctx.fill();
+  }
+
+  const length = 0.28 * take.heightM;
+  const arrow = (from, vector, colour) => {
+    const a = project(from);
+    const b = project([from[0] + vector[0] * length, from[1] + vector[1] * length, from[2] + vector[2] * length]);
+    if (a && b) drawArrow(ctx, a, b, colour, 3, 10);
+  };
+  arrow(jointAt(positions, take.joints, frame, take.roles.right_wrist), vectorAt(directions.right, frame), colours.right);
+  arrow(jointAt(positions, take.joints, frame, take.roles.left_wrist), vectorAt(directions.left, frame), colours.left);
+  arrow(jointAt(positions, take.joints, frame, take.roles.waist), vectorAt(directions.front, frame), colours.front);
+  return screen;
+}
+
+/** The joint nearest (x, y) within `radius` px, or -1. */
+function nearestJoint(screen, x, y, radius) {
+  let best = -1, bestDistance = radius;
+  screen.forEach((p, j) => {
+    if (!p) return;
+    const distance = Math.hypot(p[0] - x, p[1] - y);
+    if (distance < bestDistance) { best = j; bestDistance = distance; }
+  });
+  return best;
+}

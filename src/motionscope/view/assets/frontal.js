@@ -1,0 +1,113 @@
+// The frontal plane of the facing-normalized body, seen from the front: each hand's
+// back-to-hand vector (Y across, + = the body's left; Z up; the back at the origin), the left
+// hand mirrored (-y, z) dashed so a mirror-symmetric movement lies on the right hand's trace.
+// The whole take is drawn faintly once (cached); each frame adds the trailing window and the
+// current points.
+
+class FrontalPlot {
+  constructor(take) {
+    this.take = take;
+    this.cache = null;  // {canvas, key}
+    let low = [Infinity, Infinity], high = [-Infinity, -Infinity];
+    const { right, left } = take.frontal;
+    for (let i = 0; i < right.length; i += 3) {
+      for (const [y, z] of [[right[i + 1], right[i + 2]], [left[i + 1], left[i + 2]], [-left[i + 1], left[i + 2]]]) {
+        low = [Math.min(low[0], y), Math.min(low[1], z)];
+        high = [Math.max(high[0], y), Math.max(high[1], z)];
+      }
+    }
+    const pad = 0.08 * take.frontal.armLengthM;
+    this.low = [Math.min(low[0], 0) - pad, Math.min(low[1], 0) - pad];
+    this.high = [Math.max(high[0], 0) + pad, Math.max(high[1], 0) + pad];
+  }
+
+  /** (y, z) metres -> CSS pixels, equal scale on both axes, for a width x height canvas. */
+  mapping(width, height) {
+    const margin = { left: 34, right: 30, top: 16, bottom: 30 };
+    const spanY = this.high[0] - this.low[0], spanZ = this.high[1] - this.low[1];
+    const scale = Math.min((width - margin.left - margin.right) / spanY, (height - margin.top - margin.bottom) / spanZ);
+    const ox = margin.left + ((width - margin.left - margin.right) - spanY * scale) / 2;
+    const oy = margin.top + ((height - margin.top - margin.bottom) - spanZ * scale) / 2;
+    const map = (y, z) => [ox + (y - this.low[0]) * scale, oy + (this.high[1] - z) * scale];
+    map.scale = scale;
+    return map;
+  }
+
+  trace(ctx, map, vectors, first, last, sign) {
+    ctx.beginPath();
+    for (let f = first; f <= last; f++) {
+      const p = map(sign * vectors[f * 3 + 1], vectors[f * 3 + 2]);
+      if (f === first) ctx.moveTo(p[0], p[1]); else ctx.lineTo(p[0], p[1]);
+    }
+    ctx.stroke();
+  }
+
+  drawBackground(width, height, colours) {
+    const key = `${width}x${height}x${window.devicePixelRatio}x${colours.fg}`;
+    if (this.cache && this.cache.key === key) return this.cache.canvas;
+    const canvas = document.createElement("canvas");
+    const ratio = window.devicePixelRatio || 1;
+    canvas.width = Math.round(width * ratio); canvas.height = Math.round(height * ratio);
+    const ctx = canvas.getContext("2d");
+    ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
+    const map = this.mapping(width, height);
+    const tick = [0.1, 0.2, 0.25, 0.5, 1].find((step) => step * map.scale >= 36) || 1;
+    ctx.font = "10px system-ui, sans-serif"; ctx.fillStyle = colours.muted; ctx.strokeStyle = colours.grid; ctx.lineWidth = 1;
+    for (let y = Math.ceil(this.low[0] / tick) * tick; y <= this.high[0]; y += tick) {
+      const [x] = map(y, 0);
+      ctx.globalAlpha = Math.abs(y) < 1e-9 ? 1 : 0.45;
+      ctx.beginPath(); ctx.moveTo(x, map(0, this.high[1])[1]); ctx.lineTo(x, map(0, this.low[1])[1]); ctx.stroke();
+      ctx.globalAlpha = 1; ctx.textAlign = "center"; ctx.fillText(y.toFixed(tick < 0.25 ? 1 : 2), x, height - 17);
+    }
+    for (let z = Math.ceil(this.low[1] / tick) * tick; z <= this.high[1]; z += tick) {
+      const [, y] = map(0, z);
+      ctx.globalAlpha = Math.abs(z) < 1e-9 ? 1 : 0.45;
+      ctx.beginPath(); ctx.moveTo(map(this.low[0], 0)[0], y); ctx.lineTo(map(this.high[0], 0)[0], y); ctx.stroke();
+      ctx.globalAlpha = 1; ctx.textAlign = "right"; ctx.fillText(z.toFixed(tick < 0.25 ? 1 : 2), 30, y + 3);
+    }
+    ctx.textAlign = "right"; ctx.fillText("Y (m), + = body's left →", width - 4, height - 3);
+    ctx.textAlign = "left"; ctx.fillText("Z (m) ↑", 2, 10);
+    const last = this.take.frames - 1, { right, left } = this.take.frontal;
+    ctx.globalAlpha = 0.22; ctx.lineWidth = 1;
+    ctx.strokeStyle = colours.right; this.trace(ctx, map, right, 0, last, 1);
+    ctx.strokeStyle = colours.left; this.trace(ctx, map, left, 0, last, 1);
+    ctx.globalAlpha = 1;
+    const [bx, by] = map(0, 0);
+    ctx.fillStyle = colours.fg; ctx.textAlign = "left"; ctx.fillText("back", bx + 4, by - 4);
+    this.cache = { canvas, key };
+    return canvas;
+  }
+
+  /** Draw frame f; returns {heightDiffM, mirrorDistanceM} there. */
+  draw({ ctx, width, height, frame, colours }) {
+    ctx.clearRect(0, 0, width, height);
+    ctx.drawImage(this.drawBackground(width, height, colours), 0, 0, width, height);
+    const map = this.mapping(width, height), { right, left } = this.take.frontal;
+    const first = Math.max(0, frame - Math.round(TRAIL_S * this.take.fps));
+    ctx.lineWidth = 2.5; ctx.lineCap = "round"; ctx.lineJoin = "round";
+    ctx.strokeStyle = colours.right; this.trace(ctx, map, right, first, frame, 1);
+    ctx.strokeStyle = colours.left; this.trace(ctx, map, left, first, frame, 1);
+    ctx.setLineDash([5, 4]); ctx.lineWidth = 1.5;
+    this.trace(ctx, map, left, first, frame, -1);
+    ctx.setLineDash([]);
+
+    const r = [right[frame * 3 + 1], right[frame * 3 + 2]], l = [left[frame * 3 + 1], left[frame * 3 + 2]];
+    const pr = map(r[0], r[1]), pl = map(l[0], l[1]), pm = map(-l[0], l[1]);
+    // The two heights, and the difference between them at the right edge.
+    const edge = width - 14;
+    ctx.lineWidth = 1; ctx.setLineDash([2, 3]);
+    ctx.strokeStyle = colours.right; ctx.beginPath(); ctx.moveTo(pr[0], pr[1]); ctx.lineTo(edge, pr[1]); ctx.stroke();
+    ctx.strokeStyle = colours.left; ctx.beginPath(); ctx.moveTo(pl[0], pl[1]); ctx.lineTo(edge, pl[1]); ctx.stroke();
+    ctx.setLineDash([]);
+    ctx.strokeStyle = colours.fg; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.moveTo(edge, pr[1]); ctx.lineTo(edge, pl[1]); ctx.stroke();
+    ctx.fillStyle = colours.fg; ctx.font = "11px system-ui, sans-serif"; ctx.textAlign = "left";
+    ctx.fillText("Δz", edge + 2, (pr[1] + pl[1]) / 2 + 4);
+    for (const [p, colour, filled] of [[pr, colours.right, true], [pl, colours.left, true], [pm, colours.left, false]]) {
+      ctx.beginPath(); ctx.arc(p[0], p[1], 5, 0, 2 * Math.PI);
+      if (filled) { ctx.fillStyle = colour; ctx.fill(); ctx.strokeStyle = colours.bg; ctx.lineWidth = 1.5; ctx.stroke(); }
+      else { ctx.strokeStyle = colour; ctx.lineWidth = 2; ctx.stroke(); }
+    }
+    return { heightDiffM: right[frame * 3 + 2] - left[frame * 3 + 2], mirrorDistanceM: Math.hypot(r[0] + l[0], r[1] - l[1]) };
+  }
+}

@@ -1,0 +1,69 @@
+// The keyframe strip: each keyframe's pose as a small stick figure (facing front, seen from
+// the front and a little to the side), with its time; clicking one seeks to it.
+
+const THUMB = { width: 62, height: 74 };
+const THUMB_VIEW = new OrbitCamera({ azimuth: -0.35, elevation: 0.12 });
+
+function drawPose(canvas, take, frame, colours) {
+  const { ctx, width, height } = fitCanvas(canvas);
+  ctx.clearRect(0, 0, width, height);
+  const positions = take.positions.faced;
+  const { right, up } = THUMB_VIEW.basis();
+  const points = [];
+  for (let j = 0; j < take.joints; j++) {
+    const p = jointAt(positions, take.joints, frame, j);
+    points.push([p[0] * right[0] + p[1] * right[1], p[0] * up[0] + p[1] * up[1] + p[2] * up[2]]);
+  }
+  const scale = (0.9 * height) / (1.25 * take.heightM);
+  const foot = take.floorZ * up[2];
+  const toScreen = ([x, y]) => [width / 2 + x * scale, height - 4 - (y - foot) * scale];
+  ctx.strokeStyle = colours.bone; ctx.lineWidth = 1.6; ctx.lineCap = "round";
+  ctx.beginPath();
+  for (const [parent, child] of take.bones) {
+    const a = toScreen(points[parent]), b = toScreen(points[child]);
+    ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]);
+  }
+  ctx.stroke();
+  for (const [role, colour] of [["right_wrist", colours.right], ["left_wrist", colours.left]]) {
+    const p = toScreen(points[take.roles[role]]);
+    ctx.fillStyle = colour; ctx.beginPath(); ctx.arc(p[0], p[1], 2.5, 0, 2 * Math.PI); ctx.fill();
+  }
+}
+
+class KeyframeStrip {
+  constructor(take, container, player) {
+    this.take = take; this.container = container;
+    this.thumbs = take.keyframes.map(({ frame, kind }) => {
+      const button = document.createElement("button");
+      button.className = `thumb ${kind}`;
+      button.dataset.frame = String(frame); button.dataset.kind = kind;
+      const label = `${kind} keyframe, frame ${frame} (${(frame / take.fps).toFixed(2)} s)`;
+      button.title = label; button.setAttribute("aria-label", label);
+      const canvas = document.createElement("canvas");
+      canvas.style.width = `${THUMB.width}px`; canvas.style.height = `${THUMB.height}px`;
+      const time = document.createElement("span");
+      time.textContent = `${(frame / take.fps).toFixed(2)} s`;
+      button.append(canvas, time);
+      button.addEventListener("click", () => player.seek(frame));
+      container.append(button);
+      return button;
+    });
+    this.mark = new CurrentMark(this.thumbs);
+  }
+
+  /** Draw every pose (again, as after a change of theme). */
+  draw(colours) {
+    for (const button of this.thumbs) drawPose(button.querySelector("canvas"), this.take, Number(button.dataset.frame), colours);
+  }
+
+  /** Mark the keyframe at `frame` and scroll it into view. */
+  highlight(frame) {
+    const changed = this.mark.set(frame);
+    if (changed) {
+      const left = changed.offsetLeft;  // the strip is the thumbnails' offset parent
+      if (left < this.container.scrollLeft || left + changed.offsetWidth > this.container.scrollLeft + this.container.clientWidth) {
+        this.container.scrollLeft = left - this.container.clientWidth / 2;
+      }
+    }
+  }
+}

@@ -1,0 +1,139 @@
+// The timeline: the pose speed curve (deg/s) with the keyframes marked, the playhead and the
+// loop. Click or drag to seek; shift-drag to loop a span; the markers are buttons that seek
+// to their keyframe.
+
+const KIND_SYMBOL = { static: "▼", action: "▲", shape: "•" };
+const TIMELINE_MARGIN = { left: 46, right: 12, top: 18, bottom: 18 };
+
+class Timeline {
+  constructor(take, canvas, markers, player) {
+    this.take = take; this.canvas = canvas; this.player = player; this.cache = null;
+    const sorted = Array.from(take.poseSpeed).sort((a, b) => a - b);
+    this.top = Math.max(1, 1.1 * (sorted[Math.floor(0.995 * (sorted.length - 1))] || 1));
+    this.markers = take.keyframes.map(({ frame, kind }) => {
+      const button = document.createElement("button");
+      button.className = `marker ${kind}`;
+      button.dataset.frame = String(frame); button.dataset.kind = kind;
+      button.textContent = KIND_SYMBOL[kind] || "•";
+      const label = `${kind} keyframe, frame ${frame} (${(frame / take.fps).toFixed(2)} s)`;
+      button.title = label; button.setAttribute("aria-label", label);
+      button.style.left = `${take.frames > 1 ? (100 * frame) / (take.frames - 1) : 0}%`;
+      button.addEventListener("click", () => player.seek(frame));
+      markers.append(button);
+      return button;
+    });
+    this.mark = new CurrentMark(this.markers);
+    markers.style.left = `${TIMELINE_MARGIN.left}px`;
+    markers.style.right = `${TIMELINE_MARGIN.right}px`;
+    this.attach();
+  }
+
+  xOf(frame, width) {
+    const plot = width - TIMELINE_MARGIN.left - TIMELINE_MARGIN.right;
+    return TIMELINE_MARGIN.left + (this.take.frames > 1 ? (plot * frame) / (this.take.frames - 1) : 0);
+  }
+
+  frameAt(clientX) {
+    const box = this.canvas.getBoundingClientRect();
+    const plot = box.width - TIMELINE_MARGIN.left - TIMELINE_MARGIN.right;
+    const t = (clientX - box.left - TIMELINE_MARGIN.left) / plot;
+    return Math.max(0, Math.min(this.take.frames - 1, Math.round(t * (this.take.frames - 1))));
+  }
+
+  attach() {
+    let drag = null;  // {loopFrom} when shift-dragging a loop, {} when seeking
+    this.canvas.addEventListener("pointerdown", (event) => {
+      this.canvas.setPointerCapture(event.pointerId);
+      const frame = this.frameAt(event.clientX);
+      drag = event.shiftKey ? { loopFrom: frame } : {};
+      if (drag.loopFrom === undefined) this.player.seek(frame);
+    });
+    this.canvas.addEventListener("pointermove", (event) => {
+      if (!drag) return;
+      const frame = this.frameAt(event.clientX);
+      if (drag.loopFrom === undefined) this.player.seek(frame);
+      else if (frame !== drag.loopFrom) this.player.setLoop([Math.min(frame, drag.loopFrom), Math.max(frame, drag.loopFrom)]);
+    });
+    const end = () => { drag = null; };
+    this.canvas.addEventListener("pointerup", end);
+    this.canvas.addEventListener("pointercancel", end);
+  }
+
+  background(width, height, colours) {
+    const key = `${width}x${height}x${window.devicePixelRatio}x${colours.fg}`;
+    if (this.cache && this.cache.key === key) return this.cache.canvas;
+    const canvas = document.createElement("canvas"), ratio = window.devicePixelRatio || 1;
+    canvas.width = Math.round(width * ratio); canvas.height = Math.round(height * ratio);
+    const ctx = canvas.getContext("2d");
+    ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
+    const { top, bottom, left } = TIMELINE_MARGIN, take = this.take;
+    const yOf = (value) => height - bottom - (Math.min(value, this.top) / this.top) * (height - top - bottom);
+    ctx.font = "10px system-ui, sans-serif"; ctx.fillStyle = colours.muted; ctx.strokeStyle = colours.grid; ctx.lineWidth = 1;
+    const plot = width - left - TIMELINE_MARGIN.right;
+    const step = [0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 30, 60, 120, 300, 600].find((s) => (s * take.fps * plot) / Math.max(1, take.frames - 1) >= 64) || 600;
+    ctx.textAlign = "center";
+    for (let t = 0; t <= take.durationS + 1e-9; t += step) {
+      const x = this.xOf(t * take.fps, width);
+      ctx.beginPath(); ctx.moveTo(x, top); ctx.lineTo(x, height - bottom); ctx.stroke();
+      ctx.fillText(`${+t.toFixed(1)} s`, x, height - 5);
+    }
+    const valueStep = [5, 10, 20, 50, 100, 200, 500, 1000, 2000].find((s) => (s / this.top) * (height - top - bottom) >= 22) || 2000;
+    ctx.textAlign = "right";
+    for (let v = 0; v <= this.top; v += valueStep) {
+      const y = yOf(v);
+      ctx.beginPath(); ctx.moveTo(left, y); ctx.lineTo(width - TIMELINE_MARGIN.right, y); ctx.stroke();
+      ctx.fillText(`${v}`, left - 4, y + 3);
+    }
+    ctx.save(); ctx.translate(10, height - bottom); ctx.rotate(-Math.PI / 2); ctx.textAlign = "left";
+    ctx.fillText("pose speed (°/s)", 0, 0); ctx.restore();
+    for (const { frame, kind } of take.keyframes) {
+      if (kind === "shape") continue;
+      const x = this.xOf(frame, width);
+      ctx.strokeStyle = colours[kind]; ctx.globalAlpha = 0.35;
+      ctx.beginPath(); ctx.moveTo(x, top); ctx.lineTo(x, height - bottom); ctx.stroke();
+    }
+    ctx.globalAlpha = 1; ctx.strokeStyle = colours.fg; ctx.lineWidth = 1.2; ctx.lineJoin = "round";
+    ctx.beginPath();
+    for (let f = 0; f < take.frames; f++) {
+      const x = this.xOf(f, width), y = yOf(take.poseSpeed[f]);
+      if (f === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
+    }
+    ctx.stroke();
+    this.cache = { canvas, key };
+    return canvas;
+  }
+
+  draw({ ctx, width, height, frame, colours }) {
+    ctx.clearRect(0, 0, width, height);
+    const loop = this.player.loop;
+    if (loop) {
+      ctx.fillStyle = colours.loop;
+      const a = this.xOf(loop[0], width), b = this.xOf(loop[1], width);
+      ctx.fillRect(a, TIMELINE_MARGIN.top, Math.max(2, b - a), height - TIMELINE_MARGIN.top - TIMELINE_MARGIN.bottom);
+    }
+    ctx.drawImage(this.background(width, height, colours), 0, 0, width, height);
+    const x = this.xOf(frame, width);
+    ctx.strokeStyle = colours.accent; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.moveTo(x, TIMELINE_MARGIN.top - 2); ctx.lineTo(x, height - TIMELINE_MARGIN.bottom); ctx.stroke();
+  }
+
+}
+
+/** Marks the element of the current keyframe (aria-current) among elements with data-frame,
+ * touching the page only when it changes. */
+class CurrentMark {
+  constructor(elements) {
+    this.byFrame = new Map(elements.map((element) => [Number(element.dataset.frame), element]));
+    this.current = null;
+  }
+
+  /** Mark the element of `frame` (none if it is no keyframe); returns it if it changed. */
+  set(frame) {
+    const element = this.byFrame.get(frame) || null;
+    if (element === this.current) return null;
+    if (this.current) this.current.removeAttribute("aria-current");
+    if (element) element.setAttribute("aria-current", "true");
+    this.current = element;
+    return element;
+  }
+}

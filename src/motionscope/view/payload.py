@@ -1,0 +1,116 @@
+"""What the viewer draws, computed once in Python and packed compactly for the page.
+
+Every array is little-endian, base64-encoded and tagged with its dtype and shape. Positions are
+int16 steps of ``step_m`` about the take's centre (1 mm for a take within 32 m, coarser beyond:
+at most half a step of error), unit vectors int16 steps of 1/32767, everything else float32.
+A 10,000-frame, 38-joint take packs into about 3 MB of base64.
+"""
+
+from __future__ import annotations
+
+import base64
+from pathlib import Path
+
+import numpy as np
+
+from motionscope.features.angles import bone_angle_rates, pose_speed
+from motionscope.features.directions import body_front, hand_direction
+from motionscope.features.facing import facing_heading
+from motionscope.features.symmetry import frontal_plane, symmetry_summary
+from motionscope.keyframes import Keyframes
+from motionscope.keyframes.robust import POSE_SMOOTHING
+from motionscope.motion import Motion
+from motionscope.viz.stick import body_bones
+
+INT16_MAX = 32767
+FINEST_STEP_M = 0.001
+"""Positions are stored in steps of 1 mm unless the take spans more than 65 m."""
+
+VERSION = 1
+
+
+def packed(values: np.ndarray, dtype: str, step: float | None = None, origin: np.ndarray | None = None) -> dict:
+    """``values`` as ``{"dtype", "shape", "data"[, "step", "origin"]}``; int16 values are
+    ``round((values - origin) / step)``, which the page turns back with ``origin + step * q``."""
+    values = np.asarray(values, dtype=np.float64)
+    entry: dict = {"dtype": dtype, "shape": list(values.shape)}
+    if dtype == "int16":
+        origin = np.zeros(values.shape[-1]) if origin is None else np.asarray(origin, dtype=np.float64)
+        steps = np.rint((values - origin) / step)
+        data = np.clip(steps, -INT16_MAX, INT16_MAX).astype("<i2")
+        entry.update(step=float(step), origin=origin.tolist())
+    elif dtype == "float32":
+        data = values.astype("<f4")
+    else:
+        raise ValueError(f"dtype {dtype!r}: expected 'int16' or 'float32'")
+    entry["data"] = base64.b64encode(np.ascontiguousarray(data).tobytes()).decode("ascii")
+    return entry
+
+
+def packed_positions(points: np.ndarray) -> dict:
+    """``(..., 3)`` metres as int16 steps about the centre of their bounding box."""
+    flat = points.reshape(-1, 3)
+    low, high = flat.min(axis=0), flat.max(axis=0)
+    step = max(FINEST_STEP_M, float((high - low).max()) / (2 * INT16_MAX - 2))
+    return packed(points, "int16", step, (low + high) / 2)
+
+
+def packed_units(vectors: np.ndarray) -> dict:
+    """``(..., 3)`` unit vectors as int16 steps of 1/32767."""
+    return packed(vectors, "int16", 1.0 / INT16_MAX)
+
+
+def _finite(summary: dict) -> dict:
+    """The symmetry summary with NaN as None (JSON has no NaN)."""
+    return {
+        key: (None if isinstance(value, float) and not np.isfinite(value) else value)
+        for key, value in summary.items()
+        if key != "segments"
+    }
+
+
+def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None) -> dict:
+    """Everything the page needs, JSON-ready.
+
+    Keys: ``version``; ``name`` (the file name), ``format``, ``frames``, ``fps``,
+    ``duration_s``, ``height_m``; ``joints`` (names), ``roles`` (role -> joint index), ``bones``
+    (parent, child pairs: ``viz.stick.body_bones``); ``positions`` (F, J, 3) m; ``heading_rad`` (F,), the per-frame facing
+    heading that facing normalization removes; ``directions`` with ``right``, ``left`` and
+    ``front`` (F, 3) unit vectors; ``frontal`` with ``right`` and ``left`` back-to-hand vectors
+    (F, 3) m in the facing frame and ``arm_length_m``; ``pose_speed_deg_s`` (F,) (3 Hz smoothing,
+    as the keyframe figure); ``keyframes`` (``method``, ``frames``, ``kinds``); ``symmetry``
+    (``symmetry_summary`` of the whole take).
+    """
+    plane = frontal_plane(motion)
+    source = motion.source
+    return {
+        "version": VERSION,
+        "name": name if name is not None else (Path(source.path).name if source.path else "motion"),
+        "format": source.format,
+        "frames": motion.frames,
+        "fps": motion.fps,
+        "duration_s": motion.duration_s,
+        "height_m": motion.height_m,
+        "joints": list(motion.joint_names),
+        "roles": {role: motion.roles.index(role) for role in motion.roles},
+        "bones": body_bones(motion).tolist(),
+        "positions": packed_positions(motion.positions),
+        "heading_rad": packed(facing_heading(motion, "per_frame"), "float32"),
+        "directions": {
+            "right": packed_units(hand_direction(motion, "right")),
+            "left": packed_units(hand_direction(motion, "left")),
+            "front": packed_units(body_front(motion)),
+        },
+        "frontal": {
+            "right": packed_positions(plane.right),
+            "left": packed_positions(plane.left),
+            "arm_length_m": plane.arm_length_m,
+        },
+        "pose_speed_deg_s": packed(pose_speed(bone_angle_rates(motion, smoothing=POSE_SMOOTHING)), "float32"),
+        "keyframes": {
+            "method": keyframes.method,
+            "frames": keyframes.frames.tolist(),
+            "kinds": list(keyframes.kinds),
+        },
+        "symmetry": _finite(symmetry_summary(motion)),
+    }
