@@ -153,6 +153,44 @@ def test_demo_writes_its_figures(tmp_path):
         assert (tmp_path / f"demo-{kind}.png").stat().st_size > 10_000
 
 
+def test_demo_writes_its_viewer_and_says_where(tmp_path):
+    result = run("demo", "-o", tmp_path)
+    assert result.exit_code == 0, result.output
+    page = tmp_path / "demo.html"
+    assert page.read_text().startswith("<!doctype html>")
+    assert f"open {page.resolve().as_uri()} in a browser" in result.output
+
+
+def embedded_keyframes(page) -> dict:
+    text = page.read_text()
+    start = text.index('id="motionscope-data">') + len('id="motionscope-data">')
+    return json.loads(text[start : text.index("</script>", start)])["keyframes"]
+
+
+def test_view_writes_beside_the_file_with_the_chosen_keyframes(data_dir, tmp_path):
+    from motionscope.keyframes import extract_keyframes
+
+    source = tmp_path / "take.bvh"
+    source.write_bytes((data_dir / "bvh/cmu/01_01.bvh").read_bytes())
+    result = run("view", source, "--method", "paper")
+    assert result.exit_code == 0, result.output
+    expected = extract_keyframes(motionscope.load(source), "paper")
+    shown = embedded_keyframes(tmp_path / "take.html")
+    assert shown["method"] == "paper" and shown["frames"] == expected.frames.tolist()
+    assert shown["kinds"] == list(expected.kinds)
+
+
+def test_view_of_a_bad_file_leaves_an_existing_page_whole(tmp_path):
+    page = tmp_path / "kept.html"
+    page.write_text("my notes")
+    broken = tmp_path / "broken.bvh"
+    broken.write_text("HIERARCHY\nROOT Hips\n{\n")
+    result = run("view", broken, "-o", page)
+    assert result.exit_code == 2 and "broken.bvh" in result.stderr
+    assert page.read_text() == "my notes"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["broken.bvh", "kept.html"]
+
+
 def test_symmetry_per_given_segments(data_dir):
     path = data_dir / "bvh/bandai-2/dataset-2_raise-up-left-hand_normal_001.bvh"
     result = run("symmetry", path, "--json", "--segments", "0:25,25:")
@@ -201,7 +239,7 @@ def test_symmetry_per_keyframe_segment_finds_the_lopsided_raise(tmp_path):
             assert part["mean_abs_height_diff_m"] < 1e-6
 
 
-@pytest.mark.parametrize("command", [["features", "-o", "OUT.csv"], ["symmetry"], ["keyframes"], ["plot", "--kind", "directions", "-o", "OUT.png"]])
+@pytest.mark.parametrize("command", [["features", "-o", "OUT.csv"], ["symmetry"], ["keyframes"], ["plot", "--kind", "directions", "-o", "OUT.png"], ["view"]])
 def test_a_skeleton_without_the_needed_roles_gets_one_line(tmp_path, command):
     from tests.bvh_text import chain_bvh
 

@@ -5,8 +5,12 @@ const THUMB = { width: 62, height: 74 };
 const THUMB_VIEW = new OrbitCamera({ azimuth: -0.35, elevation: 0.12 });
 
 function drawPose(canvas, take, frame, colours) {
-  const { ctx, width, height } = fitCanvas(canvas);
-  ctx.clearRect(0, 0, width, height);
+  // Sized from THUMB, not from the page's layout: reading it per thumbnail would lay the
+  // page out again for each one.
+  const ratio = window.devicePixelRatio || 1, { width, height } = THUMB;
+  canvas.width = Math.round(width * ratio); canvas.height = Math.round(height * ratio);
+  const ctx = canvas.getContext("2d");
+  ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
   const positions = take.positions.faced;
   const { right, up } = THUMB_VIEW.basis();
   const points = [];
