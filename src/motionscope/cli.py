@@ -341,7 +341,8 @@ def demo(
     """Write the built-in demo routine (a radio-calisthenics-like take), its figures and viewer."""
     from motionscope.demo import routine, write_demo
     from motionscope.view import write_viewer
-    from motionscope.viz import KINDS, plot as draw, save_figure
+    from motionscope.viz import KINDS, save_figure
+    from motionscope.viz import plot as draw
 
     bvh = write_demo(output)
     typer.echo(f"wrote {bvh}")

@@ -13,7 +13,7 @@ from motionscope.motion import Motion
 from motionscope.view.page import viewer_html
 from motionscope.view.payload import viewer_payload
 
-__all__ = ["write_viewer", "viewer_html", "viewer_payload"]
+__all__ = ["viewer_html", "viewer_payload", "write_viewer"]
 
 
 def write_viewer(

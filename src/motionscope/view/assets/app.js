@@ -44,7 +44,9 @@ function fillHeader() {
     $("joint-list").append(item);
   });
   $("trail-note").textContent = `dots: one per frame, last ${TRAIL_S} s`;
-  $("strip-note").textContent = take.keyframes.length ? "click a pose to go to it" : "no keyframes found";
+  $("strip-note").textContent = take.keyframes.length
+    ? `${take.keyframes.length} poses in time order: click one to go to it (scroll for more)`
+    : "no keyframes found";
 }
 
 const camera = new OrbitCamera({ distance: 1.7 * take.heightM + 0.8 });
@@ -152,7 +154,10 @@ function wire() {
   $("prev-key").addEventListener("click", () => keyframeFrom(-1));
   $("next-key").addEventListener("click", () => keyframeFrom(1));
   $("loop").addEventListener("click", loopSegment);
-  $("speed").addEventListener("change", (event) => player.setSpeed(event.target.value));
+  $("speed").addEventListener("change", (event) => {
+    player.setSpeed(event.target.value);
+    event.target.blur();  // so that the arrow keys step frames again
+  });
   $("facing").addEventListener("change", (event) => setFacing(event.target.checked));
   document.addEventListener("keydown", onKey);
   attachOrbitControls($("figure"), camera, render);
@@ -202,6 +207,8 @@ window.motionscope = Object.freeze({
   step: (frames) => player.step(frames),
   play: () => player.play(),
   pause: () => player.pause(),
+  /** The 3-D view's camera: azimuth and elevation (rad), distance (m), pan ([x, y, z] m). */
+  get camera() { return { azimuth: camera.azimuth, elevation: camera.elevation, distance: camera.distance, pan: [...camera.pan] }; },
   nextKeyframe: () => keyframeFrom(1),
   previousKeyframe: () => keyframeFrom(-1),
   /** Every joint's [x, y, z] in metres at `frame`; `faced`: facing-normalized. */

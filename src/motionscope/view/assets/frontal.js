@@ -30,6 +30,7 @@ class FrontalPlot {
     const oy = margin.top + ((height - margin.top - margin.bottom) - spanZ * scale) / 2;
     const map = (y, z) => [ox + (y - this.low[0]) * scale, oy + (this.high[1] - z) * scale];
     map.scale = scale;
+    map.box = { left: ox, top: oy, right: ox + spanY * scale, bottom: oy + spanZ * scale };
     return map;
   }
 
@@ -53,27 +54,30 @@ class FrontalPlot {
     const map = this.mapping(width, height);
     const tick = [0.1, 0.2, 0.25, 0.5, 1].find((step) => step * map.scale >= 36) || 1;
     ctx.font = "10px system-ui, sans-serif"; ctx.fillStyle = colours.muted; ctx.strokeStyle = colours.grid; ctx.lineWidth = 1;
-    for (let y = Math.ceil(this.low[0] / tick) * tick; y <= this.high[0]; y += tick) {
-      const [x] = map(y, 0);
+    const label = (value) => (Math.abs(value) < 1e-9 ? 0 : value).toFixed(tick < 0.25 ? 1 : 2);
+    for (let k = Math.ceil(this.low[0] / tick); k * tick <= this.high[0]; k++) {
+      const y = k * tick, [x] = map(y, 0);
       ctx.globalAlpha = Math.abs(y) < 1e-9 ? 1 : 0.45;
       ctx.beginPath(); ctx.moveTo(x, map(0, this.high[1])[1]); ctx.lineTo(x, map(0, this.low[1])[1]); ctx.stroke();
-      ctx.globalAlpha = 1; ctx.textAlign = "center"; ctx.fillText(y.toFixed(tick < 0.25 ? 1 : 2), x, height - 17);
+      ctx.globalAlpha = 1; ctx.textAlign = "center"; ctx.fillText(label(y), x, map.box.bottom + 11);
     }
-    for (let z = Math.ceil(this.low[1] / tick) * tick; z <= this.high[1]; z += tick) {
-      const [, y] = map(0, z);
+    for (let k = Math.ceil(this.low[1] / tick); k * tick <= this.high[1]; k++) {
+      const z = k * tick, [, y] = map(0, z);
       ctx.globalAlpha = Math.abs(z) < 1e-9 ? 1 : 0.45;
       ctx.beginPath(); ctx.moveTo(map(this.low[0], 0)[0], y); ctx.lineTo(map(this.high[0], 0)[0], y); ctx.stroke();
-      ctx.globalAlpha = 1; ctx.textAlign = "right"; ctx.fillText(z.toFixed(tick < 0.25 ? 1 : 2), 30, y + 3);
+      ctx.globalAlpha = 1; ctx.textAlign = "right"; ctx.fillText(label(z), map.box.left - 4, y + 3);
     }
-    ctx.textAlign = "right"; ctx.fillText("Y (m), + = body's left →", width - 4, height - 3);
-    ctx.textAlign = "left"; ctx.fillText("Z (m) ↑", 2, 10);
+    ctx.textAlign = "right"; ctx.fillText("Y (m), + = body's left →", map.box.right, map.box.bottom + 23);
+    ctx.textAlign = "left"; ctx.fillText("Z (m) ↑", Math.max(2, map.box.left - 30), map.box.top - 5);
     const last = this.take.frames - 1, { right, left } = this.take.frontal;
     ctx.globalAlpha = 0.22; ctx.lineWidth = 1;
     ctx.strokeStyle = colours.right; this.trace(ctx, map, right, 0, last, 1);
     ctx.strokeStyle = colours.left; this.trace(ctx, map, left, 0, last, 1);
     ctx.globalAlpha = 1;
     const [bx, by] = map(0, 0);
-    ctx.fillStyle = colours.fg; ctx.textAlign = "left"; ctx.fillText("back", bx + 4, by - 4);
+    ctx.strokeStyle = colours.fg; ctx.lineWidth = 1.5;
+    ctx.beginPath(); ctx.moveTo(bx - 5, by); ctx.lineTo(bx + 5, by); ctx.moveTo(bx, by - 5); ctx.lineTo(bx, by + 5); ctx.stroke();
+    ctx.fillStyle = colours.fg; ctx.textAlign = "left"; ctx.fillText("back", bx + 5, by + 12);
     this.cache = { canvas, key };
     return canvas;
   }

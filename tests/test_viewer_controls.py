@@ -1,0 +1,175 @@
+"""The viewer's controls in headless Chromium: mouse and touch gestures on the 3-D view, the
+loop, the playback speed, the themes and the layout at desktop and tablet sizes."""
+
+from __future__ import annotations
+
+from itertools import pairwise
+
+import pytest
+
+from motionscope.demo import routine
+from motionscope.view import write_viewer
+from tests.conftest import ViewerPage
+
+
+@pytest.fixture(scope="module")
+def demo_page(tmp_path_factory):
+    motion, _ = routine()
+    return write_viewer(motion, tmp_path_factory.mktemp("viewer") / "demo.html")
+
+
+def camera(viewer) -> dict:
+    return viewer.evaluate("() => window.motionscope.camera")
+
+
+def centre_of(viewer, selector: str) -> tuple[float, float]:
+    box = viewer.page.locator(selector).bounding_box()
+    return box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+
+
+def test_mouse_orbits_zooms_and_pans_the_figure(page_for, demo_page):
+    viewer = page_for(demo_page)
+    mouse, (x, y) = viewer.page.mouse, centre_of(viewer, "#figure")
+    before = camera(viewer)
+    mouse.move(x, y)
+    mouse.down()
+    mouse.move(x + 80, y + 30, steps=5)
+    mouse.up()
+    orbited = camera(viewer)
+    assert orbited["azimuth"] < before["azimuth"] and orbited["elevation"] > before["elevation"]
+    mouse.wheel(0, -300)
+    viewer.page.wait_for_function(f"() => window.motionscope.camera.distance < {orbited['distance']}")
+    mouse.move(x, y)
+    mouse.down(button="right")
+    mouse.move(x + 60, y, steps=4)
+    mouse.up(button="right")
+    assert camera(viewer)["pan"] != orbited["pan"]
+    viewer.page.dblclick("#figure")
+    assert camera(viewer)["distance"] == pytest.approx(before["distance"]) and camera(viewer)["pan"] == [0, 0, 0]
+    assert not viewer.problems
+
+
+def touch(session, kind: str, points: list[tuple[float, float]]) -> None:
+    session.send("Input.dispatchTouchEvent", {
+        "type": kind,
+        "touchPoints": [{"x": x, "y": y, "id": i} for i, (x, y) in enumerate(points)],
+    })
+
+
+def test_touch_orbits_with_one_finger_and_pinch_zooms_with_two(browser, demo_page):
+    context = browser.new_context(viewport={"width": 1024, "height": 768}, has_touch=True, is_mobile=True)
+    try:
+        viewer = ViewerPage(context.new_page())
+        viewer.goto(demo_page)
+        session = context.new_cdp_session(viewer.page)
+        x, y = centre_of(viewer, "#figure")
+        before = camera(viewer)
+        touch(session, "touchStart", [(x, y)])
+        for step in range(1, 6):
+            touch(session, "touchMove", [(x + 12 * step, y)])
+        touch(session, "touchEnd", [])
+        orbited = camera(viewer)
+        assert orbited["azimuth"] < before["azimuth"] - 0.2
+        touch(session, "touchStart", [(x - 20, y), (x + 20, y)])
+        for step in range(1, 6):
+            touch(session, "touchMove", [(x - 20 - 15 * step, y), (x + 20 + 15 * step, y)])
+        touch(session, "touchEnd", [])
+        pinched = camera(viewer)
+        # Spreading two fingers from 40 to 190 px apart brings the camera that much closer.
+        assert pinched["distance"] == pytest.approx(orbited["distance"] * 40 / 190, rel=0.05)
+        assert pinched["azimuth"] == pytest.approx(orbited["azimuth"])
+        assert not viewer.problems
+    finally:
+        context.close()
+
+
+def test_a_loop_keeps_playback_inside_it_and_l_loops_the_segment(page_for, demo_page):
+    viewer = page_for(demo_page)
+    statics = [k["frame"] for k in viewer.evaluate("() => window.motionscope.keyframes") if k["kind"] == "static"]
+    viewer.evaluate(f"() => window.motionscope.seek({statics[1] + 3})")
+    viewer.page.keyboard.press("l")
+    assert viewer.evaluate("() => window.motionscope.loop") == [statics[1], statics[2]]
+    viewer.page.keyboard.press("Escape")
+    assert viewer.evaluate("() => window.motionscope.loop") is None
+    start = statics[1]
+    seen = viewer.evaluate(f"""async () => {{
+        const ms = window.motionscope;
+        ms.loop = [{start}, {start + 8}];
+        ms.play();
+        const frames = [];
+        const until = performance.now() + 1500;
+        while (performance.now() < until) {{
+            frames.push(ms.frame);
+            await new Promise((done) => requestAnimationFrame(done));
+        }}
+        ms.pause();
+        return frames;
+    }}""")
+    assert min(seen) >= start and max(seen) <= start + 8
+    assert any(b < a for a, b in pairwise(seen)), "playback never wrapped to the loop's start"
+    assert not viewer.problems
+
+
+@pytest.mark.parametrize("speed", [0.25, 2])
+def test_playback_runs_at_the_chosen_speed(page_for, demo_page, speed):
+    viewer = page_for(demo_page)
+    viewer.page.select_option("#speed", str(speed))
+    rate = viewer.evaluate("""async () => {
+        const ms = window.motionscope;
+        ms.seek(0);
+        ms.play();
+        await new Promise((done) => setTimeout(done, 150));
+        const f0 = ms.frame, t0 = performance.now();
+        await new Promise((done) => setTimeout(done, 1200));
+        const f1 = ms.frame, t1 = performance.now();
+        ms.pause();
+        return (f1 - f0) / ((t1 - t0) / 1000) / ms.fps;
+    }""")
+    # Frames follow the clock, so the rate is the speed within a frame or two over 1.2 s.
+    assert rate == pytest.approx(speed, abs=2.5 / (1.2 * 30))
+    assert not viewer.problems
+
+
+def test_themes_follow_the_system(browser, demo_page):
+    looks = {}
+    for scheme in ("light", "dark"):
+        context = browser.new_context(viewport={"width": 1280, "height": 720}, color_scheme=scheme)
+        try:
+            viewer = ViewerPage(context.new_page())
+            viewer.goto(demo_page)
+            looks[scheme] = viewer.evaluate("""() => {
+                const luminance = (css) => {
+                    const [r, g, b] = css.match(/\\d+/g).map(Number);
+                    return 0.2126 * r + 0.7152 * g + 0.0722 * b;
+                };
+                return {
+                    page: luminance(getComputedStyle(document.body).backgroundColor),
+                    text: luminance(getComputedStyle(document.body).color),
+                };
+            }""")
+            assert not viewer.problems
+        finally:
+            context.close()
+    assert looks["light"]["page"] > looks["light"]["text"] + 100
+    assert looks["dark"]["text"] > looks["dark"]["page"] + 100
+
+
+@pytest.mark.parametrize("viewport", [(1280, 720), (1024, 768), (768, 1024)])
+def test_every_panel_is_visible_and_nothing_spills_sideways(page_for, demo_page, viewport):
+    viewer = page_for(demo_page, viewport=viewport)
+    layout = viewer.evaluate("""() => ({
+        scrollWidth: document.documentElement.scrollWidth,
+        boxes: Object.fromEntries(["#figure", "#sphere", "#frontal", "#timeline-canvas", "#strip", "#controls"]
+            .map((s) => { const r = document.querySelector(s).getBoundingClientRect(); return [s, [r.width, r.height]]; })),
+        smallestFont: Math.min(...[...document.querySelectorAll("body *")]
+            .filter((e) => e.childNodes.length && [...e.childNodes].some((n) => n.nodeType === 3 && n.textContent.trim()))
+            .map((e) => parseFloat(getComputedStyle(e).fontSize))),
+    })""")
+    assert layout["scrollWidth"] <= viewport[0], layout
+    for selector, (width, height) in layout["boxes"].items():
+        assert width >= 200 and height >= 28, (selector, width, height)
+    assert layout["boxes"]["#figure"][1] >= 220, layout
+    assert layout["smallestFont"] >= 10, layout
+    if viewport == (1280, 720):  # the panels and the timeline fit the first screen
+        timeline_bottom = viewer.evaluate("() => document.querySelector('#timeline').getBoundingClientRect().bottom")
+        assert timeline_bottom <= 720
