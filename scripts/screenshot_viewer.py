@@ -1,0 +1,79 @@
+"""Screenshot of the viewer for the docs: the demo routine's page, headless Chromium at 1280x720
+in the light theme, at the action keyframe of the first raise, saved as ``docs/viewer.png``.
+
+    python scripts/screenshot_viewer.py [-o docs/viewer.png] [--width 1280] [--height 720] [--dark]
+
+Needs Playwright (the ``test`` extra) and Chromium at ``/usr/bin/chromium`` (Debian's package).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+from motionscope.demo import routine
+from motionscope.view import write_viewer
+
+REPO = Path(__file__).resolve().parents[1]
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--disable-quic",
+]
+
+
+def first_raise_frame(truth, keyframes: list[dict]) -> int:
+    """The action keyframe inside the demo's first movement (the first stretch's raise); if none
+    is there, the movement's peak."""
+    movement = truth.movements[0]
+    inside = [k["frame"] for k in keyframes if k["kind"] == "action" and movement.start <= k["frame"] < movement.stop]
+    return inside[0] if inside else movement.peak
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("-o", "--output", type=Path, default=REPO / "docs" / "viewer.png")
+    parser.add_argument("--width", type=int, default=1280)
+    parser.add_argument("--height", type=int, default=720)
+    parser.add_argument("--dark", action="store_true", help="the dark theme instead of the light one")
+    parser.add_argument("--full-page", action="store_true", help="the whole page, not only the viewport")
+    args = parser.parse_args()
+
+    from playwright.sync_api import sync_playwright
+
+    motion, truth = routine()
+    problems: list[str] = []
+    with tempfile.TemporaryDirectory(prefix="motionscope_viewer_") as folder:
+        page_path = write_viewer(motion, Path(folder) / "demo.html", name="demo.bvh")
+        with sync_playwright() as playwright:
+            browser = playwright.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
+            context = browser.new_context(
+                viewport={"width": args.width, "height": args.height},
+                color_scheme="dark" if args.dark else "light",
+            )
+            page = context.new_page()
+            page.on("pageerror", lambda error: problems.append(f"page error: {error}"))
+            page.on("console", lambda message: message.type == "error" and problems.append(f"console: {message.text}"))
+            page.goto(page_path.as_uri())
+            page.wait_for_function("() => Boolean(window.motionscope && window.motionscope.ready)", timeout=30_000)
+            frame = first_raise_frame(truth, page.evaluate("() => motionscope.keyframes"))
+            page.evaluate("(frame) => motionscope.seek(frame)", frame)
+            page.evaluate("() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)))")
+            args.output.parent.mkdir(parents=True, exist_ok=True)
+            page.screenshot(path=str(args.output), full_page=args.full_page)
+            browser.close()
+    print(f"{args.output}: frame {frame} of {motion.frames}")
+    if problems:
+        print("\n".join(problems), file=sys.stderr)
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
