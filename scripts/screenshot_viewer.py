@@ -15,20 +15,9 @@ from pathlib import Path
 
 from motionscope.demo import routine
 from motionscope.view import write_viewer
+from motionscope.view.headless import launch
 
 REPO = Path(__file__).resolve().parents[1]
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-]
-
-
 def first_raise_frame(truth, keyframes: list[dict]) -> int:
     """The action keyframe inside the demo's first movement (the first stretch's raise); if none
     is there, the movement's peak."""
@@ -53,7 +42,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="motionscope_viewer_") as folder:
         page_path = write_viewer(motion, Path(folder) / "demo.html", name="demo.bvh")
         with sync_playwright() as playwright:
-            browser = playwright.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
+            browser = launch(playwright)
             context = browser.new_context(
                 viewport={"width": args.width, "height": args.height},
                 color_scheme="dark" if args.dark else "light",

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from motionscope.view.headless import CHROMIUM, launch
+
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -27,16 +29,6 @@ def data_dir() -> Path:
 
 # ---------------------------------------------------------------- a real browser for the viewer
 
-CHROMIUM = Path(os.environ.get("MOTIONSCOPE_CHROMIUM", "/usr/bin/chromium"))
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-]
 READY_TIMEOUT_MS = 30_000
 LOCAL_SCHEMES = ("file:", "data:", "blob:")  # blob: is in-memory, never the network
 
@@ -60,7 +52,7 @@ def browser():
         _unavailable(f"no Chromium at {CHROMIUM} (apt-get install chromium, or set MOTIONSCOPE_CHROMIUM)")
     manager = sync_playwright().start()
     try:
-        launched = manager.chromium.launch(executable_path=str(CHROMIUM), headless=True, args=CHROMIUM_ARGS)
+        launched = launch(manager)
     except Exception as error:  # noqa: BLE001  (any launch failure means: no browser here)
         manager.stop()
         _unavailable(f"Chromium at {CHROMIUM} did not start: {error}")

@@ -68,7 +68,6 @@ class FrontalPlot {
       ctx.globalAlpha = 1; ctx.textAlign = "right"; ctx.fillText(label(z), map.box.left - 4, y + 3);
     }
     ctx.textAlign = "right"; ctx.fillText("Y (m), + = body's left →", map.box.right, map.box.bottom + 23);
-    ctx.textAlign = "left"; ctx.fillText("Z (m) ↑", Math.max(2, map.box.left - 30), map.box.top - 5);
     const last = this.take.frames - 1, { right, left } = this.take.frontal;
     ctx.globalAlpha = 0.22; ctx.lineWidth = 1;
     ctx.strokeStyle = colours.right; this.trace(ctx, map, right, 0, last, 1);
