@@ -173,3 +173,19 @@ def test_every_panel_is_visible_and_nothing_spills_sideways(page_for, demo_page,
     if viewport == (1280, 720):  # the panels and the timeline fit the first screen
         timeline_bottom = viewer.evaluate("() => document.querySelector('#timeline').getBoundingClientRect().bottom")
         assert timeline_bottom <= 720
+
+
+def test_keyframe_markers_share_the_timeline_without_overlapping(page_for, data_dir, tmp_path):
+    import motionscope
+
+    page = write_viewer(motionscope.load(data_dir / "asf_amc/cmu/01_01.amc"), tmp_path / "01_01.html")
+    for viewport in ((1280, 720), (768, 1024)):
+        viewer = page_for(page, viewport=viewport)
+        boxes = viewer.evaluate("""() => [...document.querySelectorAll("#markers .marker")]
+            .map((b) => { const r = b.getBoundingClientRect(); return [r.left, r.right, Number(b.dataset.frame)]; })""")
+        assert len(boxes) == len(viewer.evaluate("() => window.motionscope.keyframes"))
+        overlaps = [(a[2], b[2]) for a, b in pairwise(boxes) if b[0] < a[1] - 0.5]
+        crowded = sum(b[1] - b[0] < 14 for b in boxes)
+        # Markers narrow where keyframes crowd (to 6 px at the least), and only there.
+        assert not overlaps or all(b[1] - b[0] <= 6.5 for b in boxes if b[2] in {f for pair in overlaps for f in pair}), overlaps
+        assert crowded < len(boxes), "every marker shrank, not only the crowded ones"

@@ -103,7 +103,19 @@ class Timeline {
     return canvas;
   }
 
+  /** Each marker as wide as the gap to its nearer neighbour allows, 6 to 14 px, at this `width`. */
+  fitMarkers(width) {
+    if (this.markersWidth === width) return;
+    this.markersWidth = width;
+    const x = this.take.keyframes.map(({ frame }) => this.xOf(frame, width));
+    this.markers.forEach((button, i) => {
+      const gap = Math.min(i > 0 ? x[i] - x[i - 1] : Infinity, i + 1 < x.length ? x[i + 1] - x[i] : Infinity);
+      button.style.setProperty("--marker-width", `${Math.max(6, Math.min(14, Math.floor(gap)))}px`);
+    });
+  }
+
   draw({ ctx, width, height, frame, colours }) {
+    this.fitMarkers(width);
     ctx.clearRect(0, 0, width, height);
     const loop = this.player.loop;
     if (loop) {
