@@ -10,33 +10,20 @@ from __future__ import annotations
 
 import argparse
 import importlib.metadata
-import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import motionscope
 from bench_load import machine, write_cmu_bvh
 from results import write_section
+from timing import median_time
 from motionscope.features.angles import bone_angle_rates
 from motionscope.features.directions import angular_speed, body_front, hand_direction
 from motionscope.features.facing import face_front
 from motionscope.features.speed import hand_speed
 from motionscope.features.symmetry import frontal_plane
 from motionscope.features.table import feature_table
-
-
-def median_time(function, runs: int, setup=lambda: None) -> float:
-    """Median seconds of ``function(setup())`` over ``runs`` after a warm-up; setup untimed."""
-    function(setup())
-    times = []
-    for _ in range(runs):
-        prepared = setup()
-        start = time.perf_counter()
-        function(prepared)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
