@@ -292,7 +292,7 @@ def show(page: Path, open_page: bool) -> None:
 
         if webbrowser.open(page.resolve().as_uri()):
             return
-        typer.echo("no browser found here:", err=True)
+        typer.echo("no browser to open here; ", nl=False)
     typer.echo(f"open {page.resolve().as_uri()} in a browser to see it")
 
 
