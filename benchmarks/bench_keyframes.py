@@ -37,20 +37,18 @@ from pathlib import Path
 
 import numpy as np
 from scipy.signal import find_peaks
-from scipy.spatial.transform import Rotation
 
 import motionscope
-from bench_features import median_time
 from bench_load import machine, write_cmu_bvh
 from results import RESULTS, write_section
-from motionscope.assemble import assemble
-from motionscope.demo import HIPS_STANDING_CM, JOINT_CHANNELS, routine, skeleton
-from motionscope.io.raw import RawMotion
+from timing import median_time
+from motionscope.demo import routine
 from motionscope.keyframes import METHODS, Keyframes, extract_keyframes
 from motionscope.keyframes.evaluate import boundary_recall, match_events, reconstruction_error, uniform_frames
 from motionscope.keyframes.paper import paper_keyframes
 from motionscope.keyframes.robust import robust_keyframes
-from motionscope.motion import POSITION_CHANNELS, Decided, Motion
+from motionscope.synthetic import CIRCLE_S, CIRCLE_TURNS, CONE_DEG, Synthetic, cone_take, constant_speed_take
+from motionscope.motion import Motion
 
 REPO = Path(__file__).resolve().parents[1]
 SECTION = "# Keyframes quality"
@@ -78,122 +76,6 @@ states are the robust candidates it kept)."""
 
 
 # ---------------------------------------------------------------- 1. truth by construction
-# The demo's body stands still but for its shoulders; each shoulder's channels (Zrotation,
-# Xrotation, Yrotation, degrees, from the T rest pose) are scripted phase by phase.
-
-ARMS_DOWN = np.array([-85.0, 0.0, 0.0])  # the left arm at the side (the demo's rest pose)
-ARMS_OUT = np.array([0.0, 0.0, 0.0])  # the left arm out to the side: a T
-CONE_DEG = 60.0  # the circling arm's angle from the trunk axis
-CIRCLE_TURNS, CIRCLE_S = 2, 3.0
-
-
-@dataclass(frozen=True)
-class Phase:
-    """``seconds`` of one shoulder's motion: ``channels(t)`` maps ``(n,)`` t in [0, 1) to
-    ``(n, 3)`` channels. ``kind`` is ``hold``, ``move`` (its peak is its middle) or ``circle``."""
-
-    kind: str
-    seconds: float
-    channels: Callable[[np.ndarray], np.ndarray]
-
-
-def held(pose: np.ndarray, seconds: float) -> Phase:
-    return Phase("hold", seconds, lambda t: np.tile(pose, (len(t), 1)))
-
-
-def minimum_jerk(t: np.ndarray) -> np.ndarray:
-    return t**3 * (10 - 15 * t + 6 * t**2)
-
-
-def moved(start: np.ndarray, end: np.ndarray, seconds: float, profile=minimum_jerk) -> Phase:
-    return Phase("move", seconds, lambda t: start + profile(t)[:, None] * (end - start))
-
-
-def cone_channels(turns: np.ndarray) -> np.ndarray:
-    """``(n, 3)`` channels of the left arm ``CONE_DEG`` from the vertical trunk (lowered from
-    the T by ``90 - CONE_DEG``), turned ``(n,)`` ``turns`` about the vertical: every bone
-    angle to the trunk stays the same."""
-    about_vertical = np.column_stack((360.0 * turns, np.full(len(turns), CONE_DEG - 90.0)))
-    return Rotation.from_euler("YZ", about_vertical, degrees=True).as_euler("ZXY", degrees=True)
-
-
-CONE_START = cone_channels(np.zeros(1))[0]
-
-
-def circled(turns: float, seconds: float) -> Phase:
-    """Round the cone ``turns`` times at constant speed."""
-    return Phase("circle", seconds, lambda t: cone_channels(turns * t))
-
-
-def mirrored(channels: np.ndarray) -> np.ndarray:
-    """The right shoulder's channels for the mirror image of the left's (as in ``demo.py``)."""
-    return channels * np.array([-1.0, 1.0, -1.0])
-
-
-@dataclass(frozen=True)
-class Synthetic:
-    """A generated take and its truth; ``circling``: the ``(start, stop)`` frames of the cone."""
-
-    name: str
-    motion: Motion
-    static: np.ndarray
-    action: np.ndarray
-    circling: tuple[int, int] | None = None
-
-
-def standing_body(fps: float, left_arm: np.ndarray, right_arm: np.ndarray) -> Motion:
-    """The demo's body standing, its shoulders turned by ``(F, 3)`` channels each."""
-    body = skeleton()
-    values = np.zeros((len(left_arm), body.n_channels))
-    for axis, value in zip(POSITION_CHANNELS, HIPS_STANDING_CM):
-        values[:, body.channel_column(0, axis)] = value
-    for joint, channels in (("LeftArm", left_arm), ("RightArm", right_arm)):
-        for column, name in enumerate(JOINT_CHANNELS):
-            values[:, body.channel_column(body.index(joint), name)] = channels[:, column]
-    return assemble(RawMotion(body, values, Decided(float(fps), "given", "synthetic"), None, "synthetic"))
-
-
-def scripted(name: str, fps: float, phases: list[Phase], arm: str = "both") -> Synthetic:
-    """The take of one shoulder's ``phases`` on the ``left`` or ``right`` arm (the other arm
-    hanging) or on ``both`` (the right mirroring the left); static truth: each hold's middle,
-    action truth: each move's middle."""
-    rows, spans, start = [], [], 0
-    for phase in phases:
-        n = round(phase.seconds * fps)
-        rows.append(phase.channels(np.arange(n) / n))
-        spans.append((phase.kind, start, start + n))
-        start += n
-    scripted_arm = np.concatenate(rows)
-    hanging = np.tile(ARMS_DOWN, (len(scripted_arm), 1))
-    left, right = {"both": (scripted_arm, scripted_arm), "left": (scripted_arm, hanging),
-                   "right": (hanging, scripted_arm)}[arm]
-    truth = {kind: np.array([middle(k, a, b) for k, a, b in spans if k == kind]) for kind in ("hold", "move")}
-    circling = next(((a, b) for k, a, b in spans if k == "circle"), None)
-    return Synthetic(name, standing_body(fps, left, mirrored(right)), truth["hold"], truth["move"], circling)
-
-
-def middle(kind: str, start: int, stop: int) -> int:
-    """A hold's middle frame (as ``Hold.frame``); a move's frame at t = 1/2, its peak speed."""
-    return (start + stop - (kind == "hold")) // 2
-
-
-def cone_take(fps: float, arm: str) -> Synthetic:
-    """One arm raised into the cone, circling ``CIRCLE_TURNS`` times in ``CIRCLE_S``, lowered;
-    holds between."""
-    return scripted(f"cone, {arm} arm", fps, [
-        held(ARMS_DOWN, 1.0), moved(ARMS_DOWN, CONE_START, 1.0), held(CONE_START, 0.6),
-        circled(CIRCLE_TURNS, CIRCLE_S), held(CONE_START, 0.6), moved(CONE_START, ARMS_DOWN, 1.0),
-        held(ARMS_DOWN, 1.0),
-    ], arm)
-
-
-def constant_speed_take(fps: float) -> Synthetic:
-    """Both arms from the sides to a T at constant angular speed (2 s), held before and after."""
-    return scripted("constant speed", fps, [
-        held(ARMS_DOWN, 1.0), moved(ARMS_DOWN, ARMS_OUT, 2.0, profile=lambda t: t), held(ARMS_OUT, 1.0),
-    ])
-
-
 def demo_take(fps: float) -> Synthetic:
     motion, truth = routine(fps)
     return Synthetic("demo routine", motion, np.array(truth.static_frames), np.array(truth.action_frames))

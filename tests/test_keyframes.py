@@ -12,22 +12,20 @@ from __future__ import annotations
 import dataclasses
 import json
 import re
-from collections.abc import Callable
 
 import numpy as np
 import pytest
 from scipy.signal import find_peaks
-from scipy.spatial.transform import Rotation
 
 import motionscope
-from motionscope.assemble import assemble
-from motionscope.demo import HIPS_STANDING_CM, JOINT_CHANNELS, routine, skeleton
+from motionscope.demo import routine
 from motionscope.features.angles import bone_angles
-from motionscope.io.raw import RawMotion
 from motionscope.keyframes.evaluate import boundary_recall, match_events
 from motionscope.keyframes.paper import paper_keyframes, sign_changes
 from motionscope.keyframes.robust import robust_keyframes
-from motionscope.motion import Decided
+from motionscope.synthetic import (
+    ARMS_DOWN, ARMS_OUT, cone_take, constant_speed_take, held, mirrored, scripted, standing_body,
+)
 from tests.test_angles import jittered
 from tests.test_corpus import recordings
 
@@ -40,93 +38,7 @@ def f1(found, truth, fps: float) -> float:
     return match_events(found, truth, round(TOLERANCE_S * fps))["f1"]
 
 
-# --- synthetic takes on the demo's body (BVH axes: Y up, its left toward +X) -------------
-
-ARMS_DOWN = np.array([-85.0, 0.0, 0.0])  # the left shoulder's Zrotation Xrotation Yrotation
-ARMS_OUT = np.array([0.0, 0.0, 0.0])  # a T
-CONE_DEG = 60.0  # the circling arm's angle from the trunk axis
-
-
-def mirrored(channels: np.ndarray) -> np.ndarray:
-    """The right shoulder's channels for the mirror image of the left's (as ``demo.py``)."""
-    return channels * np.array([-1.0, 1.0, -1.0])
-
-
-def arm_take(fps: float, left: np.ndarray, right: np.ndarray | None = None):
-    """The demo's body standing still but for its shoulders' ``(F, 3)`` channels (degrees);
-    the right mirrors the left unless given."""
-    body = skeleton()
-    values = np.zeros((len(left), body.n_channels))
-    values[:, body.channel_column(0, "Yposition")] = HIPS_STANDING_CM[1]
-    for joint, channels in (("LeftArm", left), ("RightArm", mirrored(left) if right is None else right)):
-        for column, name in enumerate(JOINT_CHANNELS):
-            values[:, body.channel_column(body.index(joint), name)] = channels[:, column]
-    return assemble(RawMotion(body, values, Decided(float(fps), "given"), None, "synthetic"))
-
-
-Piece = tuple[str, float, Callable[[np.ndarray], np.ndarray]]
-"""(kind, seconds, channels of t): ``channels`` maps ``(n,)`` t in [0, 1) to ``(n, 3)``."""
-
-
-def scripted(fps: float, pieces: list[Piece]) -> tuple[np.ndarray, list[tuple[str, int, int]]]:
-    """One shoulder's channels, piece after piece, and each piece's (kind, start, stop) frames."""
-    rows, spans, start = [], [], 0
-    for kind, seconds, channels in pieces:
-        n = round(seconds * fps)
-        rows.append(channels(np.arange(n) / n))
-        spans.append((kind, start, start + n))
-        start += n
-    return np.concatenate(rows), spans
-
-
-def hold(pose: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    return lambda t: np.tile(pose, (len(t), 1))
-
-
-def move(start: np.ndarray, end: np.ndarray, profile=lambda t: t**3 * (10 - 15 * t + 6 * t**2)):
-    """From ``start`` to ``end`` along ``profile`` (minimum jerk by default)."""
-    return lambda t: start + profile(t)[:, None] * (end - start)
-
-
-def circle(turns: float) -> Callable[[np.ndarray], np.ndarray]:
-    """The left arm ``CONE_DEG`` from the trunk axis, turning about it at constant speed."""
-    def channels(t: np.ndarray) -> np.ndarray:
-        about_vertical = np.column_stack((360.0 * turns * t, np.full(len(t), CONE_DEG - 90.0)))
-        return Rotation.from_euler("YZ", about_vertical, degrees=True).as_euler("ZXY", degrees=True)
-    return channels
-
-
-CONE_START = circle(1)(np.zeros(1))[0]
-
-
-def cone_take(fps: float, arm: str):
-    """One arm raised into a cone, circling twice at constant speed, lowered; holds between."""
-    channels, spans = scripted(fps, [
-        ("hold", 1.0, hold(ARMS_DOWN)),
-        ("move", 1.0, move(ARMS_DOWN, CONE_START)),
-        ("hold", 0.6, hold(CONE_START)),
-        ("circle", 3.0, circle(2)),
-        ("hold", 0.6, hold(CONE_START)),
-        ("move", 1.0, move(CONE_START, ARMS_DOWN)),
-        ("hold", 1.0, hold(ARMS_DOWN)),
-    ])
-    down = hold(ARMS_DOWN)(np.zeros(len(channels)))
-    left, right = (channels, down) if arm == "left" else (down, channels)
-    return arm_take(fps, left, mirrored(right)), spans
-
-
-def constant_speed_take(fps: float):
-    """Both arms from down to a T at constant angular speed (42.5 deg/s), holds either side."""
-    return scripted(fps, [
-        ("hold", 1.0, hold(ARMS_DOWN)),
-        ("move", 2.0, move(ARMS_DOWN, ARMS_OUT, profile=lambda t: t)),
-        ("hold", 1.0, hold(ARMS_OUT)),
-    ])
-
-
-def middles(spans, kind: str) -> list[int]:
-    return [(start + stop - 1) // 2 for k, start, stop in spans if k == kind]
-
+# --- synthetic takes (motionscope.synthetic) ------------------------------------------
 
 def inside(frames: np.ndarray, start: int, stop: int) -> np.ndarray:
     return frames[(frames >= start) & (frames < stop)]
@@ -193,20 +105,20 @@ def test_holds_as_start_end_pairs(demos):
 def test_cone_circling_is_not_a_pause(fps, noisy):
     """The right arm circles at a constant angle to the trunk: its bone angles stand still.
     The paper's unrefined candidates fall inside the circling, its refined ones and ours not."""
-    motion, spans = cone_take(fps, arm="right")
-    motion = jittered(motion) if noisy else motion
-    (_, start, stop), = [span for span in spans if span[0] == "circle"]
+    take = cone_take(fps, arm="right")
+    motion = jittered(take.motion) if noisy else take.motion
+    start, stop = take.circling
     assert len(inside(paper_keyframes(motion, refine=False).static, start, stop))
     assert not len(inside(paper_keyframes(motion).static, start, stop))
     robust = robust_keyframes(motion)
     assert not len(inside(robust.static, start, stop))
-    assert f1(robust.static, middles(spans, "hold"), fps) == 1.0  # measured 1.00
+    assert f1(robust.static, take.static, fps) == 1.0  # measured 1.00
 
 
 def test_cone_circling_with_the_left_arm_needs_both_hands():
     """The paper refines with the right hand only, so a left arm circling slips through."""
-    motion, spans = cone_take(30, arm="left")
-    (_, start, stop), = [span for span in spans if span[0] == "circle"]
+    take = cone_take(30, arm="left")
+    motion, (start, stop) = take.motion, take.circling
     assert len(inside(paper_keyframes(motion).static, start, stop))
     assert not len(inside(robust_keyframes(motion).static, start, stop))
 
@@ -214,12 +126,11 @@ def test_cone_circling_with_the_left_arm_needs_both_hands():
 @pytest.mark.parametrize("fps", [30, 120])
 @pytest.mark.parametrize("noisy", [False, True])
 def test_constant_speed_action_is_the_middle(fps, noisy):
-    channels, spans = constant_speed_take(fps)
-    motion = arm_take(fps, channels)
-    motion = jittered(motion) if noisy else motion
-    (middle,) = middles(spans, "move")
+    take = constant_speed_take(fps)
+    motion = jittered(take.motion) if noisy else take.motion
+    (middle,) = take.action
     robust, paper = robust_keyframes(motion), paper_keyframes(motion)
-    assert f1(robust.static, middles(spans, "hold"), fps) == 1.0
+    assert f1(robust.static, take.static, fps) == 1.0
     assert len(robust.action) == 1 and abs(robust.action[0] - middle) <= TOLERANCE_S * fps
     # maximum acceleration is where the speed jumps, at either end of the movement (at 120 fps
     # with jitter the paper loses the holds to hand-speed noise, so it has no movement at all)
@@ -237,7 +148,7 @@ def test_a_turn_without_a_pause_is_a_static_state(fps):
         out = (1 - np.cos(2 * np.pi * time / period_s)) / 2
         return ARMS_DOWN + out[:, None] * (ARMS_OUT - ARMS_DOWN)
 
-    motion = jittered(arm_take(fps, swing(t), mirrored(swing(t - lag_s))))
+    motion = jittered(standing_body(fps, swing(t), mirrored(swing(t - lag_s))))
     turns = (np.arange(1, 6) * period_s / 2 + lag_s / 2) * fps
     found = robust_keyframes(motion)
     away_from_ends = inside(found.static, round(0.5 * fps), len(t) - round(0.5 * fps))
@@ -342,7 +253,7 @@ def test_sign_changes_mark_the_frame_nearer_zero():
 
 @pytest.mark.parametrize("fps", [30, 120])
 def test_standing_still_with_jitter_is_one_pause(fps):
-    motion = arm_take(fps, hold(ARMS_DOWN)(np.zeros(5 * fps)))
+    motion = scripted("standing", fps, [held(ARMS_DOWN, 5.0)]).motion
     for seed in range(5):
         found = robust_keyframes(jittered(motion, seed))
         assert len(found.static) == 1 and abs(found.static[0] - 2.5 * fps) <= TOLERANCE_S * fps
