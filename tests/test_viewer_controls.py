@@ -3,11 +3,16 @@ loop, the playback speed, the themes and the layout at desktop and tablet sizes.
 
 from __future__ import annotations
 
+import re
 from itertools import pairwise
 
+import numpy as np
 import pytest
 
+import motionscope
 from motionscope.demo import routine
+from motionscope.features.directions import angular_speed, hand_direction
+from motionscope.features.facing import facing_heading
 from motionscope.view import write_viewer
 from tests.conftest import ViewerPage
 
@@ -176,8 +181,6 @@ def test_every_panel_is_visible_and_nothing_spills_sideways(page_for, demo_page,
 
 
 def test_keyframe_markers_share_the_timeline_without_overlapping(page_for, data_dir, tmp_path):
-    import motionscope
-
     page = write_viewer(motionscope.load(data_dir / "asf_amc/cmu/01_01.amc"), tmp_path / "01_01.html")
     for viewport in ((1280, 720), (768, 1024)):
         viewer = page_for(page, viewport=viewport)
@@ -189,3 +192,128 @@ def test_keyframe_markers_share_the_timeline_without_overlapping(page_for, data_
         # Markers narrow where keyframes crowd (to 6 px at the least), and only there.
         assert not overlaps or all(b[1] - b[0] <= 6.5 for b in boxes if b[2] in {f for pair in overlaps for f in pair}), overlaps
         assert crowded < len(boxes), "every marker shrank, not only the crowded ones"
+
+
+def readout_numbers(viewer, selector: str) -> list[float]:
+    text = viewer.page.locator(selector).inner_text()
+    return [float(n.replace("−", "-")) for n in re.findall(r"[−+-]?\d+(?:\.\d+)?", text)]
+
+
+def test_the_turning_speed_is_python_s_angular_speed(page_for, data_dir, tmp_path):
+    motion = motionscope.load(data_dir / "bvh/cmu/01_01.bvh")
+    right, left = (angular_speed(hand_direction(motion, side), motion.fps) for side in ("right", "left"))
+    viewer = page_for(write_viewer(motion, tmp_path / "take.html"))
+    for frame in np.linspace(1, motion.frames - 1, 25).astype(int):
+        viewer.evaluate(f"() => window.motionscope.seek({frame})")
+        shown = readout_numbers(viewer, "#sphere-readout")
+        # Shown to the degree per second; directions travel as int16 steps of 1/32767.
+        assert shown == pytest.approx([right[frame], left[frame]], abs=1.0), frame
+    assert "relative to the room" in viewer.page.locator("#sphere-readout").inner_text()
+
+
+def test_the_figure_stays_inside_its_view_at_every_keyframe(page_for, demo_page):
+    viewer = page_for(demo_page)
+    for key in viewer.evaluate("() => window.motionscope.keyframes"):
+        viewer.evaluate(f"() => window.motionscope.seek({key['frame']})")
+        # The figure's top rows and side columns hold nothing: no bone, arrow or head is cut off.
+        edges = viewer.evaluate("""() => {
+            const canvas = document.querySelector("#figure"), ctx = canvas.getContext("2d");
+            const band = Math.round(4 * devicePixelRatio);
+            const opaque = (x, y, w, h) => ctx.getImageData(x, y, w, h).data.filter((_, i) => i % 4 === 3 && _ > 0).length;
+            return [opaque(0, 0, canvas.width, band), opaque(0, 0, band, canvas.height / 2),
+                    opaque(canvas.width - band, 0, band, canvas.height / 2)];
+        }""")
+        assert edges == [0, 0, 0], (key, edges)
+
+
+def test_face_front_keeps_the_side_the_body_is_seen_from(page_for, data_dir, tmp_path):
+    motion = motionscope.load(data_dir / "bvh/cmu/01_01.bvh")
+    heading = facing_heading(motion, "per_frame")
+    viewer = page_for(write_viewer(motion, tmp_path / "take.html"))
+    frame = 1000
+    viewer.evaluate(f"() => window.motionscope.seek({frame})")
+    before = camera(viewer)["azimuth"]
+    viewer.page.keyboard.press("f")
+    after = camera(viewer)["azimuth"]
+    # Facing front turns the body by -heading; the camera turns with it.
+    assert after == pytest.approx(before - heading[frame], abs=1e-4)
+    viewer.page.keyboard.press("f")
+    assert camera(viewer)["azimuth"] == pytest.approx(before, abs=1e-4)
+
+
+def test_the_current_keyframe_is_the_last_one_passed(page_for, demo_page):
+    viewer = page_for(demo_page)
+    keys = [k["frame"] for k in viewer.evaluate("() => window.motionscope.keyframes")]
+    current = "() => [document.querySelector('#markers [aria-current]')?.dataset.frame, document.querySelector('#strip [aria-current]')?.dataset.frame]"
+    viewer.evaluate(f"() => window.motionscope.seek({keys[3] + 2})")
+    assert viewer.evaluate(current) == [str(keys[3])] * 2
+    viewer.evaluate(f"() => window.motionscope.seek({keys[0] - 1})")
+    assert viewer.evaluate(current) == [None, None]
+
+
+def test_l_at_the_last_frame_loops_the_last_segment(page_for, tmp_path):
+    from motionscope.keyframes import Keyframes
+
+    motion, _ = routine()
+    last = motion.frames - 1
+    keys = Keyframes("robust", motion.fps, motion.frames, [10, 50, last], ("static",) * 3, [1.0] * 3)
+    viewer = page_for(write_viewer(motion, tmp_path / "take.html", keyframes=keys))
+    viewer.page.keyboard.press("End")
+    viewer.page.keyboard.press("l")
+    assert viewer.evaluate("() => window.motionscope.loop") == [50, last]  # a static keyframe ends the take
+    viewer.page.keyboard.press("l")
+    viewer.evaluate("() => window.motionscope.seek(5)")
+    viewer.page.keyboard.press("l")
+    assert viewer.evaluate("() => window.motionscope.loop") == [0, 10]  # the take's start bounds the first
+
+
+def test_pose_refuses_a_frame_that_is_not_one(page_for, demo_page):
+    viewer = page_for(demo_page)
+    for bad in ("2.5", "-1", "100000"):
+        message = viewer.evaluate(f"() => {{ try {{ window.motionscope.pose({bad}); return null; }} catch (e) {{ return e.message; }} }}")
+        assert message and "expected a whole frame number" in message, bad
+    assert not viewer.problems
+
+
+def test_a_swipe_over_the_plots_scrolls_the_page_on_a_tablet(browser, demo_page):
+    context = browser.new_context(viewport={"width": 768, "height": 1024}, has_touch=True, is_mobile=True)
+    try:
+        viewer = ViewerPage(context.new_page())
+        viewer.goto(demo_page)
+        session = context.new_cdp_session(viewer.page)
+        x, y = centre_of(viewer, "#frontal")
+        touch(session, "touchStart", [(x, y)])
+        for step in range(1, 8):
+            touch(session, "touchMove", [(x, y - 30 * step)])
+        touch(session, "touchEnd", [])
+        viewer.page.wait_for_function("() => window.scrollY > 50")
+    finally:
+        context.close()
+
+
+def test_keyboard_users_keep_the_controls_own_keys(page_for, demo_page):
+    viewer = page_for(demo_page)
+    viewer.page.focus("#facing")
+    viewer.page.keyboard.press(" ")
+    assert viewer.evaluate("() => [window.motionscope.facing, window.motionscope.playing]") == [True, False]
+    tab_stops = viewer.evaluate("() => document.querySelectorAll('#strip .thumb[tabindex=\"0\"], #markers .marker[tabindex=\"0\"]').length")
+    assert tab_stops == 1  # the strip is one tab stop; arrows move within it
+    viewer.page.focus("#strip .thumb[tabindex='0']")
+    viewer.page.keyboard.press("ArrowRight")
+    focused = viewer.evaluate("() => document.activeElement.dataset.frame")
+    second = viewer.evaluate("() => document.querySelectorAll('#strip .thumb')[1].dataset.frame")
+    assert focused == second and viewer.evaluate("() => window.motionscope.frame") == 0
+
+
+@pytest.mark.parametrize("name", ["take {{script}}.bvh", "x{{style}}{{payload}}.bvh", "{{title}}"])
+def test_a_name_holding_the_template_s_markers_stays_a_name(tmp_path, name):
+    import html as markup
+    import json
+
+    motion, _ = routine()
+    page = write_viewer(motion, tmp_path / "take.html", name=name).read_text()
+    title = re.search(r"<title>(.*?)</title>", page, re.S).group(1)
+    assert markup.unescape(title) == f"{name} · motionscope"
+    data = re.search(r'id="motionscope-data">(.*?)</script>', page, re.S).group(1)
+    assert json.loads(data)["name"] == name
+    assert page.count("<style>") == 1 and page.count('id="motionscope-data"') == 1

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import html
 import json
+import re
 from importlib import resources
 
 ASSETS = resources.files("motionscope.view") / "assets"
@@ -38,10 +39,11 @@ def viewer_html(payload: dict) -> str:
     script = "\n".join(f"// ---- {name}\n{_asset(name)}" for name in SCRIPTS)
     if "</script" in script.lower():
         raise AssertionError("a viewer script contains '</script'")  # would end the element early
-    return (
-        _asset("viewer.html")
-        .replace("{{title}}", html.escape(f"{payload['name']} · motionscope"))
-        .replace("{{style}}", _asset("viewer.css"))
-        .replace("{{payload}}", _script_safe_json(payload))
-        .replace("{{script}}", f'"use strict";\n(() => {{\n{script}\n}})();')
-    )
+    parts = {
+        "title": html.escape(f"{payload['name']} · motionscope"),
+        "style": _asset("viewer.css"),
+        "payload": _script_safe_json(payload),
+        "script": f'"use strict";\n(() => {{\n{script}\n}})();',
+    }
+    # One pass over the template: a part holding "{{...}}" (a file named so) stays as it is.
+    return re.sub(r"\{\{(title|style|payload|script)\}\}", lambda match: parts[match.group(1)], _asset("viewer.html"))

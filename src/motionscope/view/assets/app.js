@@ -27,9 +27,13 @@ function fillHeader() {
   const s = take.symmetry, list = $("symmetry");
   const number = (value, format) => (value === null || value === undefined ? "n/a" : format(value));
   fact(list, "symmetry index", number(s.symmetry_index, (v) => `${v.toFixed(2)} (1 = mirror-symmetric)`));
-  fact(list, "mean |z_R − z_L|", number(s.mean_abs_height_diff_m, (v) => `${v.toFixed(3)} m`));
-  fact(list, "mirror distance", number(s.mean_mirror_distance_m, (v) => `${v.toFixed(3)} m (${s.mean_mirror_distance_rel.toFixed(2)} arm)`));
-  fact(list, "lag", number(s.lag_s, (v) => `${signed(v, 2)} s${v > 0 ? " (left lags)" : v < 0 ? " (right lags)" : ""}`));
+  fact(list, "mean height difference of the hands", number(s.mean_abs_height_diff_m, (v) => `${v.toFixed(3)} m`));
+  fact(list, "mirror distance", number(s.mean_mirror_distance_m, (v) => `${v.toFixed(3)} m (${s.mean_mirror_distance_rel.toFixed(2)} × arm length)`));
+  const fit = s.lag_correlation === null || s.lag_correlation === undefined ? [] : [`fit ${s.lag_correlation.toFixed(2)}`];
+  fact(list, "lag", number(s.lag_s, (v) => {
+    const notes = [...(v > 0 ? ["left lags"] : v < 0 ? ["right lags"] : []), ...fit];
+    return `${signed(v, 2)} s${notes.length ? ` (${notes.join(", ")})` : ""}`;
+  }));
   $("skeleton-summary").textContent = `Skeleton: ${take.joints} joints (${take.bones.length} bones drawn)`;
   const roleOf = {};
   for (const [role, joint] of Object.entries(take.roles)) (roleOf[joint] = roleOf[joint] || []).push(role);
@@ -44,12 +48,12 @@ function fillHeader() {
     $("joint-list").append(item);
   });
   $("trail-note").textContent = `dots: one per frame, last ${TRAIL_S} s`;
-  $("strip-note").textContent = take.keyframes.length
-    ? `${take.keyframes.length} poses in time order: click one to go to it (scroll for more)`
-    : "no keyframes found";
+  const n = take.keyframes.length;
+  $("strip-note").textContent = n ? `${n} ${n === 1 ? "pose" : "poses"} in time order: click one to go to it` : "no keyframes found";
 }
 
-const camera = new OrbitCamera({ distance: 1.7 * take.heightM + 0.8 });
+const camera = new OrbitCamera();
+camera.home.distance = framingDistance(take, camera.fov);
 const frontal = new FrontalPlot(take);
 let figureScreen = [];
 const player = new Player(take, render);
@@ -70,13 +74,15 @@ function render() {
   timeline.draw({ ...fitCanvas($("timeline-canvas")), frame, colours });
   timeline.mark.set(frame);
   strip.highlight(frame);
+  if (player.playing) $("tooltip").hidden = true;  // it would stay where the joint was
   const arm = take.frontal.armLengthM;
   const higher = Math.abs(plane.heightDiffM) < 0.005 ? "level" : plane.heightDiffM > 0 ? "right hand higher" : "left hand higher";
   $("height-diff").replaceChildren(readout("height difference z_R − z_L ", `${signed(plane.heightDiffM, 3)} m`),
-    ` (${signed(plane.heightDiffM / arm, 2)} arm, ${higher}) · mirror distance `, bold(`${plane.mirrorDistanceM.toFixed(3)} m`));
-  $("sphere-readout").replaceChildren(readout("turning: right ", `${speeds.right.toFixed(0)} °/s`), " · left ", bold(`${speeds.left.toFixed(0)} °/s`));
+    ` (${signed(plane.heightDiffM / arm, 2)} × arm length, ${higher}) · mirror distance `, bold(`${plane.mirrorDistanceM.toFixed(3)} m`));
+  $("sphere-readout").replaceChildren(readout("turning: right ", `${speeds.right.toFixed(0)} °/s`), " · left ",
+    bold(`${speeds.left.toFixed(0)} °/s`), facing ? " (relative to the body)" : " (relative to the room)");
   $("clock").replaceChildren(readout("", `${(frame / take.fps).toFixed(2)} s`), ` / ${take.durationS.toFixed(2)} s · frame `,
-    bold(`${frame}`), ` / ${take.frames - 1}`);
+    bold(`${frame}`), ` of 0–${take.frames - 1}`);
   $("play").textContent = player.playing ? "❚❚" : "▶";
   $("play").setAttribute("aria-label", player.playing ? "pause" : "play");
   $("loop").setAttribute("aria-pressed", String(player.loop !== null));
@@ -103,18 +109,24 @@ function keyframeFrom(direction) {
   if (found !== undefined) player.seek(found);
 }
 
-/** Loop between the static keyframes around the current frame (the whole take without them). */
+/** Loop the segment between the static keyframes around the current frame (the take's ends
+ * bound the first and the last); at the take's last frame, the last segment. */
 function loopSegment() {
   if (player.loop) { player.setLoop(null); return; }
   const statics = take.keyframes.filter((k) => k.kind === "static").map((k) => k.frame);
-  const start = [...statics].reverse().find((f) => f <= player.frame) ?? 0;
-  const end = statics.find((f) => f > player.frame) ?? take.frames - 1;
-  if (end > start) player.setLoop([start, end]);
+  const bounds = [...new Set([0, ...statics, take.frames - 1])].sort((a, b) => a - b);
+  let i = bounds.findLastIndex((f) => f <= player.frame);
+  if (i === bounds.length - 1) i -= 1;
+  if (i >= 0) player.setLoop([bounds[i], bounds[i + 1]]);
 }
 
+/** Show the figure faced front or as recorded, seen from the same side of the body. */
 function setFacing(value) {
+  if (Boolean(value) === facing) return;
   facing = Boolean(value);
   $("facing").checked = facing;
+  const heading = take.heading[player.frame];
+  camera.azimuth += facing ? -heading : heading;
   camera.pan = [0, 0, 0];
   homeView();
   render();
@@ -125,8 +137,16 @@ function stepSpeed(direction) {
   if (next !== undefined) player.setSpeed(next);
 }
 
+/** Whether `key` on the focused `target` is its own (a button's Space, a menu's arrows). */
+function ownKey(target, key) {
+  if (target instanceof HTMLSelectElement) return true;
+  const pressable = target instanceof HTMLButtonElement || target instanceof HTMLInputElement || target instanceof HTMLElement && target.tagName === "SUMMARY";
+  return pressable && (key === " " || key === "Enter");
+}
+
 function onKey(event) {
-  if (event.target instanceof HTMLSelectElement || event.ctrlKey || event.metaKey || event.altKey) return;
+  const altGr = event.ctrlKey && event.altKey;  // how Windows reports AltGr, which types [ ] on many layouts
+  if (ownKey(event.target, event.key) || event.metaKey || ((event.ctrlKey || event.altKey) && !altGr)) return;
   const second = Math.max(1, Math.round(take.fps));
   const actions = {
     " ": () => player.toggle(),
@@ -160,6 +180,11 @@ function wire() {
   });
   $("facing").addEventListener("change", (event) => setFacing(event.target.checked));
   document.addEventListener("keydown", onKey);
+  // A control clicked with the mouse does not take the focus, so Space and the arrows keep
+  // playing and stepping; tabbing to one still gives it its own keys.
+  document.addEventListener("mousedown", (event) => {
+    if (event.target.closest("button, label, input[type=checkbox]")) event.preventDefault();
+  });
   attachOrbitControls($("figure"), camera, render);
   attachOrbitControls($("sphere"), camera, render, { orbitOnly: true });
   const tooltip = $("tooltip");
@@ -212,6 +237,11 @@ window.motionscope = Object.freeze({
   nextKeyframe: () => keyframeFrom(1),
   previousKeyframe: () => keyframeFrom(-1),
   /** Every joint's [x, y, z] in metres at `frame`; `faced`: facing-normalized. */
-  pose: (frame, faced = false) => Array.from({ length: take.joints },
-    (_, j) => jointAt(faced ? take.positions.faced : take.positions.world, take.joints, frame, j)),
+  pose: (frame, faced = false) => {
+    if (!Number.isInteger(frame) || frame < 0 || frame >= take.frames) {
+      throw new RangeError(`pose(${frame}): expected a whole frame number from 0 to ${take.frames - 1}`);
+    }
+    return Array.from({ length: take.joints },
+      (_, j) => jointAt(faced ? take.positions.faced : take.positions.world, take.joints, frame, j));
+  },
 });

@@ -14,6 +14,15 @@ function decodeArray(entry) {
   return out;
 }
 
+/** The vectors of a flat (N*3) array scaled to unit length (quantised ones are off by ~1e-5). */
+function normalized(vectors) {
+  for (let i = 0; i < vectors.length; i += 3) {
+    const length = Math.hypot(vectors[i], vectors[i + 1], vectors[i + 2]) || 1;
+    vectors[i] /= length; vectors[i + 1] /= length; vectors[i + 2] /= length;
+  }
+  return vectors;
+}
+
 /** Points (N*3, per frame `perFrame` of them) turned about Z by -heading[f] after removing
  * `centre(f)` horizontally: the face-front transform of motionscope.features.facing. */
 function turnedToFront(points, heading, perFrame, centre) {
@@ -40,17 +49,17 @@ function loadTake(payload) {
   const waist = payload.roles.waist;
   const waistAt = (f) => [world[(f * joints + waist) * 3], world[(f * joints + waist) * 3 + 1]];
   const directions = {};
-  for (const name of ["right", "left", "front"]) directions[name] = decodeArray(payload.directions[name]);
+  for (const name of ["right", "left", "front"]) directions[name] = normalized(decodeArray(payload.directions[name]));
   const facedDirections = {};
   for (const name of ["right", "left", "front"]) facedDirections[name] = turnedToFront(directions[name], heading, 1);
-  let floor = Infinity;
-  for (let i = 2; i < world.length; i += 3) floor = Math.min(floor, world[i]);
+  let floor = Infinity, top = -Infinity;
+  for (let i = 2; i < world.length; i += 3) { floor = Math.min(floor, world[i]); top = Math.max(top, world[i]); }
   const keyframes = payload.keyframes.frames.map((frame, i) => ({ frame, kind: payload.keyframes.kinds[i] }));
   return {
     name: payload.name, format: payload.format, frames, fps: payload.fps,
     durationS: payload.duration_s, heightM: payload.height_m,
     jointNames: payload.joints, roles: payload.roles, bones: payload.bones, joints,
-    positions: { world, faced: turnedToFront(world, heading, joints, waistAt) },
+    positions: { world, faced: turnedToFront(world, heading, joints, waistAt) }, heading,
     directions: { world: directions, faced: facedDirections },
     frontal: {
       right: decodeArray(payload.frontal.right), left: decodeArray(payload.frontal.left),
@@ -58,7 +67,7 @@ function loadTake(payload) {
     },
     poseSpeed: decodeArray(payload.pose_speed_deg_s),
     keyframes, keyframeMethod: payload.keyframes.method, symmetry: payload.symmetry,
-    floorZ: floor,
+    floorZ: floor, topZ: top,
   };
 }
 

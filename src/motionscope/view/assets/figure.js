@@ -4,10 +4,23 @@
 const GRID_STEP_M = 0.5;
 const GRID_HALF_M = 3;
 
-/** Where the camera looks at frame f: above the waist, at half the body's height. */
+const ARROW_HEIGHTS = 0.28;  // the direction arrows' length, in body heights
+
+/** Metres from the floor to the highest a joint or an arrow's tip reaches in the take. */
+function figureSpan(take) {
+  return take.topZ + ARROW_HEIGHTS * take.heightM - take.floorZ;
+}
+
+/** Where the camera looks at frame f: above the waist, halfway up the take's span. */
 function figureTarget(take, positions, f) {
   const waist = jointAt(positions, take.joints, f, take.roles.waist);
-  return [waist[0], waist[1], take.floorZ + 0.5 * take.heightM];
+  return [waist[0], waist[1], take.floorZ + 0.5 * figureSpan(take)];
+}
+
+/** The distance at which the take's whole span fills 90 % of the view's height (a little
+ * farther, for the parts nearer the camera than the waist). */
+function framingDistance(take, fov) {
+  return (0.5 * figureSpan(take)) / 0.9 / Math.tan(fov / 2) + 0.15 * take.heightM;
 }
 
 function drawFloor(ctx, project, centre, floorZ, colours) {
@@ -64,7 +77,7 @@ function drawFigure({ ctx, width, height, take, frame, faced, camera, colours })
     ctx.beginPath(); ctx.arc(head[0], head[1], Math.max(3, project.focal * 0.05 * take.heightM / head[2]), 0, 2 * Math.PI); ctx.fill();
   }
 
-  const length = 0.28 * take.heightM;
+  const length = ARROW_HEIGHTS * take.heightM;
   const arrow = (from, vector, colour) => {
     const a = project(from);
     const b = project([from[0] + vector[0] * length, from[1] + vector[1] * length, from[2] + vector[2] * length]);

@@ -72,6 +72,7 @@ class FrontalPlot {
     ctx.globalAlpha = 0.22; ctx.lineWidth = 1;
     ctx.strokeStyle = colours.right; this.trace(ctx, map, right, 0, last, 1);
     ctx.strokeStyle = colours.left; this.trace(ctx, map, left, 0, last, 1);
+    ctx.setLineDash([4, 4]); this.trace(ctx, map, left, 0, last, -1); ctx.setLineDash([]);
     ctx.globalAlpha = 1;
     const [bx, by] = map(0, 0);
     ctx.strokeStyle = colours.fg; ctx.lineWidth = 1.5;

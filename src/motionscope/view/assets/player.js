@@ -8,6 +8,7 @@ class Player {
     this.take = take; this.render = render;
     this.frame = 0; this.playing = false; this.speed = 1; this.loop = null;
     this.clock = null;  // {time, frame}: where playback started, in performance.now() ms
+    this.pending = 0;  // the requested animation frame, cancelled by pause
     this.tick = this.tick.bind(this);
   }
 
@@ -28,12 +29,13 @@ class Player {
     this.playing = true;
     this.clock = { time: performance.now(), frame: this.frame };
     this.render();
-    requestAnimationFrame(this.tick);
+    this.pending = requestAnimationFrame(this.tick);
   }
 
   pause() {
     if (!this.playing) return;
     this.playing = false;
+    cancelAnimationFrame(this.pending);
     this.render();
   }
 
@@ -65,8 +67,7 @@ class Player {
     let frame = this.clock.frame + Math.floor(elapsed * this.take.fps * this.speed);
     if (frame > end) {
       if (this.loop) {
-        frame = start;
-        this.clock = { time: now, frame: start };
+        frame = start + ((frame - start) % (end - start + 1));  // keep the overshoot: no stutter
       } else {
         this.frame = end;
         this.playing = false;
@@ -75,6 +76,6 @@ class Player {
       }
     }
     if (frame !== this.frame) { this.frame = frame; this.render(); }
-    requestAnimationFrame(this.tick);
+    this.pending = requestAnimationFrame(this.tick);
   }
 }

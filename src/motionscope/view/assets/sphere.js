@@ -78,18 +78,23 @@ function drawSphere({ ctx, width, height, take, frame, faced, camera, colours })
     const p = project(vectorAt(vectors, frame));
     ctx.strokeStyle = colour; ctx.lineWidth = 1.5; ctx.globalAlpha = 0.8;
     ctx.beginPath(); ctx.moveTo(cx, cy); ctx.lineTo(p[0], p[1]); ctx.stroke();
-    ctx.globalAlpha = 1; ctx.fillStyle = colour;
-    ctx.beginPath(); ctx.arc(p[0], p[1], 5, 0, 2 * Math.PI); ctx.fill();
-    ctx.strokeStyle = colours.bg; ctx.lineWidth = 1.5; ctx.stroke();
+    ctx.globalAlpha = 1;
+    ctx.beginPath(); ctx.arc(p[0], p[1], 5, 0, 2 * Math.PI);
+    if (p[2] > 0) {  // on the near side: a filled dot; behind the sphere: a ring
+      ctx.fillStyle = colour; ctx.fill(); ctx.strokeStyle = colours.bg; ctx.lineWidth = 1.5; ctx.stroke();
+    } else {
+      ctx.strokeStyle = colour; ctx.lineWidth = 2; ctx.stroke();
+    }
   }
   return { right: angularSpeed(directions.right, frame, take.fps), left: angularSpeed(directions.left, frame, take.fps) };
 }
 
-/** Degrees per second between frames f-1 and f (f+1 for the first frame). */
+/** Degrees per second between frames f-1 and f (f and f+1 for the first frame), as
+ * features.directions.angular_speed: atan2(|a x b|, a . b), exact for small angles too. */
 function angularSpeed(vectors, f, fps) {
   const frames = vectors.length / 3;
   if (frames < 2) return 0;
   const a = vectorAt(vectors, f > 0 ? f - 1 : 0), b = vectorAt(vectors, f > 0 ? f : 1);
-  const cos = Math.max(-1, Math.min(1, a[0] * b[0] + a[1] * b[1] + a[2] * b[2]));
-  return (Math.acos(cos) * 180 / Math.PI) * fps;
+  const cross = Math.hypot(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
+  return (Math.atan2(cross, a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) * 180 / Math.PI) * fps;
 }

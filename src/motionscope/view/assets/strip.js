@@ -53,6 +53,24 @@ class KeyframeStrip {
       return button;
     });
     this.mark = new CurrentMark(this.thumbs);
+    this.rove(this.thumbs[0]);
+    container.addEventListener("keydown", (event) => this.onKey(event));
+  }
+
+  /** One tab stop for the whole strip: `thumb` (tabbing in lands there). */
+  rove(thumb) {
+    for (const other of this.thumbs) other.tabIndex = other === thumb ? 0 : -1;
+  }
+
+  /** Arrow keys, Home and End move between the poses while one has the focus. */
+  onKey(event) {
+    const at = this.thumbs.indexOf(event.target);
+    const to = { ArrowLeft: at - 1, ArrowRight: at + 1, Home: 0, End: this.thumbs.length - 1 }[event.key];
+    if (at < 0 || to === undefined || !this.thumbs[to]) return;
+    event.preventDefault();
+    event.stopPropagation();  // not the page's frame stepping
+    this.rove(this.thumbs[to]);
+    this.thumbs[to].focus();
   }
 
   /** Draw every pose (again, as after a change of theme). */

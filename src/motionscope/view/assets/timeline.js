@@ -15,6 +15,7 @@ class Timeline {
       button.className = `marker ${kind}`;
       button.dataset.frame = String(frame); button.dataset.kind = kind;
       button.textContent = KIND_SYMBOL[kind] || "•";
+      button.tabIndex = -1;  // keys [ and ] reach them; the strip's poses are the tab stops
       const label = `${kind} keyframe, frame ${frame} (${(frame / take.fps).toFixed(2)} s)`;
       button.title = label; button.setAttribute("aria-label", label);
       button.style.left = `${take.frames > 1 ? (100 * frame) / (take.frames - 1) : 0}%`;
@@ -125,23 +126,30 @@ class Timeline {
     }
     ctx.drawImage(this.background(width, height, colours), 0, 0, width, height);
     const x = this.xOf(frame, width);
-    ctx.strokeStyle = colours.accent; ctx.lineWidth = 2;
+    ctx.strokeStyle = colours.fg; ctx.lineWidth = 2;
     ctx.beginPath(); ctx.moveTo(x, TIMELINE_MARGIN.top - 2); ctx.lineTo(x, height - TIMELINE_MARGIN.bottom); ctx.stroke();
   }
 
 }
 
-/** Marks the element of the current keyframe (aria-current) among elements with data-frame,
- * touching the page only when it changes. */
+/** Marks the element of the current keyframe (aria-current): the last at or before the frame
+ * shown, so playback, which skips frames, marks every keyframe it passes. The elements carry
+ * data-frame, in frame order; the page is touched only when the mark moves. */
 class CurrentMark {
   constructor(elements) {
-    this.byFrame = new Map(elements.map((element) => [Number(element.dataset.frame), element]));
+    this.elements = elements;
+    this.frames = elements.map((element) => Number(element.dataset.frame));
     this.current = null;
   }
 
-  /** Mark the element of `frame` (none if it is no keyframe); returns it if it changed. */
+  /** Mark the keyframe `frame` is at or after (none before the first); returns it if it changed. */
   set(frame) {
-    const element = this.byFrame.get(frame) || null;
+    let low = 0, high = this.frames.length;  // the first keyframe after `frame`, by bisection
+    while (low < high) {
+      const middle = (low + high) >> 1;
+      if (this.frames[middle] <= frame) low = middle + 1; else high = middle;
+    }
+    const element = low > 0 ? this.elements[low - 1] : null;
     if (element === this.current) return null;
     if (this.current) this.current.removeAttribute("aria-current");
     if (element) element.setAttribute("aria-current", "true");
