@@ -23,6 +23,12 @@ function fitCanvas(canvas) {
   return { ctx, width, height };
 }
 
+/** Text at (x, y) with a halo of the background, readable over the lines beneath it. */
+function drawLabel(ctx, text, x, y, colour, halo) {
+  ctx.lineWidth = 3; ctx.lineJoin = "round"; ctx.strokeStyle = halo; ctx.strokeText(text, x, y);
+  ctx.fillStyle = colour; ctx.fillText(text, x, y);
+}
+
 /** An arrow from screen point a to b with a head of `size` px. */
 function drawArrow(ctx, a, b, colour, width, size) {
   const dx = b[0] - a[0], dy = b[1] - a[1], length = Math.hypot(dx, dy);

@@ -77,7 +77,6 @@ class FrontalPlot {
     const [bx, by] = map(0, 0);
     ctx.strokeStyle = colours.fg; ctx.lineWidth = 1.5;
     ctx.beginPath(); ctx.moveTo(bx - 5, by); ctx.lineTo(bx + 5, by); ctx.moveTo(bx, by - 5); ctx.lineTo(bx, by + 5); ctx.stroke();
-    ctx.fillStyle = colours.fg; ctx.textAlign = "left"; ctx.fillText("back", bx + 5, by + 12);
     this.cache = { canvas, key };
     return canvas;
   }
@@ -112,6 +111,9 @@ class FrontalPlot {
       if (filled) { ctx.fillStyle = colour; ctx.fill(); ctx.strokeStyle = colours.bg; ctx.lineWidth = 1.5; ctx.stroke(); }
       else { ctx.strokeStyle = colour; ctx.lineWidth = 2; ctx.stroke(); }
     }
+    const [bx, by] = map(0, 0);
+    ctx.font = "10px system-ui, sans-serif"; ctx.textAlign = "left";
+    drawLabel(ctx, "back", bx + 5, by + 12, colours.fg, colours.panel);
     return { heightDiffM: right[frame * 3 + 2] - left[frame * 3 + 2], mirrorDistanceM: Math.hypot(r[0] + l[0], r[1] - l[1]) };
   }
 }

@@ -66,9 +66,6 @@ function drawSphere({ ctx, width, height, take, frame, faced, camera, colours })
   drawGreatCircle(ctx, project, (t) => [front[0] * Math.cos(t), front[1] * Math.cos(t), Math.sin(t)], colours);
   drawGreatCircle(ctx, project, (t) => [side[0] * Math.cos(t), side[1] * Math.cos(t), Math.sin(t)], colours);
 
-  const up = project([0, 0, 1]);
-  ctx.fillStyle = colours.muted; ctx.font = "11px system-ui, sans-serif"; ctx.textAlign = "center";
-  ctx.fillText("up", up[0], up[1] - 5);
   drawArrow(ctx, [cx, cy], project(front), colours.front, 2.5, 9);
 
   const first = Math.max(0, frame - Math.round(TRAIL_S * take.fps));
@@ -86,6 +83,9 @@ function drawSphere({ ctx, width, height, take, frame, faced, camera, colours })
       ctx.strokeStyle = colour; ctx.lineWidth = 2; ctx.stroke();
     }
   }
+  const up = project([0, 0, 1]);
+  ctx.font = "11px system-ui, sans-serif"; ctx.textAlign = "center";
+  drawLabel(ctx, "up", up[0], up[1] - 5, colours.muted, colours.panel);
   return { right: angularSpeed(directions.right, frame, take.fps), left: angularSpeed(directions.left, frame, take.fps) };
 }
 
