@@ -4,6 +4,7 @@ loop, the playback speed, the themes and the layout at desktop and tablet sizes.
 from __future__ import annotations
 
 import re
+from contextlib import contextmanager
 from itertools import pairwise
 
 import numpy as np
@@ -61,12 +62,20 @@ def touch(session, kind: str, points: list[tuple[float, float]]) -> None:
     })
 
 
-def test_touch_orbits_with_one_finger_and_pinch_zooms_with_two(browser, demo_page):
-    context = browser.new_context(viewport={"width": 1024, "height": 768}, has_touch=True, is_mobile=True)
+@contextmanager
+def on_a_tablet(browser, page, viewport: tuple[int, int]):
+    """``(viewer, session)``: ``page`` open in a touch context, and a CDP session for touches."""
+    context = browser.new_context(viewport={"width": viewport[0], "height": viewport[1]}, has_touch=True, is_mobile=True)
     try:
         viewer = ViewerPage(context.new_page())
-        viewer.goto(demo_page)
-        session = context.new_cdp_session(viewer.page)
+        viewer.goto(page)
+        yield viewer, context.new_cdp_session(viewer.page)
+    finally:
+        context.close()
+
+
+def test_touch_orbits_with_one_finger_and_pinch_zooms_with_two(browser, demo_page):
+    with on_a_tablet(browser, demo_page, (1024, 768)) as (viewer, session):
         x, y = centre_of(viewer, "#figure")
         before = camera(viewer)
         touch(session, "touchStart", [(x, y)])
@@ -84,8 +93,6 @@ def test_touch_orbits_with_one_finger_and_pinch_zooms_with_two(browser, demo_pag
         assert pinched["distance"] == pytest.approx(orbited["distance"] * 40 / 190, rel=0.05)
         assert pinched["azimuth"] == pytest.approx(orbited["azimuth"])
         assert not viewer.problems
-    finally:
-        context.close()
 
 
 def test_a_loop_keeps_playback_inside_it_and_l_loops_the_segment(page_for, demo_page):
@@ -276,19 +283,13 @@ def test_pose_refuses_a_frame_that_is_not_one(page_for, demo_page):
 
 
 def test_a_swipe_over_the_plots_scrolls_the_page_on_a_tablet(browser, demo_page):
-    context = browser.new_context(viewport={"width": 768, "height": 1024}, has_touch=True, is_mobile=True)
-    try:
-        viewer = ViewerPage(context.new_page())
-        viewer.goto(demo_page)
-        session = context.new_cdp_session(viewer.page)
+    with on_a_tablet(browser, demo_page, (768, 1024)) as (viewer, session):
         x, y = centre_of(viewer, "#frontal")
         touch(session, "touchStart", [(x, y)])
         for step in range(1, 8):
             touch(session, "touchMove", [(x, y - 30 * step)])
         touch(session, "touchEnd", [])
         viewer.page.wait_for_function("() => window.scrollY > 50")
-    finally:
-        context.close()
 
 
 def test_keyboard_users_keep_the_controls_own_keys(page_for, demo_page):
