@@ -14,6 +14,7 @@ import tempfile
 from pathlib import Path
 
 from motionscope.demo import routine
+from motionscope.io.atomic import atomic_output
 from motionscope.view import write_viewer
 from motionscope.view.headless import launch
 
@@ -55,8 +56,9 @@ def main() -> None:
             frame = first_raise_frame(truth, page.evaluate("() => motionscope.keyframes"))
             page.evaluate("(frame) => motionscope.seek(frame)", frame)
             page.evaluate("() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)))")
-            args.output.parent.mkdir(parents=True, exist_ok=True)
-            page.screenshot(path=str(args.output), full_page=args.full_page)
+            picture = page.screenshot(full_page=args.full_page)
+            with atomic_output(args.output, "wb") as handle:  # the old picture stays whole on a crash
+                handle.write(picture)
             browser.close()
     print(f"{args.output}: frame {frame} of {motion.frames}")
     if problems:

@@ -3,7 +3,7 @@
 Every array is little-endian, base64-encoded and tagged with its dtype and shape. Positions are
 int16 steps of ``step_m`` about the take's centre (1 mm for a take within 32 m, coarser beyond:
 at most half a step of error), unit vectors int16 steps of 1/32767, everything else float32.
-A 10,000-frame, 38-joint take packs into about 3 MB of base64.
+A 10,000-frame, 38-joint take packs into about 3.5 MB of base64 (its positions 3 MB).
 """
 
 from __future__ import annotations
