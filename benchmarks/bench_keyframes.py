@@ -1,6 +1,6 @@
 """Keyframe quality: each method against truth by construction, real events, labels and speed.
 
-The measures of METHOD.md section 3 ("How keyframes are judged"), explained for users in
+The measures of measures of keyframe quality used in the field, explained for users in
 ``docs/keyframes.md``:
 
 1. **Truth by construction.** The demo routine (its holds and movement peaks) and the paper's

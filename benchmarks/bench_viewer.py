@@ -1,7 +1,7 @@
 """Viewer benchmark: the interactive HTML page of a 10,000-frame, 31-joint take.
 
 Generates the same CMU-style BVH as ``bench_load.py`` (10,000 frames at 120 fps, seed 2024) and
-measures, for ``motionscope.view.write_viewer``:
+measures, for ``motionscope.viewer.write_viewer``:
 
 * the page's size (goal: at most 6 MB, 6,000,000 bytes) and how much of it is the payload;
 * the time to write it (keyframes, payload, HTML; medians of ``--runs`` after a warm-up), also
@@ -40,8 +40,8 @@ from pathlib import Path
 import motionscope
 from bench_load import FPS, machine, write_cmu_bvh
 from motionscope.keyframes import extract_keyframes
-from motionscope.view import write_viewer
-from motionscope.view.headless import launch
+from motionscope.viewer import write_viewer
+from motionscope.viewer.headless import launch
 from results import write_section
 from timing import median_time
 
@@ -373,7 +373,7 @@ def main() -> None:
         "# Viewer benchmark",
         "",
         f"`python benchmarks/bench_viewer.py {' '.join(sys.argv[1:])}`, {info['date']}: the viewer page "
-        f"(`motionscope.view.write_viewer`) of a generated {args.frames:,}-frame, 31-joint CMU-style BVH "
+        f"(`motionscope.viewer.write_viewer`) of a generated {args.frames:,}-frame, 31-joint CMU-style BVH "
         f"(as in `bench_load.py`; {joints} joints with the end sites, {motion.fps:g} fps, "
         f"{len(keys.frames)} robust keyframes). Times in Python are medians of {args.runs} runs after "
         "a warm-up; in the browser, headless Chromium at 1280x720 with `--disable-gpu` (software "

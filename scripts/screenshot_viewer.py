@@ -15,8 +15,8 @@ from pathlib import Path
 
 from motionscope.demo import routine
 from motionscope.io.atomic import atomic_output
-from motionscope.view import write_viewer
-from motionscope.view.headless import launch
+from motionscope.viewer import write_viewer
+from motionscope.viewer.headless import launch
 
 REPO = Path(__file__).resolve().parents[1]
 def first_raise_frame(truth, keyframes: list[dict]) -> int:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from motionscope.view.headless import CHROMIUM, launch
+from motionscope.viewer.headless import CHROMIUM, launch
 
 REPO = Path(__file__).resolve().parents[1]
 

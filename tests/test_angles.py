@@ -1,4 +1,4 @@
-"""Bone angles (METHOD.md eq. 1), their rates, and hand speed, against known geometry."""
+"""Bone angles (Hirao & Saitoh, sec. 3, eq. 1), their rates, and hand speed, against known geometry."""
 
 from __future__ import annotations
 

@@ -17,9 +17,9 @@ from PIL import Image
 import motionscope
 from motionscope.demo import routine
 from motionscope.errors import OptionError
-from motionscope.viz import KINDS, plot, save_figure
-from motionscope.viz import stick
-from motionscope.viz.style import MAX_DOTS
+from motionscope.figures import KINDS, plot, save_figure
+from motionscope.figures import stick
+from motionscope.figures.style import MAX_DOTS
 
 BVH_CMU = ("cmu/01_01.bvh",)
 BVH_BANDAI = (  # a fixed sample: symmetric and one-sided arm motions, turns, steps, a dance

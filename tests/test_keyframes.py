@@ -1,4 +1,4 @@
-"""Keyframes by the paper's rules and by ours (METHOD.md section 3), against motions whose
+"""Keyframes by the paper's rules and by ours (Hirao & Saitoh, sec. 3; Xiao et al. 2006), against motions whose
 static and action states are known by construction, and on every real recording.
 
 Scoring (``keyframes/evaluate.py``): a found frame matches a true one within

@@ -1,4 +1,4 @@
-"""Symmetry measures (METHOD.md 2.2): known geometry on the demo, invariance to where the body
+"""Symmetry measures (Hirao & Saitoh, sec. 2.2): known geometry on the demo, invariance to where the body
 stands and faces, mirror images, and one-handed against two-handed arm motions in Bandai 2."""
 
 from __future__ import annotations
@@ -21,7 +21,8 @@ from motionscope.features.symmetry import (
     timing_lag_s,
 )
 from motionscope.io.raw import RawMotion
-from motionscope.motion import Decided, Motion, Skeleton
+from motionscope.motion import Decided, Motion
+from motionscope.skeleton import Skeleton
 from motionscope.transform import move_rigidly
 
 MIRROR_Y = np.array([1.0, -1.0, 1.0])

@@ -1,4 +1,4 @@
-"""The interactive viewer (``motionscope.view.write_viewer``): the page's file, then the page itself
+"""The interactive viewer (``motionscope.viewer.write_viewer``): the page's file, then the page itself
 in headless Chromium (the ``browser`` and ``page_for`` fixtures of ``conftest.py``).
 
 What a test may rely on is the page's contract: ``window.motionscope`` (``ready``, ``frame``,
@@ -27,7 +27,7 @@ from motionscope.demo import routine
 from motionscope.features.facing import face_front
 from motionscope.io.bvh import write_bvh
 from motionscope.keyframes import extract_keyframes
-from motionscope.view import write_viewer
+from motionscope.viewer import write_viewer
 
 POSE_TOLERANCE_M = 0.002  # positions travel as int16 millimetres
 HOSTILE_JOINT = "<img src=x onerror=alert(1)>"

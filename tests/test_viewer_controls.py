@@ -14,7 +14,7 @@ import motionscope
 from motionscope.demo import routine
 from motionscope.features.directions import angular_speed, hand_direction
 from motionscope.features.facing import facing_heading
-from motionscope.view import write_viewer
+from motionscope.viewer import write_viewer
 from tests.conftest import ViewerPage
 
 

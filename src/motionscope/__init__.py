@@ -1,8 +1,19 @@
-"""motionscope: motion-capture recordings turned into features, keyframes and pictures."""
+"""motionscope: motion-capture recordings turned into features, keyframes and pictures.
+
+References cited in the modules:
+
+* Hirao & Saitoh, "Feature Extraction of Motion Data and its Visualization" (Tokyo Denki
+  University): hand directions on a sphere (sec. 2.1), facing normalization and frontal-plane
+  symmetry (sec. 2.2), keyframes from bone angles (sec. 3, eq. 1).
+* Xiao, Zhuang, Yang & Wu, "An Efficient Keyframe Extraction from Motion Capture Data",
+  Computer Graphics International (CGI 2006), LNCS 4035, pp. 494-501, 2006: layered curve
+  simplification.
+"""
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, RoleError
 from motionscope.io.load import load
-from motionscope.motion import Decided, Motion, Skeleton, SourceInfo
+from motionscope.motion import Decided, Motion, SourceInfo
+from motionscope.skeleton import Skeleton
 
 __all__ = [
     "Decided",

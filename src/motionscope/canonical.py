@@ -18,7 +18,8 @@ from __future__ import annotations
 import numpy as np
 
 from motionscope.errors import OptionError, RoleError
-from motionscope.motion import Decided, Skeleton
+from motionscope.motion import Decided
+from motionscope.skeleton import Skeleton
 from motionscope.roles import Roles
 
 UP_AXES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")

@@ -277,7 +277,7 @@ def view(
 ) -> None:
     """The interactive viewer: one HTML file that works offline in any browser."""
     from motionscope.keyframes import extract_keyframes
-    from motionscope.view import write_viewer
+    from motionscope.viewer import write_viewer
 
     motion = load(path, **load_options)
     page = write_viewer(motion, output or path.with_suffix(".html"), extract_keyframes(motion, method))
@@ -322,8 +322,8 @@ def plot(
 ) -> None:
     """Draw a figure of the motion (the paper's Figs. 1-5, and bone angles)."""
     from motionscope.keyframes import extract_keyframes
-    from motionscope.viz import plot as draw
-    from motionscope.viz import save_figure
+    from motionscope.figures import plot as draw
+    from motionscope.figures import save_figure
 
     window = parse_frames(frames)
     motion = load(path, **load_options)
@@ -340,9 +340,9 @@ def demo(
 ) -> None:
     """Write the built-in demo routine (a radio-calisthenics-like take), its figures and viewer."""
     from motionscope.demo import routine, write_demo
-    from motionscope.view import write_viewer
-    from motionscope.viz import KINDS, save_figure
-    from motionscope.viz import plot as draw
+    from motionscope.viewer import write_viewer
+    from motionscope.figures import KINDS, save_figure
+    from motionscope.figures import plot as draw
 
     bvh = write_demo(output)
     typer.echo(f"wrote {bvh}")

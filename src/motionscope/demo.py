@@ -55,7 +55,8 @@ from motionscope.assemble import assemble
 from motionscope.errors import OptionError
 from motionscope.io.bvh import write_bvh
 from motionscope.io.raw import RawMotion
-from motionscope.motion import POSITION_CHANNELS, Decided, Motion, Skeleton
+from motionscope.motion import Decided, Motion
+from motionscope.skeleton import POSITION_CHANNELS, Skeleton
 
 DEFAULT_FPS = 30.0
 JOINT_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")

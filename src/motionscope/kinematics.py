@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from motionscope.motion import POSITION_CHANNELS, Skeleton
+from motionscope.skeleton import POSITION_CHANNELS, Skeleton
 
 
 def local_rotations(skeleton: Skeleton, channel_values: np.ndarray) -> np.ndarray:

@@ -18,7 +18,7 @@ from collections.abc import Iterator, Mapping
 import numpy as np
 
 from motionscope.errors import RoleError
-from motionscope.motion import Skeleton
+from motionscope.skeleton import Skeleton
 
 SIDES = ("left", "right")
 LIMB_ROLES = ("shoulder", "elbow", "wrist", "hip", "knee", "ankle")

@@ -20,7 +20,8 @@ from scipy.spatial.transform import Rotation
 from motionscope.assemble import assemble
 from motionscope.demo import HIPS_STANDING_CM, JOINT_CHANNELS, skeleton
 from motionscope.io.raw import RawMotion
-from motionscope.motion import POSITION_CHANNELS, Decided, Motion
+from motionscope.motion import Decided, Motion
+from motionscope.skeleton import POSITION_CHANNELS
 
 ARMS_DOWN = np.array([-85.0, 0.0, 0.0])
 """The left shoulder's channels with the arm at the side (the demo's rest pose)."""

@@ -10,7 +10,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFormatError
-from motionscope.motion import POSITION_CHANNELS, Motion
+from motionscope.motion import Motion
+from motionscope.skeleton import POSITION_CHANNELS
 
 
 def about_vertical(angles: np.ndarray) -> np.ndarray:

@@ -1,2 +1,2 @@
-"""Features of a motion (METHOD.md section 2 and the bone angles of section 3), each an array
+"""Features of a motion (Hirao & Saitoh, sec. 2, and the bone angles of sec. 3), each an array
 over all frames at once."""

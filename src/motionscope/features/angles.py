@@ -1,4 +1,4 @@
-"""Bone angles (METHOD.md section 3, eq. 1) and their velocity and acceleration.
+"""Bone angles (Hirao & Saitoh, sec. 3, eq. 1) and their velocity and acceleration.
 
 A bone vector ``B_k = distal - proximal`` runs down a limb segment; the centre vector
 ``B_c = waist - back`` runs down the trunk. The bone angle is the angle between them,

@@ -1,4 +1,4 @@
-"""Where the hands point and where the body faces (METHOD.md 2.1).
+"""Where the hands point and where the body faces (Hirao & Saitoh, sec. 2.1).
 
 * Hand direction ``d``: the hand's world orientation applied to its rest-pose bone direction:
   towards its child on the way to the hand tip, or, where that child lies on the hand joint

@@ -1,4 +1,4 @@
-"""Facing normalization (METHOD.md 2.2): turn every frame to face +X, centred on the waist.
+"""Facing normalization (Hirao & Saitoh, sec. 2.2): turn every frame to face +X, centred on the waist.
 
 ``yaw(i)`` is the angle from the world X axis to the body front, unwrapped over time so it
 never jumps by a full turn, optionally smoothed (Savitzky-Golay over ``smooth_s`` seconds).

@@ -1,4 +1,4 @@
-"""Linear speed of the hands (METHOD.md section 3, refinement): the inter-frame 3-D distance
+"""Linear speed of the hands (Hirao & Saitoh, sec. 3, the refinement step): the inter-frame 3-D distance
 of a wrist times the frame rate, in m/s.
 
 Unlike a bone angle, it does not fall to 0 while the hand moves, so it tells a real pause from

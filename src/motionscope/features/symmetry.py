@@ -1,4 +1,4 @@
-"""Left/right symmetry of the arms (METHOD.md 2.2), from back-to-hand vectors.
+"""Left/right symmetry of the arms (Hirao & Saitoh, sec. 2.2), from back-to-hand vectors.
 
 The motion is first facing-normalized (``face_front``: the body faces +X, +Y is its left, Z
 up, centred horizontally on the waist). Then, per frame ``i``:

@@ -30,7 +30,8 @@ from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, OptionError
 from motionscope.io.raw import RawMotion
-from motionscope.motion import ROTATION_CHANNELS, Decided, Skeleton
+from motionscope.motion import Decided
+from motionscope.skeleton import ROTATION_CHANNELS, Skeleton
 
 CMU_FPS = 120.0
 INCH_M = 0.0254

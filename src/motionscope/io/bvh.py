@@ -19,7 +19,8 @@ from motionscope.errors import MotionFileNotFoundError, MotionFormatError
 from motionscope.io.atomic import atomic_output
 from motionscope.io.raw import RawMotion
 from motionscope.kinematics import local_rotations, local_translations
-from motionscope.motion import CHANNEL_NAMES, POSITION_CHANNELS, Decided, Skeleton
+from motionscope.motion import Decided
+from motionscope.skeleton import CHANNEL_NAMES, POSITION_CHANNELS, Skeleton
 
 _HEADER_LINE = re.compile(rb"^[ \t]*(Frames|Frame[ \t]+Time)[ \t]*:[ \t]*(\S*)[ \t]*\r?$", re.I | re.M)
 _MOTION_LINE = re.compile(rb"^[ \t]*MOTION[ \t]*\r?$", re.M)

@@ -6,7 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from motionscope.motion import Decided, Skeleton
+from motionscope.motion import Decided
+from motionscope.skeleton import Skeleton
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,4 +1,4 @@
-"""Keyframes (METHOD.md section 3): static and action states from bone angles, the paper's
+"""Keyframes (Hirao & Saitoh, sec. 3; Xiao et al. 2006): static and action states from bone angles, the paper's
 rule and ours, and Xiao et al.'s layered curve simplification.
 
 ``extract_keyframes(motion, method)`` runs one of ``METHODS``; each returns a ``Keyframes``.

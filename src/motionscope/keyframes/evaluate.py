@@ -1,4 +1,4 @@
-"""How keyframes are judged (METHOD.md section 3): against labelled events, against segment
+"""How keyframes are judged (Hirao & Saitoh, sec. 3; Xiao et al. 2006): against labelled events, against segment
 boundaries, and by how well the take is rebuilt from them.
 
 * ``match_events``: precision, recall and F1 of predicted frames against true ones, each true
@@ -23,7 +23,8 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from motionscope.errors import OptionError
 from motionscope.kinematics import local_rotations, local_translations
-from motionscope.motion import Motion, Skeleton
+from motionscope.motion import Motion
+from motionscope.skeleton import Skeleton
 
 Frames = Sequence[int] | np.ndarray
 

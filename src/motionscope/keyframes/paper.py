@@ -1,4 +1,4 @@
-"""Method ``paper``: the keyframe rules of Hirao & Saitoh (METHOD.md section 3), literally.
+"""Method ``paper``: the keyframe rules of Hirao & Saitoh (sec. 3), literally.
 
 1. **Static candidates.** Every bone's angle to the centre vector (eq. 1), its inter-frame
    velocity ``v_k(i)`` (deg/s; by default unsmoothed, as in the paper: central differences);

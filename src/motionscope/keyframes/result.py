@@ -13,7 +13,7 @@ from motionscope.errors import OptionError
 from motionscope.io.atomic import atomic_output
 
 Kind = Literal["static", "action", "shape"]
-"""``static``: a pause dividing movements (METHOD.md 3); ``action``: the posture of largest
+"""``static``: a pause dividing movements (Hirao & Saitoh, sec. 3); ``action``: the posture of largest
 motion between two static states; ``shape``: added by curve simplification to follow the
 motion's curves (method ``simplify``: joint positions by default, or bone angles)."""
 

@@ -1,5 +1,5 @@
 """Method ``robust``: ours, for noisy takes at any frame rate and any performer's pace
-(METHOD.md section 3). Every threshold is a fraction of a speed scale set by the take itself.
+(Hirao & Saitoh, sec. 3; Xiao et al. 2006). Every threshold is a fraction of a speed scale set by the take itself.
 
 1. **Pose speed.** The bone angles are smoothed (``features/angles.py``; a 3 Hz Butterworth
    by default, lower than the features' 6 Hz: pauses need no sharp velocities, and it leaves

@@ -1,4 +1,4 @@
-"""Method ``simplify``: Xiao et al.'s layered curve simplification (METHOD.md section 3).
+"""Method ``simplify``: Xiao et al.'s layered curve simplification (Hirao & Saitoh, sec. 3; Xiao et al. 2006).
 
 The take is a curve through a feature space, one point per frame, and keyframes are the
 frames a polyline through them needs to follow it. Starting from the first and the last

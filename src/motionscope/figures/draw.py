@@ -1,4 +1,4 @@
-"""``plot(motion, kind, frames)`` and ``save_figure(fig, path)``: the figures of METHOD.md 2.
+"""``plot(motion, kind, frames)`` and ``save_figure(fig, path)``: the figures of Hirao & Saitoh, sec. 2.
 
 Every figure is a ``matplotlib.figure.Figure`` made without pyplot (no global state, no GUI):
 titled with the file's name, what it shows and its frames, axes labelled with units, a legend
@@ -21,9 +21,9 @@ from motionscope.errors import OptionError
 from motionscope.io.atomic import atomic_output
 from motionscope.motion import Motion
 from motionscope.keyframes import Keyframes, extract_keyframes
-from motionscope.viz import angles, directions, facing, frontal
-from motionscope.viz import keyframes as keyframe_figure
-from motionscope.viz.style import span_label
+from motionscope.figures import angles, directions, facing, frontal
+from motionscope.figures import keyframes as keyframe_figure
+from motionscope.figures.style import span_label
 
 KINDS = ("directions", "facing", "frontal", "angles", "keyframes")
 FORMATS = ("png", "svg", "pdf")

@@ -1,9 +1,9 @@
-"""Figures of a motion (METHOD.md section 2), drawn with matplotlib and no GUI.
+"""Figures of a motion (Hirao & Saitoh, sec. 2), drawn with matplotlib and no GUI.
 
 ``plot(motion, kind, frames)`` returns a ``matplotlib.figure.Figure`` for one of ``KINDS``;
 ``save_figure(fig, path)`` writes it as PNG, SVG or PDF, atomically.
 """
 
-from motionscope.viz.figures import FORMATS, KINDS, frame_window, plot, save_figure
+from motionscope.figures.draw import FORMATS, KINDS, frame_window, plot, save_figure
 
 __all__ = ["FORMATS", "KINDS", "frame_window", "plot", "save_figure"]

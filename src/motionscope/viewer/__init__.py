@@ -10,8 +10,8 @@ from pathlib import Path
 from motionscope.io.atomic import atomic_output
 from motionscope.keyframes import Keyframes, extract_keyframes
 from motionscope.motion import Motion
-from motionscope.view.page import viewer_html
-from motionscope.view.payload import viewer_payload
+from motionscope.viewer.page import viewer_html
+from motionscope.viewer.payload import viewer_payload
 
 __all__ = ["viewer_html", "viewer_payload", "write_viewer"]
 

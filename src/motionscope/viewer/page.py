@@ -8,7 +8,7 @@ import json
 import re
 from importlib import resources
 
-ASSETS = resources.files("motionscope.view") / "assets"
+ASSETS = resources.files("motionscope.viewer") / "assets"
 SCRIPTS = (
     "data.js",  # the payload decoded into typed arrays
     "colours.js",  # the theme's colours, read from CSS

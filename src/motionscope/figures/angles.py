@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 
 from motionscope.features.angles import bone_angle_rates
 from motionscope.motion import Motion
-from motionscope.viz.style import OKABE_ITO, single_point
+from motionscope.figures.style import OKABE_ITO, single_point
 
 DASHES = {"right": "-", "left": "--"}
 

@@ -17,9 +17,9 @@ from motionscope.features.facing import face_front
 from motionscope.keyframes import Keyframes
 from motionscope.keyframes.robust import POSE_SMOOTHING
 from motionscope.motion import Motion
-from motionscope.viz.angles import line_styles
-from motionscope.viz.stick import bones
-from motionscope.viz.style import BONES, OKABE_ITO, spread
+from motionscope.figures.angles import line_styles
+from motionscope.figures.stick import bones
+from motionscope.figures.style import BONES, OKABE_ITO, spread
 
 STRIP_POSES = 12
 KIND_STYLE = {  # kind -> (colour, marker): Okabe-Ito blue and vermilion, grey for "shape"

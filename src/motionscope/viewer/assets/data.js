@@ -1,4 +1,4 @@
-// The payload (see motionscope/view/payload.py) decoded into typed arrays, and the
+// The payload (see motionscope/viewer/payload.py) decoded into typed arrays, and the
 // facing-normalized copies of the figure and the directions.
 
 /** Float32Array of an entry {dtype, shape, data[, step, origin]}: int16 as origin + step * q. */

@@ -9,7 +9,7 @@ from mpl_toolkits.mplot3d import Axes3D
 from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
 from motionscope.motion import Motion
-from motionscope.viz.style import BONES
+from motionscope.figures.style import BONES
 
 MIN_BONE_M = 1e-4
 """Bones shorter than this (metres) in every frame, such as zero-length end sites, are left out."""

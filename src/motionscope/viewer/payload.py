@@ -20,7 +20,7 @@ from motionscope.features.symmetry import frontal_plane, symmetry_summary
 from motionscope.keyframes import Keyframes
 from motionscope.keyframes.robust import POSE_SMOOTHING
 from motionscope.motion import Motion
-from motionscope.viz.stick import body_bones
+from motionscope.figures.stick import body_bones
 
 INT16_MAX = 32767
 FINEST_STEP_M = 0.001

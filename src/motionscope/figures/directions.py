@@ -16,8 +16,8 @@ from matplotlib.figure import Figure
 
 from motionscope.features.directions import angular_speed, body_front, hand_direction
 from motionscope.motion import Motion
-from motionscope.viz import stick
-from motionscope.viz.style import FRONT, LEFT, RIGHT, dot_step, end_handles, frame_label, mark_ends, spread
+from motionscope.figures import stick
+from motionscope.figures.style import FRONT, LEFT, RIGHT, dot_step, end_handles, frame_label, mark_ends, spread
 
 POSES = 4
 ELEVATION, AZIMUTH_OFFSET = 15.0, -40.0  # degrees; the camera's offset from the body's heading

@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 
 from motionscope.features.symmetry import frontal_plane
 from motionscope.motion import Motion
-from motionscope.viz.style import LEFT, OKABE_ITO, RIGHT, end_handles, mark_ends, single_point
+from motionscope.figures.style import LEFT, OKABE_ITO, RIGHT, end_handles, mark_ends, single_point
 
 HEIGHT_TOLERANCE = 0.10
 """Heights that differ by more than this fraction of the arm length are marked."""
