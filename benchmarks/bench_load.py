@@ -175,9 +175,9 @@ def motionscope_parse(path: str):
 
 
 def motionscope_positions(raw) -> np.ndarray:
-    from motionscope.kinematics import forward_kinematics
+    from motionscope.channels import global_poses
 
-    return forward_kinematics(raw.skeleton, raw.channel_values)[0]
+    return global_poses(raw.skeleton, raw.channel_values)[0]
 
 
 def motionscope_load(path: str):
@@ -434,7 +434,7 @@ def report(results: dict[str, dict], differences: dict[str, tuple], args, info: 
             for library, result in results.items()
         ) + ".",
         "- motionscope's parse + positions is `motionscope.load` timed end to end; its parse is "
-        "`motionscope.io.bvh.read_bvh` and its positions `motionscope.kinematics.forward_kinematics`, "
+        "`motionscope.io.bvh.read_bvh` and its positions `motionscope.channels.global_poses`, "
         f"so load spends {rest:.3f} s on the rest (frame, units, body roles, height, canonical frame). "
         "pybvh is `read_bvh_file` (defaults, so it infers its up axis too) then `node_positions()`; bvhio `readAsHierarchy` then "
         "`loadPose(frame)` and `PositionWorld` of every joint, frame by frame.",

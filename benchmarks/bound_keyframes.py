@@ -54,7 +54,7 @@ from motionscope.keyframes.evaluate import (
     uniform_frames,
 )
 from motionscope.keyframes.simplify import simplify_keyframes
-from motionscope.kinematics import local_rotations, local_translations
+from motionscope.channels import local_rotations, local_translations
 from motionscope.motion import Motion
 
 SECTION = "# Keyframes: the best possible"

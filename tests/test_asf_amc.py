@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
 from motionscope.io.asf_amc import read_asf, read_asf_amc
-from motionscope.kinematics import forward_kinematics
+from motionscope.channels import global_poses
 from motionscope.motion import Decided
 
 
@@ -192,7 +192,7 @@ def assert_matches_asf_fk(asf_path: Path, amc_path: Path, frames: list[int]) -> 
     asf = parse_asf_text(asf_path.read_text())
     amc = parse_amc_frames(amc_path.read_text())
     raw = read_asf_amc(amc_path, skeleton=asf_path)
-    positions, _ = forward_kinematics(raw.skeleton, raw.channel_values[frames])
+    positions, _ = global_poses(raw.skeleton, raw.channel_values[frames])
     for row, frame in enumerate(frames):
         expected = asf_forward_kinematics(asf, amc[frame])
         names = [n for n in expected if n in raw.skeleton.names]
@@ -225,8 +225,8 @@ def test_axis_and_order_tokens_other_than_xyz_are_honoured(cmu, tmp_path):
     assert rewritten.rotation_orders[rewritten.index("lfoot")] == "XZ"  # fixed z then x
     assert rewritten.rotation_orders[0] == "YXZ"  # fixed z, x, y
     original = read_asf_amc(cmu / "02_01.amc")
-    moved, _ = forward_kinematics(rewritten, original.channel_values[:1])
-    base, _ = forward_kinematics(original.skeleton, original.channel_values[:1])
+    moved, _ = global_poses(rewritten, original.channel_values[:1])
+    base, _ = global_poses(original.skeleton, original.channel_values[:1])
     assert np.abs(moved - base).max() > 1.0
 
 
@@ -256,8 +256,8 @@ def test_radians_are_converted_to_degrees(cmu, tmp_path):
     degrees = read_asf_amc(cmu / "02_01.amc")
     assert np.allclose(radians.channel_values, degrees.channel_values[:5], rtol=1e-12, atol=1e-12)
     assert np.allclose(radians.skeleton.axes, degrees.skeleton.axes, atol=1e-12)
-    got, _ = forward_kinematics(radians.skeleton, radians.channel_values)
-    want, _ = forward_kinematics(degrees.skeleton, degrees.channel_values[:5])
+    got, _ = global_poses(radians.skeleton, radians.channel_values)
+    want, _ = global_poses(degrees.skeleton, degrees.channel_values[:5])
     assert np.allclose(got, want, atol=1e-9)
 
 
@@ -277,7 +277,7 @@ def test_radians_are_converted_to_degrees(cmu, tmp_path):
 def test_head_above_feet_and_standing_height_in_metres(data_dir, amc, asf):
     folder = data_dir / "asf_amc"
     raw = read_asf_amc(folder / amc, skeleton=None if asf is None else folder / asf)
-    positions, _ = forward_kinematics(raw.skeleton, raw.channel_values)
+    positions, _ = global_poses(raw.skeleton, raw.channel_values)
     up = positions[..., 1] * raw.metres_per_unit  # CMU records Y up
     height_of = {name: up[:, raw.skeleton.index(name)] for name in raw.skeleton.names}
     for foot in ("lfoot", "rfoot", "ltoes_end", "rtoes_end"):

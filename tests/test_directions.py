@@ -150,11 +150,11 @@ def test_frontal_plane_equals_the_facing_normalized_motion(data_dir, mode):
 
 
 def test_moved_positions_equal_forward_kinematics_of_the_new_channels(data_dir):
-    from motionscope.kinematics import forward_kinematics
+    from motionscope.channels import global_poses
 
     motion = motionscope.load(data_dir / "asf_amc/cmu/02_01.amc")
     moved = move_rigidly(motion, np.linspace(0, 2, motion.frames), np.array([0.5, 1.0, 0.0]))
-    positions, _ = forward_kinematics(
+    positions, _ = global_poses(
         moved.skeleton, moved.channel_values, root_rotation=moved.to_canonical, scale=moved.source.metres_per_unit
     )
     np.testing.assert_allclose(moved.positions, positions, atol=1e-9)

@@ -7,7 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from motionscope.io.bvh import read_bvh
-from motionscope.kinematics import forward_kinematics
+from motionscope.channels import global_poses
 from tests.bvh_text import chain_bvh
 
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
@@ -68,7 +68,7 @@ def test_every_rotation_order_matches_elementary_matrices(order, tmp_path):
     text, _ = chain_bvh(order, frames=40, seed=ORDERS.index(order))
     path.write_text(text)
     raw = read_bvh(path)
-    positions, _ = forward_kinematics(raw.skeleton, raw.channel_values)
+    positions, _ = global_poses(raw.skeleton, raw.channel_values)
     for frame in range(0, 40, 7):
         row = raw.channel_values[frame]
         assert_relative(positions[frame], reference_pose(raw.skeleton, row, by_matrices))
@@ -88,7 +88,7 @@ def test_every_rotation_order_matches_elementary_matrices(order, tmp_path):
 )
 def test_real_files_match_per_joint_computation(relative, data_dir):
     raw = read_bvh(data_dir / relative)
-    positions, orientations = forward_kinematics(raw.skeleton, raw.channel_values)
+    positions, orientations = global_poses(raw.skeleton, raw.channel_values)
     frames = np.linspace(0, raw.channel_values.shape[0] - 1, 6).astype(int)
     for frame in frames:
         expected = reference_pose(raw.skeleton, raw.channel_values[frame], by_scipy)

@@ -16,7 +16,7 @@ from motionscope.canonical import (
 )
 from motionscope.errors import MotionFormatError, OptionError
 from motionscope.io.raw import RawMotion
-from motionscope.kinematics import forward_kinematics
+from motionscope.channels import global_poses
 from motionscope.motion import Decided, Motion, SourceInfo
 from motionscope.roles import resolve_roles
 
@@ -37,7 +37,7 @@ def assemble(
     """
     skeleton = raw.skeleton
     _check_finite(raw)
-    source_positions, _ = forward_kinematics(skeleton, raw.channel_values, with_orientations=False)
+    source_positions, _ = global_poses(skeleton, raw.channel_values, with_orientations=False)
     resolved = resolve_roles(skeleton, roles, source=raw.path)
 
     if up is not None:

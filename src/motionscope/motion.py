@@ -12,7 +12,7 @@ from typing import Generic, Literal, TypeVar
 
 import numpy as np
 
-from motionscope.kinematics import chain_orientations, forward_kinematics
+from motionscope.channels import chain_orientations, global_poses
 from motionscope.roles import ROLE_NAMES, Roles
 from motionscope.skeleton import Skeleton
 
@@ -92,7 +92,7 @@ class Motion:
 
     @cached_property
     def orientations(self) -> np.ndarray:
-        _, orientations = forward_kinematics(
+        _, orientations = global_poses(
             self.skeleton, self.channel_values, root_rotation=self.to_canonical
         )
         return orientations

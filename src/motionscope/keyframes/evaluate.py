@@ -21,10 +21,10 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.spatial.transform import Rotation, Slerp
 
+from motionscope.channels import local_rotations, local_translations
 from motionscope.errors import OptionError
-from motionscope.kinematics import local_rotations, local_translations
+from motionscope.kinematics import forward_kinematics
 from motionscope.motion import Motion
-from motionscope.skeleton import Skeleton
 
 Frames = Sequence[int] | np.ndarray
 
@@ -137,27 +137,11 @@ def reconstruct(motion: Motion, frames: Frames) -> np.ndarray:
     for joint in np.flatnonzero([bool(order) for order in skeleton.rotation_orders]):
         slerp = Slerp(keys, Rotation.from_matrix(key_rotations[:, joint]))
         rotations[joint] = slerp(every).as_matrix()
-    scale = motion.source.metres_per_unit
-    return _global_positions(skeleton, rotations, translations * scale, motion.to_canonical)
-
-
-def _global_positions(
-    skeleton: Skeleton, rotations: np.ndarray, translations: np.ndarray, turn: np.ndarray
-) -> np.ndarray:
-    """``(F, J, 3)`` global positions from every joint's local ``(J, F, 3, 3)`` rotations and
-    ``(J, F, 3)`` translations (metres), the root turned by ``turn``.
-
-    ``kinematics.forward_kinematics`` starts from Euler channels; the interpolated rotations
-    are matrices, and turning them back into angles would only be undone again.
-    """
-    orientations = np.empty(rotations.shape)
-    positions = np.empty(translations.shape)
-    for joint, parent in enumerate(skeleton.parents):
-        above = turn if parent < 0 else orientations[parent]
-        moved = (above @ translations[joint][..., None])[..., 0]
-        positions[joint] = moved if parent < 0 else positions[parent] + moved
-        orientations[joint] = above @ rotations[joint]
-    return positions.swapaxes(0, 1)
+    positions, _ = forward_kinematics(
+        skeleton.parents, translations.swapaxes(0, 1), rotations.swapaxes(0, 1),
+        root_rotation=motion.to_canonical, scale=motion.source.metres_per_unit, with_orientations=False,
+    )
+    return positions
 
 
 def reconstruction_error(motion: Motion, frames: Frames) -> dict:

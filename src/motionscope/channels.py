@@ -1,0 +1,133 @@
+"""A skeleton's channel values turned into local transforms, and through them into global poses.
+
+A joint's local translation is its rest offset, where the joint has position channels replaced
+component by component by their values (as BVH exporters write them); its local rotation is
+``C @ R @ C.T``, with ``R`` composed from its rotation channels in the skeleton's
+``rotation_orders`` (``R = R_a @ R_b @ R_c`` for ``"abc"``) and ``C`` the joint's constant axis
+frame (identity unless the format has one, as ASF does). ``kinematics`` does the rest, on
+plain arrays.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from motionscope.kinematics import forward_kinematics
+from motionscope.skeleton import POSITION_CHANNELS, Skeleton
+
+
+def local_rotations(
+    skeleton: Skeleton, channel_values: np.ndarray, joints: list[int] | None = None
+) -> np.ndarray:
+    """``(F, J, 3, 3)`` every joint's rotation relative to its parent (or only ``joints``'s).
+
+    ``channel_values`` is ``(F, C)`` with rotations in degrees. The matrices are built
+    frame-last: a rotation about one axis mixes two columns, so each rotation channel costs a
+    few multiply-adds over all frames.
+    """
+    chosen = list(range(skeleton.n_joints)) if joints is None else list(joints)
+    turns = [(slot, joint, axis) for slot, joint in enumerate(chosen) for axis in skeleton.rotation_orders[joint]]
+    columns = [skeleton.channel_column(joint, f"{axis}rotation") for _, joint, axis in turns]
+    angles = np.radians(np.asarray(channel_values, dtype=np.float64)[:, columns].T)  # (turns, F)
+    cosines, sines = np.cos(angles), np.sin(angles)
+    frames = angles.shape[1] if turns else len(channel_values)
+    rotations = np.empty((len(chosen), 3, 3, frames))
+    first = [True] * len(chosen)
+    scratch = np.empty((2, 3, frames))
+    for (slot, _, axis), cos, sin in zip(turns, cosines, sines):
+        if first[slot]:
+            _elementary(rotations[slot], "XYZ".index(axis), cos, sin)
+            first[slot] = False
+        else:
+            _turn_columns(rotations[slot], "XYZ".index(axis), cos, sin, scratch)
+    for slot in np.flatnonzero(first):  # no rotation channels: the identity
+        rotations[slot] = np.eye(3)[..., None]
+    if skeleton.axes is not None:
+        axes = skeleton.axes[list(chosen)]
+        rotations = np.einsum("jab,jbcf,jdc->jadf", axes, rotations, axes)
+    return rotations.transpose(3, 0, 1, 2)
+
+
+def _elementary(frame: np.ndarray, axis: int, cos: np.ndarray, sin: np.ndarray) -> None:
+    """``frame <- R_axis(angle)`` for ``(3, 3, F)`` matrices: with ``(a, b, c)`` cyclic, column
+    ``a`` is ``e_a``, column ``b`` is ``cos e_b + sin e_c`` and column ``c`` ``cos e_c - sin e_b``."""
+    b, c = (axis + 1) % 3, (axis + 2) % 3
+    frame[...] = 0.0
+    frame[axis, axis] = 1.0
+    frame[b, b] = cos
+    frame[c, b] = sin
+    frame[b, c] = -sin
+    frame[c, c] = cos
+
+
+def _turn_columns(frame: np.ndarray, axis: int, cos: np.ndarray, sin: np.ndarray, scratch: np.ndarray) -> None:
+    """``frame <- frame @ R_axis(angle)`` in place, for ``(3, 3, F)`` matrices.
+
+    With ``(a, b, c)`` cyclic, ``M_b' = M_b cos + M_c sin`` and ``M_c' = M_c cos - M_b sin``.
+    """
+    b, c = frame[:, (axis + 1) % 3], frame[:, (axis + 2) % 3]
+    b_sin, c_sin = scratch
+    np.multiply(b, sin, out=b_sin)
+    np.multiply(c, sin, out=c_sin)
+    b *= cos
+    b += c_sin
+    c *= cos
+    c -= b_sin
+
+
+def local_translations(
+    skeleton: Skeleton, channel_values: np.ndarray, joints: list[int] | None = None
+) -> np.ndarray:
+    """``(F, J, 3)`` every joint's translation from its parent (or only ``joints``'s), source units."""
+    values = np.asarray(channel_values, dtype=np.float64)
+    chosen = list(range(skeleton.n_joints)) if joints is None else list(joints)
+    translations = np.broadcast_to(skeleton.offsets[chosen], (values.shape[0], len(chosen), 3)).copy()
+    for slot, joint in enumerate(chosen):
+        for axis, name in enumerate(POSITION_CHANNELS):
+            column = skeleton.channel_column(joint, name)
+            if column is not None:
+                translations[:, slot, axis] = values[:, column]
+    return translations
+
+
+def global_poses(
+    skeleton: Skeleton,
+    channel_values: np.ndarray,
+    *,
+    root_rotation: np.ndarray | None = None,
+    scale: float = 1.0,
+    with_orientations: bool = True,
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Global positions ``(F, J, 3)`` and orientations ``(F, J, 3, 3)`` from ``(F, C)`` channel
+    values (source units, degrees): ``kinematics.forward_kinematics`` of the local transforms.
+
+    Positions come out in source units times ``scale``, in the source frame turned by
+    ``root_rotation`` (``(3, 3)``, default identity), which is how the canonical frame is made.
+    """
+    return forward_kinematics(
+        skeleton.parents,
+        local_translations(skeleton, channel_values),
+        local_rotations(skeleton, channel_values),
+        root_rotation=root_rotation,
+        scale=scale,
+        with_orientations=with_orientations,
+    )
+
+
+def chain_orientations(
+    skeleton: Skeleton,
+    channel_values: np.ndarray,
+    joints: list[int],
+    *,
+    root_rotation: np.ndarray | None = None,
+) -> np.ndarray:
+    """``(F, len(joints), 3, 3)`` global orientations of a few joints, computing only them and
+    their ancestors (a hand needs its arm and spine, not the legs)."""
+    keep = sorted({j for joint in joints for j in [joint, *skeleton.ancestors(joint)]})
+    index = {joint: slot for slot, joint in enumerate(keep)}
+    parents = np.array([-1 if skeleton.parents[j] < 0 else index[int(skeleton.parents[j])] for j in keep])
+    translations = np.zeros((len(keep), 3))  # orientations do not depend on translations
+    _, orientations = forward_kinematics(
+        parents, translations, local_rotations(skeleton, channel_values, keep), root_rotation=root_rotation
+    )
+    return orientations[:, [index[j] for j in joints]]
