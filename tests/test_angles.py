@@ -430,7 +430,7 @@ def test_a_missing_role_or_joint_is_named(tmp_path):
 
 def test_a_zero_length_bone_and_no_bones_are_refused(demo):
     motion, _ = demo
-    with pytest.raises(ValueError, match="nothing has zero length"):
+    with pytest.raises(OptionError, match="nothing has zero length in every frame"):
         bone_angles(motion, {"nothing": ("left_wrist", "LeftHand")})
     with pytest.raises(OptionError, match="no bones"):
         bone_angles(motion, {})

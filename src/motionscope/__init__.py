@@ -10,7 +10,14 @@ References cited in the modules:
   simplification.
 """
 
-from motionscope.errors import MotionFileNotFoundError, MotionFormatError, RoleError
+from motionscope.errors import (
+    MotionFileNotFoundError,
+    MotionFormatError,
+    MotionscopeError,
+    MotionscopeWarning,
+    OptionError,
+    RoleError,
+)
 from motionscope.io.load import load
 from motionscope.motion import Decided, Motion, SourceInfo
 from motionscope.skeleton import Skeleton
@@ -20,6 +27,9 @@ __all__ = [
     "Motion",
     "MotionFileNotFoundError",
     "MotionFormatError",
+    "MotionscopeError",
+    "MotionscopeWarning",
+    "OptionError",
     "RoleError",
     "Skeleton",
     "SourceInfo",

@@ -1,8 +1,11 @@
 """The ``motionscope`` command: a thin face over the Python API.
 
-Every command that reads a motion takes the options of ``motionscope.load``. A file that cannot
-be read, or an option that cannot be used, ends the command with a one-line message on stderr
-and exit status 2.
+Every command that reads a motion takes the options of ``motionscope.load``. Each command
+parses its options, calls one function of the Python API and prints what it returned. A file
+that cannot be read, or an option that cannot be used (any ``MotionscopeError``), ends the
+command with a one-line message on stderr and exit status 2; a warning is one line too. Any
+other exception is a fault of motionscope's: one line, exit status 1, and the traceback only
+with ``MOTIONSCOPE_DEBUG=1``.
 """
 
 from __future__ import annotations
@@ -10,6 +13,8 @@ from __future__ import annotations
 import functools
 import inspect
 import json
+import os
+import warnings
 import typing
 from pathlib import Path
 from typing import Annotated
@@ -18,7 +23,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from motionscope.errors import MotionFormatError, OptionError, RoleError
+from motionscope.errors import MotionscopeError, OptionError
 from motionscope.io.bvh import write_bvh
 from motionscope.io.load import load
 from motionscope.io.table import position_table, write_table
@@ -47,17 +52,37 @@ FpsOption = Annotated[float | None, typer.Option("--fps", help="Frames per secon
 
 
 def user_errors(command):
-    """Turn errors a user can act on into one line on stderr and exit status 2."""
+    """Turn errors a user can act on into one line on stderr and exit status 2, warnings into
+    one line each, and any other exception into one line and exit status 1."""
 
     @functools.wraps(command)
     def run(*args, **kwargs):
-        try:
-            return command(*args, **kwargs)
-        except (MotionFormatError, RoleError, OptionError, OSError) as error:
-            typer.echo(f"motionscope: error: {error}", err=True)
-            raise typer.Exit(2) from None
+        with warnings.catch_warnings():
+            warnings.simplefilter("default")
+            warnings.showwarning = _one_line_warning
+            try:
+                return command(*args, **kwargs)
+            except (typer.Exit, typer.Abort, typer.BadParameter):
+                raise
+            except (MotionscopeError, OSError) as error:
+                typer.echo(f"motionscope: error: {error}", err=True)
+                raise typer.Exit(2) from None
+            except Exception as error:  # noqa: BLE001  (a fault of ours: one line, not a traceback)
+                if os.environ.get("MOTIONSCOPE_DEBUG"):
+                    raise
+                typer.echo(
+                    f"motionscope: internal error: {type(error).__name__}: {error} "
+                    "(please report it; MOTIONSCOPE_DEBUG=1 shows the traceback)",
+                    err=True,
+                )
+                raise typer.Exit(1) from None
 
     return run
+
+
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as one line on stderr: ``motionscope: warning: ...``."""
+    typer.echo(f"motionscope: warning: {message}", err=True)
 
 
 LOAD_OPTIONS = {"skeleton": SkeletonOption, "roles": RolesOption, "up": UpOption, "units": UnitsOption, "fps": FpsOption}

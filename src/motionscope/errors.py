@@ -1,11 +1,25 @@
-"""Errors a user can act on: each names the file, the line or frame, and what was expected."""
+"""Errors a user can act on: each names the file, the line or frame, and what was expected.
+
+Every error motionscope raises on purpose is a ``MotionscopeError``; each kind also keeps the
+built-in base that code written before it expects (``ValueError``, ``LookupError``,
+``FileNotFoundError``). Warnings motionscope gives on purpose are ``MotionscopeWarning``.
+"""
 
 from __future__ import annotations
 
 from os import PathLike
 
 
-class MotionFormatError(ValueError):
+class MotionscopeError(Exception):
+    """The base of every error motionscope raises on purpose: catch it to catch them all."""
+
+
+class MotionscopeWarning(UserWarning):
+    """Something motionscope did on its own that the user should know of (a frame it could not
+    measure and filled in, a unit it did not believe)."""
+
+
+class MotionFormatError(MotionscopeError, ValueError):
     """A motion file that cannot be read as what it claims to be.
 
     The message reads ``walk.bvh line 5012: expected 96 values, got 95``.
@@ -36,7 +50,7 @@ class MotionFileNotFoundError(MotionFormatError, FileNotFoundError):
     """The motion (or skeleton) file does not exist."""
 
 
-class RoleError(LookupError):
+class RoleError(MotionscopeError, LookupError):
     """A body role (``left_wrist``, ``back``, ...) that a feature needs is not resolved."""
 
     def __init__(self, role: str, message: str) -> None:
@@ -47,5 +61,5 @@ class RoleError(LookupError):
         return self.args[0]
 
 
-class OptionError(ValueError):
+class OptionError(MotionscopeError, ValueError):
     """An option the user gave (``up``, ``units``, ``fps``, an output type) is not usable."""

@@ -3,7 +3,7 @@
 Arrays are in the *source* units and axes, exactly as the file states them, so a motion can be
 written back. Joints are stored parents first (``parents[j] < j``); end sites are joints
 without channels, flagged in ``Skeleton.end_sites``. This module imports nothing of
-motionscope's: everything else builds on it.
+motionscope's but its errors: everything else builds on it.
 """
 
 from __future__ import annotations
@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from motionscope.errors import MotionFormatError, RoleError
 
 ROTATION_CHANNELS = ("Xrotation", "Yrotation", "Zrotation")
 POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
@@ -52,11 +54,11 @@ class Skeleton:
         end_sites = np.asarray(self.end_sites, dtype=bool)
         n = len(self.names)
         if not (len(parents) == len(offsets) == len(self.channels) == len(end_sites) == n):
-            raise ValueError("names, parents, offsets, channels and end_sites differ in length")
+            raise MotionFormatError(None, "names, parents, offsets, channels and end_sites differ in length")
         if n == 0:
-            raise ValueError("a skeleton needs at least one joint")
+            raise MotionFormatError(None, "a skeleton needs at least one joint")
         if parents[0] != -1 or np.any(parents[1:] < 0) or np.any(parents >= np.arange(n)):
-            raise ValueError("joints must be ordered parents first, with one root at index 0")
+            raise MotionFormatError(None, "joints must be ordered parents first, with one root at index 0")
         if self.rotation_orders is None:
             orders = tuple(
                 "".join(c[0] for c in chans if c in ROTATION_CHANNELS) for chans in self.channels
@@ -80,11 +82,11 @@ class Skeleton:
         return sum(len(c) for c in self.channels)
 
     def index(self, name: str) -> int:
-        """The index of the joint called ``name``; ``KeyError`` if there is none."""
+        """The index of the joint called ``name``; ``RoleError`` (a ``LookupError``) if there is none."""
         try:
             return self.names.index(name)
         except ValueError:
-            raise KeyError(f"no joint named {name!r}") from None
+            raise RoleError(name, f"no joint named {name!r}; the joints are: {', '.join(self.names)}") from None
 
     def children(self, joint: int) -> list[int]:
         return [int(j) for j in np.flatnonzero(self.parents == joint)]

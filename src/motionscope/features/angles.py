@@ -10,6 +10,13 @@ arccos loses half its digits. It is 0 for a limb pointing down the trunk (an arm
 the body), 90 for one at right angles to it (arms out in a T) and 180 for one pointing up
 along it (arms overhead). It does not change with the body's position, heading or size.
 
+A bone (or the centre vector) of zero length in some frame, its two joints at one place (a
+capture glitch), has no angle there: ``bone_angles`` gives NaN in those frames and warns
+(``MotionscopeWarning``, naming the bone and the frames), and ``bone_angle_rates`` fills them by
+linear interpolation in time between the nearest measured frames before smoothing, so one bad
+frame does not stop the take (``BoneAngles.raw_deg`` keeps the NaN, as the mark). A bone of zero
+length in every frame is a wrong choice of joints and is refused.
+
 A limb that swings over the trunk's axis folds back at 0 or 180 degrees: there the angle
 has a corner and its velocity changes sign for real (smoothing rounds the corner).
 
@@ -66,6 +73,7 @@ records what was applied. A single frame has zero rates.
 from __future__ import annotations
 
 import difflib
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import Literal
@@ -73,7 +81,7 @@ from typing import Literal
 import numpy as np
 from scipy.signal import butter, filtfilt, savgol_filter
 
-from motionscope.errors import OptionError, RoleError
+from motionscope.errors import MotionscopeWarning, OptionError, RoleError
 from motionscope.motion import Motion
 from motionscope.roles import ROLE_NAMES
 
@@ -91,6 +99,10 @@ DEFAULT_BONES: dict[str, tuple[str, str]] = {
 
 CENTRE: tuple[str, str] = ("back", "waist")
 """The centre vector's (from, to) roles: ``B_c = waist - back`` points down the trunk."""
+
+
+ZERO_LENGTH_M = 1e-9
+"""A bone shorter than this (metres) in a frame has no direction there."""
 
 
 @dataclass(frozen=True)
@@ -133,7 +145,8 @@ class BoneAngles:
         angles_deg: smoothed angles, degrees.
         velocity_deg_s: their first time derivative, deg/s.
         acceleration_deg_s2: their second time derivative, deg/s^2.
-        raw_deg: the angles before smoothing, degrees.
+        raw_deg: the angles before smoothing, degrees; NaN in a frame where the bone (or the
+            centre vector) has zero length (``angles_deg`` is filled there).
         smoothing: the smoothing applied (the window as shrunk to the take, or ``none``).
         fps: frames per second.
     """
@@ -175,13 +188,15 @@ def bone_angles(
             default ``DEFAULT_BONES``.
 
     Returns:
-        The bone names and a ``(F, K)`` array of angles in degrees, in [0, 180].
+        The bone names and a ``(F, K)`` array of angles in degrees, in [0, 180]; NaN where the
+        bone or the centre vector has zero length in a frame (with a ``MotionscopeWarning``
+        naming them and the frames).
 
     Raises:
         RoleError: a role the bones or the centre vector need is not resolved, or a name is
             neither a role nor a joint.
-        ValueError: a bone or the centre vector has zero length in some frame.
-        OptionError: ``bones`` is empty.
+        OptionError: ``bones`` is empty, or a bone or the centre vector has zero length in
+            every frame.
     """
     bones = DEFAULT_BONES if bones is None else bones
     names = tuple(bones)
@@ -189,15 +204,49 @@ def bone_angles(
         raise OptionError("no bones to measure: give at least one (name -> (proximal, distal))")
     segments = {"centre vector": _vectors(motion, CENTRE)}
     segments.update((name, _vectors(motion, bones[name])) for name in names)
+    unmeasured = {}
     for name, vectors in segments.items():
-        short = np.flatnonzero(np.linalg.norm(vectors, axis=-1) < 1e-9)
-        if short.size:
-            raise ValueError(f"{name} has zero length (its two joints coincide) in frame {short[0]}")
+        short = np.linalg.norm(vectors, axis=-1) < ZERO_LENGTH_M
+        if short.all():
+            raise OptionError(
+                f"{name} has zero length in every frame of {motion.source.path or 'this motion'}: "
+                "its two joints coincide; measure a bone between two joints apart"
+            )
+        if short.any():
+            unmeasured[name] = short
     centre = segments.pop("centre vector")
     limbs = np.stack([segments[name] for name in names], axis=1)
     cross = np.linalg.norm(np.cross(limbs, centre[:, None]), axis=-1)
     dot = np.einsum("fkc,fc->fk", limbs, centre)
-    return names, np.degrees(np.arctan2(cross, dot))
+    angles = np.degrees(np.arctan2(cross, dot))
+    for name, short in unmeasured.items():
+        angles[short, slice(None) if name == "centre vector" else names.index(name)] = np.nan
+        warnings.warn(
+            f"{motion.source.path or 'this motion'}: {name} has zero length (its two joints coincide) "
+            f"in {_frame_list(np.flatnonzero(short))}; its angle there is interpolated from the frames around",
+            MotionscopeWarning,
+            stacklevel=2,
+        )
+    return names, angles
+
+
+def _frame_list(frames: np.ndarray, shown: int = 5) -> str:
+    """``frame 5`` / ``frames 5, 6, 9`` / ``frames 5, 6, 9, 12, 13 and 40 more``."""
+    listed = ", ".join(str(int(f)) for f in frames[:shown])
+    more = f" and {len(frames) - shown} more" if len(frames) > shown else ""
+    return f"frame{'s' if len(frames) > 1 else ''} {listed}{more}"
+
+
+def fill_gaps(angles: np.ndarray) -> np.ndarray:
+    """``(F, K)`` angles with every NaN replaced by linear interpolation in time between the
+    nearest measured frames of its column (the first or last measured value at the ends)."""
+    filled = np.array(angles, dtype=np.float64)
+    frames = np.arange(len(filled))
+    for column in filled.T:
+        missing = np.isnan(column)
+        if missing.any() and not missing.all():
+            column[missing] = np.interp(frames[missing], frames[~missing], column[~missing])
+    return filled
 
 
 def _applicable(smoothing: Smoothing, frames: int, fps: float) -> Smoothing:
@@ -244,19 +293,20 @@ def bone_angle_rates(
     shrunk to what the take allows (the result's ``smoothing`` says what was applied).
     """
     names, raw = bone_angles(motion, bones)
+    measured = fill_gaps(raw)
     fps = motion.fps
     smoothing = _applicable(smoothing, len(raw), fps)
     if smoothing.method == "savgol":
         window = _window_frames(smoothing.window_s, fps)
         smoothed, velocity, acceleration = (
-            savgol_filter(raw, window, smoothing.polyorder, deriv=d, delta=1 / fps, axis=0)
+            savgol_filter(measured, window, smoothing.polyorder, deriv=d, delta=1 / fps, axis=0)
             for d in (0, 1, 2)
         )
     else:
-        smoothed = raw
+        smoothed = measured
         if smoothing.method == "butterworth":
             b, a = butter(smoothing.order, smoothing.cutoff_hz, fs=fps)
-            smoothed = filtfilt(b, a, raw, axis=0, padlen=_padding(smoothing, fps, len(raw)))
+            smoothed = filtfilt(b, a, measured, axis=0, padlen=_padding(smoothing, fps, len(raw)))
         velocity, acceleration = _differences(smoothed, fps)
     return BoneAngles(names, smoothed, velocity, acceleration, raw, smoothing, fps)
 

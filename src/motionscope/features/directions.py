@@ -15,6 +15,7 @@ from typing import Literal
 
 import numpy as np
 
+from motionscope.errors import OptionError
 from motionscope.motion import Motion
 
 UP = np.array([0.0, 0.0, 1.0])
@@ -61,7 +62,7 @@ def body_front(motion: Motion, method: Literal["waist", "hips"] = "waist") -> np
     elif method == "hips":
         across = motion.positions[:, right] - motion.positions[:, left]
     else:
-        raise ValueError(f"body front method '{method}': expected 'waist' or 'hips'")
+        raise OptionError(f"body front method '{method}': expected 'waist' or 'hips'")
     return _unit(np.cross(UP, across) * [1.0, 1.0, 0.0])
 
 

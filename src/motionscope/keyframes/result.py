@@ -46,9 +46,9 @@ class Keyframes:
         order = np.argsort(frames, kind="stable")
         frames = frames[order]
         if len(frames) != len(self.kinds) or len(frames) != len(self.scores):
-            raise ValueError("frames, kinds and scores differ in length")
+            raise OptionError("frames, kinds and scores differ in length")
         if len(np.unique(frames)) != len(frames) or (len(frames) and (frames[0] < 0 or frames[-1] >= self.n_frames)):
-            raise ValueError(f"keyframes must be unique frames within 0..{self.n_frames - 1}")
+            raise OptionError(f"keyframes must be unique frames within 0..{self.n_frames - 1}")
         object.__setattr__(self, "frames", frames)
         object.__setattr__(self, "kinds", tuple(self.kinds[i] for i in order))
         object.__setattr__(self, "scores", np.asarray(self.scores, dtype=np.float64)[order])

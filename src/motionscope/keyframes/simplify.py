@@ -78,7 +78,7 @@ from typing import Literal
 import numpy as np
 
 from motionscope.errors import OptionError
-from motionscope.features.angles import bone_angles
+from motionscope.features.angles import bone_angles, fill_gaps
 from motionscope.keyframes.candidates import bone_parameters
 from motionscope.keyframes.result import Keyframes
 from motionscope.keyframes.robust import robust_keyframes
@@ -137,7 +137,7 @@ def simplify_keyframes(
     if features == "positions":
         curve = 100 * motion.positions.reshape(n_frames, -1)
     else:
-        curve = bone_angles(motion, bones)[1]
+        curve = fill_gaps(bone_angles(motion, bones)[1])
     is_candidate = np.zeros(n_frames, dtype=bool)
     is_candidate[candidates.frames] = True
     added, distances, delta = _simplify(curve, is_candidate, target)
