@@ -53,7 +53,7 @@ def test_roles_file_override(data_dir, tmp_path):
         (["info", "BAD"], "BAD line 4: expected 'OFFSET', found 'CHANNELS'"),
         (["info", "GOOD", "--units", "furlong"], "units 'furlong'"),
         (["info", "GOOD", "--roles", "ROLES"], "unknown role 'left_hnd'"),
-        (["export", "GOOD", "-o", "out.xlsx"], "expected an output ending in .csv, .parquet, .bvh"),
+        (["export", "GOOD", "-o", "out.xlsx"], "cannot save as '.xlsx': expected a path ending in .bvh, .csv, .parquet"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(data_dir, tmp_path, args, message):

@@ -127,7 +127,7 @@ def test_a_bend_to_the_right_mirrors_the_bend_to_the_left(demo):
 
 def test_the_written_bvh_reads_back_as_the_same_motion(demo, tmp_path):
     motion, _ = demo
-    path = write_demo(tmp_path / "out")
+    path = write_demo(tmp_path / "out").bvh
     assert path == tmp_path / "out" / "demo.bvh"
     loaded = motionscope.load(path)
     assert (loaded.source.up_axis.value, loaded.source.up_axis.how) == ("+Y", "inferred")
@@ -156,3 +156,36 @@ def test_the_timeline_in_seconds_does_not_depend_on_fps(demo):
 def test_fps_must_be_positive():
     with pytest.raises(ValueError, match="fps"):
         routine(fps=0.0)
+
+
+def test_write_demo_builds_the_take_once_and_writes_everything_the_cli_shows(tmp_path, monkeypatch):
+    """The CLI's demo is ``write_demo``: one routine assembled (no second build, no reload of
+    the BVH written), and the BVH, the five figures and the viewer written from it."""
+    import importlib
+
+    from typer.testing import CliRunner
+
+    import motionscope.demo as demo_module
+
+    from motionscope.cli import app
+
+    load_module = importlib.import_module("motionscope.io.load")  # the module: io exports its load()
+    built = []
+
+    def counted(assemble):
+        def run(*args, **kwargs):
+            built.append(assemble.__module__)
+            return assemble(*args, **kwargs)
+
+        return run
+
+    monkeypatch.setattr(demo_module, "assemble", counted(demo_module.assemble))
+    monkeypatch.setattr(load_module, "assemble", counted(load_module.assemble))
+    result = CliRunner().invoke(app, ["demo", "-o", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    assert len(built) == 1
+    names = ["demo.bvh", *(f"demo-{kind}.png" for kind in ("directions", "facing", "frontal", "angles", "keyframes")), "demo.html"]
+    assert [line for line in result.stdout.splitlines() if line.startswith("wrote ")] == [f"wrote {tmp_path / n}" for n in names]
+    files = write_demo(tmp_path / "again")
+    assert [p.name for p in files.paths] == names and all(p.stat().st_size > 1000 for p in files.paths)
+    assert files.motion.source.path == str(files.bvh)

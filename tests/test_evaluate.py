@@ -14,7 +14,7 @@ from motionscope.assemble import assemble
 from motionscope.demo import routine
 from motionscope.demo import skeleton as demo_skeleton
 from motionscope.errors import OptionError
-from motionscope.io.raw import RawMotion
+from motionscope.raw import RawMotion
 from motionscope.keyframes.evaluate import (
     boundary_recall,
     match_events,

@@ -20,7 +20,7 @@ from motionscope.features.symmetry import (
     symmetry_summary,
     timing_lag_s,
 )
-from motionscope.io.raw import RawMotion
+from motionscope.raw import RawMotion
 from motionscope.motion import Decided, Motion
 from motionscope.skeleton import Skeleton
 from motionscope.transform import move_rigidly

@@ -18,7 +18,7 @@ from motionscope.errors import (
     OptionError,
     RoleError,
 )
-from motionscope.io.load import load
+from motionscope.io import load, save
 from motionscope.motion import Decided, Motion, SourceInfo
 from motionscope.skeleton import Skeleton
 
@@ -34,5 +34,6 @@ __all__ = [
     "Skeleton",
     "SourceInfo",
     "load",
+    "save",
 ]
 __version__ = "0.1.0"

@@ -15,7 +15,7 @@ from motionscope.canonical import (
     to_z_up,
 )
 from motionscope.errors import MotionFormatError, OptionError
-from motionscope.io.raw import RawMotion
+from motionscope.raw import RawMotion
 from motionscope.channels import global_poses
 from motionscope.motion import Decided, Motion, SourceInfo
 from motionscope.roles import resolve_roles

@@ -24,9 +24,9 @@ from rich.console import Console
 from rich.table import Table
 
 from motionscope.errors import MotionscopeError, OptionError
-from motionscope.io.bvh import write_bvh
-from motionscope.io.load import load
-from motionscope.io.table import position_table, write_table
+from motionscope.io import load, save
+from motionscope.io.save import save_format
+from motionscope.io.table import write_table
 from motionscope.motion import Motion
 from motionscope.summary import motion_info
 
@@ -163,15 +163,8 @@ def export(
     load_options: dict | None = None,
 ) -> None:
     """Global joint positions (metres, Z up) per frame as CSV or Parquet, or the motion as BVH."""
-    suffix = output.suffix.lower()
-    if suffix not in (".csv", ".parquet", ".bvh"):
-        raise OptionError(f"{output}: expected an output ending in .csv, .parquet, .bvh")
-    motion = load(path, **load_options)
-    if suffix == ".bvh":
-        write_bvh(output, motion.skeleton, motion.channel_values, motion.fps)
-    else:
-        write_table(output, *position_table(motion))
-    typer.echo(f"wrote {output}")
+    save_format(output)  # a wrong suffix is refused before the take is read
+    typer.echo(f"wrote {save(load(path, **load_options), output)}")
 
 
 @app.command()
@@ -364,24 +357,13 @@ def demo(
     open_page: Annotated[bool, typer.Option("--open", help="Open the viewer in the default browser.")] = False,
 ) -> None:
     """Write the built-in demo routine (a radio-calisthenics-like take), its figures and viewer."""
-    from motionscope.demo import routine, write_demo
-    from motionscope.viewer import write_viewer
-    from motionscope.figures import KINDS, save_figure
-    from motionscope.figures import plot as draw
+    from motionscope.demo import write_demo
 
-    bvh = write_demo(output)
-    typer.echo(f"wrote {bvh}")
-    motion, truth = routine()
-    first_stretch = (truth.movements[0].start, truth.movements[1].stop)  # one raise and lowering
-    windows = {"directions": first_stretch, "facing": first_stretch}
-    for kind in KINDS:
-        figure = save_figure(draw(motion, kind, frames=windows.get(kind)), output / f"demo-{kind}.png")
-        typer.echo(f"wrote {figure}")
-    recorded = load(bvh)
-    page = write_viewer(recorded, output / "demo.html")
-    typer.echo(f"wrote {page}")
-    print_info(motion_info(recorded), Console())
-    show(page, open_page)
+    written = write_demo(output)
+    for written_path in written.paths:
+        typer.echo(f"wrote {written_path}")
+    print_info(motion_info(written.motion), Console())
+    show(written.viewer, open_page)
 
 
 def main() -> None:

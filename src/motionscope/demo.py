@@ -2,8 +2,8 @@
 
 ``routine()`` returns the routine as a ``Motion`` together with a ``DemoTruth``: the frames of
 every hold (static state), every movement's peak (action state) and which repetitions are
-deliberately lopsided. ``write_demo(directory)`` writes it as ``demo.bvh``; it is the function
-behind ``motionscope demo [-o DIR]``.
+deliberately lopsided. ``write_demo(directory)`` builds it once and writes it as ``demo.bvh``
+with its figures and its viewer beside it; it is the function behind ``motionscope demo [-o DIR]``.
 
 The body. A humanoid in BVH's conventions: Y up, centimetres, facing +Z (so its left is +X),
 CMU-like joint names (``Hips`` root with ``Xposition Yposition Zposition Zrotation Xrotation
@@ -46,17 +46,20 @@ add it to positions, where a capture system's noise would be.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from motionscope.assemble import assemble
 from motionscope.errors import OptionError
-from motionscope.io.bvh import write_bvh
-from motionscope.io.raw import RawMotion
+from motionscope.figures import KINDS, plot, save_figure
+from motionscope.io import save
+from motionscope.keyframes import extract_keyframes
 from motionscope.motion import Decided, Motion
+from motionscope.raw import RawMotion
 from motionscope.skeleton import POSITION_CHANNELS, Skeleton
+from motionscope.viewer import write_viewer
 
 DEFAULT_FPS = 30.0
 JOINT_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")
@@ -318,9 +321,37 @@ def routine(fps: float = DEFAULT_FPS) -> tuple[Motion, DemoTruth]:
     return assemble(raw), truth
 
 
-def write_demo(directory: str | os.PathLike[str] = ".", fps: float = DEFAULT_FPS) -> Path:
-    """Write the demo routine as ``directory/demo.bvh`` (created if missing); returns its path."""
-    motion, _ = routine(fps)
-    path = Path(directory) / "demo.bvh"
-    write_bvh(path, motion.skeleton, motion.channel_values, motion.fps)
-    return path
+@dataclass(frozen=True)
+class DemoFiles:
+    """What ``write_demo`` wrote: the routine as BVH, its figures (kind -> path) and its viewer,
+    with the routine itself (``motion``, its ``source.path`` the BVH) and its ground truth."""
+
+    bvh: Path
+    figures: dict[str, Path]
+    viewer: Path
+    motion: Motion = field(repr=False)
+    truth: DemoTruth = field(repr=False)
+
+    @property
+    def paths(self) -> list[Path]:
+        """Every file written, in the order written."""
+        return [self.bvh, *self.figures.values(), self.viewer]
+
+
+def write_demo(directory: str | os.PathLike[str] = "motionscope-demo", fps: float = DEFAULT_FPS) -> DemoFiles:
+    """Build the demo routine once and write it into ``directory`` (created if missing):
+    ``demo.bvh``, ``demo-<kind>.png`` for every figure kind (the directions and facing figures
+    over the first raise and lowering) and the viewer ``demo.html``, each atomically."""
+    motion, truth = routine(fps)
+    directory = Path(directory)
+    bvh = save(motion, directory / "demo.bvh")
+    motion = replace(motion, source=replace(motion.source, path=str(bvh)))
+    found = extract_keyframes(motion, "robust")
+    first_stretch = (truth.movements[0].start, truth.movements[1].stop)  # one raise and lowering
+    windows = {"directions": first_stretch, "facing": first_stretch}
+    figures = {
+        kind: save_figure(plot(motion, kind, frames=windows.get(kind), keyframes=found), directory / f"demo-{kind}.png")
+        for kind in KINDS
+    }
+    viewer = write_viewer(motion, directory / "demo.html", found, name=bvh.name)
+    return DemoFiles(bvh, figures, viewer, motion, truth)

@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation
 
 from motionscope.assemble import assemble
 from motionscope.demo import HIPS_STANDING_CM, JOINT_CHANNELS, skeleton
-from motionscope.io.raw import RawMotion
+from motionscope.raw import RawMotion
 from motionscope.motion import Decided, Motion
 from motionscope.skeleton import POSITION_CHANNELS
 

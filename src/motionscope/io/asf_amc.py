@@ -29,7 +29,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, OptionError
-from motionscope.io.raw import RawMotion
+from motionscope.raw import RawMotion
 from motionscope.motion import Decided
 from motionscope.skeleton import ROTATION_CHANNELS, Skeleton
 

@@ -17,7 +17,7 @@ from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
 from motionscope.io.atomic import atomic_output
-from motionscope.io.raw import RawMotion
+from motionscope.raw import RawMotion
 from motionscope.channels import local_rotations, local_translations
 from motionscope.motion import Decided
 from motionscope.skeleton import CHANNEL_NAMES, POSITION_CHANNELS, Skeleton
