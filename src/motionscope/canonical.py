@@ -119,18 +119,18 @@ def standing_height(positions: np.ndarray, skeleton: Skeleton, roles: Roles, up_
         for hip, knee, ankle in legs
     ])
     sole = np.mean([
-        np.median(up[:, ankle] - up[:, _below(skeleton, ankle)].min(axis=1)) for _, _, ankle in legs
+        np.median(up[:, ankle] - up[:, _descendants(skeleton, ankle)].min(axis=1)) for _, _, ankle in legs
     ])
     height = trunk + leg + sole
-    above = _below(skeleton, head)[1:]
+    above = _descendants(skeleton, head)[1:]
     crown = np.percentile(distance(positions[:, above], positions[:, [head]]).max(axis=1), 95) if above else 0.0
     if crown < HEAD_TOP_MIN_SHARE * height:
         return float(height / HEAD_JOINT_SHARE)
     return float(height + crown)
 
 
-def _below(skeleton: Skeleton, joint: int) -> list[int]:
-    """``joint`` and all its descendants."""
+def _descendants(skeleton: Skeleton, joint: int) -> list[int]:
+    """``joint`` and all its descendants, ``joint`` first."""
     return [joint] + [j for j in range(skeleton.n_joints) if joint in skeleton.ancestors(j)]
 
 

@@ -30,10 +30,10 @@ def local_rotations(
     columns = [skeleton.channel_column(joint, f"{axis}rotation") for _, joint, axis in turns]
     angles = np.radians(np.asarray(channel_values, dtype=np.float64)[:, columns].T)  # (turns, F)
     cosines, sines = np.cos(angles), np.sin(angles)
-    frames = angles.shape[1] if turns else len(channel_values)
-    rotations = np.empty((len(chosen), 3, 3, frames))
+    n_frames = angles.shape[1] if turns else len(channel_values)
+    rotations = np.empty((len(chosen), 3, 3, n_frames))
     first = [True] * len(chosen)
-    scratch = np.empty((2, 3, frames))
+    scratch = np.empty((2, 3, n_frames))
     for (slot, _, axis), cos, sin in zip(turns, cosines, sines):
         if first[slot]:
             _elementary(rotations[slot], "XYZ".index(axis), cos, sin)

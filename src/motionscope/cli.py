@@ -242,7 +242,7 @@ def _segments(motion: Motion, text: str | None, method: str) -> list[tuple[int, 
 
         return extract_keyframes(motion, method).segments()
     ranges = [parse_frames(part, "--segments") for part in text.split(",")]
-    return [(start or 0, motion.frames if stop is None else stop) for start, stop in ranges]
+    return [(start or 0, motion.n_frames if stop is None else stop) for start, stop in ranges]
 
 
 @app.command()

@@ -41,7 +41,7 @@ def forward_kinematics(
     parents = np.asarray(parents, dtype=np.intp)
     n_joints = len(parents)
     local = np.moveaxis(np.asarray(rotations, dtype=np.float64), 0, -1)  # (J, 3, 3, F)
-    frames = local.shape[-1]
+    n_frames = local.shape[-1]
     offsets = np.asarray(translations, dtype=np.float64)
     moving = offsets.ndim == 3
     offsets = np.moveaxis(offsets, 0, -1) if moving else offsets[..., None]  # (J, 3, F | 1)
@@ -50,10 +50,10 @@ def forward_kinematics(
     # Without orientations to return, a joint's frame is needed only while its subtree is being
     # visited: in depth-first order one buffer per depth holds them all.
     slots = np.arange(n_joints) if with_orientations else _depth_slots(parents)
-    orientation = np.empty((slots.max() + 1, 3, 3, frames))
-    position = np.empty((n_joints, 3, frames))
+    orientation = np.empty((slots.max() + 1, 3, 3, n_frames))
+    position = np.empty((n_joints, 3, n_frames))
     turn = np.eye(3) if root_rotation is None else np.asarray(root_rotation, dtype=np.float64)
-    scratch = np.empty((2, 3, frames))
+    scratch = np.empty((2, 3, n_frames))
     for joint in range(n_joints):
         parent = parents[joint]
         above = turn[:, :, None] if parent < 0 else orientation[slots[parent]]

@@ -98,8 +98,15 @@ class Motion:
         return orientations
 
     @property
-    def frames(self) -> int:
+    def n_frames(self) -> int:
+        """The number of frames, F."""
         return int(self.channel_values.shape[0])
+
+    @property
+    def frames(self) -> int:
+        """The number of frames, F: the same as ``n_frames`` (kept for code written before it;
+        motionscope's own code says ``n_frames``)."""
+        return self.n_frames
 
     @property
     def joint_names(self) -> tuple[str, ...]:
@@ -108,12 +115,12 @@ class Motion:
     @property
     def duration_s(self) -> float:
         """Time from the first frame to the last, seconds."""
-        return (self.frames - 1) / self.fps if self.frames else 0.0
+        return (self.n_frames - 1) / self.fps if self.n_frames else 0.0
 
     @property
     def times(self) -> np.ndarray:
         """``(F,)`` time of every frame in seconds, the first at 0."""
-        return np.arange(self.frames) / self.fps
+        return np.arange(self.n_frames) / self.fps
 
     def position(self, role: str) -> np.ndarray:
         """``(F, 3)`` global positions (m) of the joint playing ``role``."""

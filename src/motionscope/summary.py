@@ -18,7 +18,7 @@ def motion_info(motion: Motion) -> dict[str, Any]:
     return {
         "path": source.path,
         "format": source.format,
-        "frames": motion.frames,
+        "frames": motion.n_frames,
         "fps": motion.fps,
         "duration_s": motion.duration_s,
         "joints": list(motion.joint_names),

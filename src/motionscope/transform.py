@@ -46,7 +46,7 @@ def move_rigidly(motion: Motion, yaw: np.ndarray | float, shift: np.ndarray) -> 
     rounding, which the tests check).
     """
     skeleton = motion.skeleton
-    frames = motion.frames
+    n_frames = motion.n_frames
     root_channels = skeleton.channels[0]
     rotations = [c for c in root_channels if c.endswith("rotation")]
     if sorted(rotations) != ["Xrotation", "Yrotation", "Zrotation"] or not set(POSITION_CHANNELS) <= set(root_channels):
@@ -55,8 +55,8 @@ def move_rigidly(motion: Motion, yaw: np.ndarray | float, shift: np.ndarray) -> 
             "turning a take needs a root with three position and three rotation channels; "
             f"root '{skeleton.names[0]}' has {', '.join(root_channels) or 'none'}",
         )
-    turn = about_vertical(np.broadcast_to(np.asarray(yaw, dtype=np.float64), (frames,)))
-    shift = np.broadcast_to(np.asarray(shift, dtype=np.float64), (frames, 3))
+    turn = about_vertical(np.broadcast_to(np.asarray(yaw, dtype=np.float64), (n_frames,)))
+    shift = np.broadcast_to(np.asarray(shift, dtype=np.float64), (n_frames, 3))
     to_canonical, scale = motion.to_canonical, motion.source.metres_per_unit
     turn_source = to_canonical.T @ turn @ to_canonical  # the same turn in the source's axes
 

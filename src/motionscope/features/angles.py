@@ -159,6 +159,11 @@ class BoneAngles:
     smoothing: Smoothing
     fps: float
 
+    @property
+    def pose_speed_deg_s(self) -> np.ndarray:
+        """``(F,)`` deg/s: the norm of every bone's angular velocity, how fast the posture changes."""
+        return np.linalg.norm(self.velocity_deg_s, axis=1)
+
 
 def _joint(motion: Motion, name: str) -> int:
     """The index of the joint playing role ``name``, or else of the joint called ``name``."""
@@ -249,13 +254,13 @@ def fill_gaps(angles: np.ndarray) -> np.ndarray:
     return filled
 
 
-def _applicable(smoothing: Smoothing, frames: int, fps: float) -> Smoothing:
-    """``smoothing`` as a take of ``frames`` frames allows it (see "Short takes" above)."""
+def _applicable(smoothing: Smoothing, n_frames: int, fps: float) -> Smoothing:
+    """``smoothing`` as a take of ``n_frames`` frames allows it (see "Short takes" above)."""
     if smoothing.method == "savgol":
-        window = min(_window_frames(smoothing.window_s, fps), frames if frames % 2 else frames - 1)
+        window = min(_window_frames(smoothing.window_s, fps), n_frames if n_frames % 2 else n_frames - 1)
         return replace(smoothing, window_s=window / fps) if window > smoothing.polyorder else Smoothing("none")
     if smoothing.method == "butterworth" and (
-        smoothing.cutoff_hz >= fps / 2 or frames <= 3 * (smoothing.order + 1)
+        smoothing.cutoff_hz >= fps / 2 or n_frames <= 3 * (smoothing.order + 1)
     ):
         return Smoothing("none")
     return smoothing
@@ -266,12 +271,12 @@ def _window_frames(window_s: float, fps: float) -> int:
     return 2 * int(np.floor(window_s * fps / 2)) + 1
 
 
-def _padding(smoothing: Smoothing, fps: float, frames: int) -> int:
+def _padding(smoothing: Smoothing, fps: float, n_frames: int) -> int:
     """Frames to pad each end with before ``filtfilt``: enough for the filter's slowest pole
     to die down to 1e-6 (``ln(1e6) / (2 pi f_c sin(pi / 2n))`` s: 6 / ``cutoff_hz`` at order
     4), but no more than the take has."""
     decay_s = np.log(1e6) / (2 * np.pi * smoothing.cutoff_hz * np.sin(np.pi / (2 * smoothing.order)))
-    return min(int(np.ceil(decay_s * fps)), frames - 1)
+    return min(int(np.ceil(decay_s * fps)), n_frames - 1)
 
 
 def _differences(angles: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
@@ -311,7 +316,23 @@ def bone_angle_rates(
     return BoneAngles(names, smoothed, velocity, acceleration, raw, smoothing, fps)
 
 
-def pose_speed(rates: BoneAngles) -> np.ndarray:
+POSE_SMOOTHING = Smoothing("butterworth", cutoff_hz=3.0)
+"""The smoothing of the bone angles before the pose speed is taken: lower than the rates'
+default, so that the pauses the keyframes look for are not broken by jitter."""
+
+
+def pose_rates(
+    motion: Motion, bones: Mapping[str, tuple[str, str]] | None = None, smoothing: Smoothing = POSE_SMOOTHING
+) -> BoneAngles:
+    """``bone_angle_rates`` smoothed as the pose speed is (``POSE_SMOOTHING`` by default); its
+    ``pose_speed_deg_s`` is the curve keyframes, figures and the viewer use."""
+    return bone_angle_rates(motion, bones, smoothing)
+
+
+def pose_speed(
+    motion: Motion, bones: Mapping[str, tuple[str, str]] | None = None, smoothing: Smoothing = POSE_SMOOTHING
+) -> np.ndarray:
     """``(F,)`` deg/s: how fast the whole posture changes, the norm of every bone's angular
-    velocity (the curve the keyframe figure and the viewer's timeline draw)."""
-    return np.linalg.norm(rates.velocity_deg_s, axis=1)
+    velocity under ``POSE_SMOOTHING`` (method ``robust``'s keyframes follow it; the keyframe
+    figure and the viewer's timeline draw it)."""
+    return pose_rates(motion, bones, smoothing).pose_speed_deg_s

@@ -209,9 +209,9 @@ def symmetry_summary(
     plane = frontal_plane(motion, facing, smooth_s)
     parts = []
     for start, end in segments or ():
-        if not 0 <= start < end <= motion.frames:
+        if not 0 <= start < end <= motion.n_frames:
             raise OptionError(
-                f"segment ({start}, {end}): expected 0 <= start < end <= {motion.frames} (end exclusive)"
+                f"segment ({start}, {end}): expected 0 <= start < end <= {motion.n_frames} (end exclusive)"
             )
         parts.append({"start": int(start), "end": int(end), **_measures(plane, motion.fps, slice(start, end))})
     return {

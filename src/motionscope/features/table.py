@@ -24,7 +24,7 @@ def feature_table(motion: Motion) -> tuple[list[str], np.ndarray]:
 
     def add(new_names: list[str], values: np.ndarray) -> None:
         names.extend(new_names)
-        columns.append(values.reshape(motion.frames, -1))
+        columns.append(values.reshape(motion.n_frames, -1))
 
     for side in SIDES:
         direction = hand_direction(motion, side)

@@ -43,11 +43,11 @@ def frame_window(motion: Motion, frames: tuple[int | None, int | None] | None) -
     end) as a range; ``OptionError`` (a ``ValueError``) unless ``0 <= start < stop <= F``."""
     start, stop = frames or (None, None)
     start = 0 if start is None else start
-    stop = motion.frames if stop is None else stop
-    if not 0 <= start < stop <= motion.frames:
+    stop = motion.n_frames if stop is None else stop
+    if not 0 <= start < stop <= motion.n_frames:
         raise OptionError(
             f"frames {start}:{stop} is empty or outside the take: expected A:B with "
-            f"0 <= A < B <= {motion.frames} (0-based, B exclusive; the take has frames 0 to {motion.frames - 1})"
+            f"0 <= A < B <= {motion.n_frames} (0-based, B exclusive; the take has frames 0 to {motion.n_frames - 1})"
         )
     return range(start, stop)
 

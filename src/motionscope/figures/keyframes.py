@@ -12,13 +12,12 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from motionscope.features.angles import bone_angle_rates, pose_speed
+from motionscope.features.angles import pose_rates
 from motionscope.features.facing import face_front
 from motionscope.keyframes import Keyframes
-from motionscope.keyframes.robust import POSE_SMOOTHING
 from motionscope.motion import Motion
 from motionscope.figures.angles import line_styles
-from motionscope.figures.stick import bones
+from motionscope.stick import bones
 from motionscope.figures.style import BONES, OKABE_ITO, spread
 
 STRIP_POSES = 12
@@ -30,8 +29,8 @@ KIND_STYLE = {  # kind -> (colour, marker): Okabe-Ito blue and vermilion, grey f
 
 
 def draw(fig: Figure, motion: Motion, window: range, keyframes: Keyframes) -> None:
-    rates = bone_angle_rates(motion, smoothing=POSE_SMOOTHING)
-    speed = pose_speed(rates)
+    rates = pose_rates(motion)
+    speed = rates.pose_speed_deg_s
     shown = slice(window.start, window.stop)
     times = motion.times[shown]
     inside = (keyframes.frames >= window.start) & (keyframes.frames < window.stop)

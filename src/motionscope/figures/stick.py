@@ -1,4 +1,5 @@
-"""The stick figure (the paper's "simple object"): every joint joined to its parent by a line."""
+"""Drawing the stick figure (the paper's "simple object") with matplotlib; which bones it has
+and where they are is ``motionscope.stick``'s (``bones`` is re-exported here for the figures)."""
 
 from __future__ import annotations
 
@@ -8,30 +9,10 @@ from matplotlib.collections import LineCollection
 from mpl_toolkits.mplot3d import Axes3D
 from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
-from motionscope.motion import Motion
 from motionscope.figures.style import BONES
+from motionscope.stick import MIN_BONE_M, bones
 
-MIN_BONE_M = 1e-4
-"""Bones shorter than this (metres) in every frame, such as zero-length end sites, are left out."""
-
-
-def body_bones(motion: Motion) -> np.ndarray:
-    """``(B, 2)`` joint indices, parent then child, of the bones a stick figure draws: those below
-    the waist role in the hierarchy (not a floor-level root such as Bandai's ``joint_Root``
-    joined to the hips) that are longer than ``MIN_BONE_M`` in some frame (zero-length end sites
-    are left out)."""
-    skeleton = motion.skeleton
-    waist = motion.roles.index("waist")
-    children = np.array([j for j in range(skeleton.n_joints) if waist in skeleton.ancestors(j)], dtype=np.intp)
-    parents = skeleton.parents[children].astype(np.intp)
-    lengths = np.linalg.norm(motion.positions[:, children] - motion.positions[:, parents], axis=-1)
-    keep = lengths.max(axis=0, initial=0.0) > MIN_BONE_M
-    return np.column_stack((parents[keep], children[keep]))
-
-
-def bones(motion: Motion, frames: np.ndarray) -> np.ndarray:
-    """``(N, B, 2, 3)`` metres: each of ``body_bones``' parent and child position at ``frames``."""
-    return motion.positions[frames][:, body_bones(motion)]
+__all__ = ["MIN_BONE_M", "bones", "draw_3d", "draw_top", "equal_box"]
 
 
 def draw_3d(ax: Axes3D, segments: np.ndarray) -> None:

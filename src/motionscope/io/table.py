@@ -21,12 +21,12 @@ TABLE_SUFFIXES = (".csv", ".parquet")
 def position_table(motion: Motion) -> tuple[list[str], np.ndarray]:
     """Column names and the ``(F, 2 + 3J)`` float64 table of frame, time and positions."""
     names = ["frame", "time_s"] + [f"{joint}_{axis}" for joint in motion.joint_names for axis in "xyz"]
-    return names, np.column_stack([frame_and_time(motion), motion.positions.reshape(motion.frames, -1)])
+    return names, np.column_stack([frame_and_time(motion), motion.positions.reshape(motion.n_frames, -1)])
 
 
 def frame_and_time(motion: Motion) -> np.ndarray:
     """``(F, 2)``: each frame's index and its time in seconds."""
-    return np.column_stack([np.arange(motion.frames, dtype=np.float64), motion.times])
+    return np.column_stack([np.arange(motion.n_frames, dtype=np.float64), motion.times])
 
 
 def write_table(path: str | os.PathLike[str], names: list[str], table: np.ndarray) -> None:

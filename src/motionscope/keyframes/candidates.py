@@ -151,7 +151,7 @@ def keyframes(
     return Keyframes(
         method=method,
         fps=motion.fps,
-        n_frames=motion.frames,
+        n_frames=motion.n_frames,
         frames=np.concatenate((frames, action[0])).astype(np.intp),
         kinds=("static",) * len(frames) + ("action",) * len(action[0]),
         scores=np.concatenate((static.scores, action[1])),

@@ -120,7 +120,7 @@ def reconstruct(motion: Motion, frames: Frames) -> np.ndarray:
     The first and last frame are always keys (added if ``frames`` lacks them), so keeping all
     frames gives back ``motion.positions``.
     """
-    n_frames = motion.frames
+    n_frames = motion.n_frames
     keys = _key_frames(frames, n_frames)
     if n_frames == 1:  # the only frame is a key
         return motion.positions.copy()
@@ -155,5 +155,5 @@ def reconstruction_error(motion: Motion, frames: Frames) -> dict:
     return {
         "mean_cm": float(distance_cm.mean()),
         "max_cm": float(distance_cm.max()),
-        "keyframes": int(len(_key_frames(frames, motion.frames))),
+        "keyframes": int(len(_key_frames(frames, motion.n_frames))),
     }

@@ -80,12 +80,13 @@ class Keyframes:
         return [(int(a), int(b)) for a, b in zip(static[:-1], static[1:])]
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: ``method``, ``fps``, ``frames`` (the take's), ``static``, ``action``,
-        ``keyframes`` (all, sorted), ``kinds``, ``scores``, ``segments``, ``parameters``."""
+        """JSON-ready: ``method``, ``fps``, ``n_frames`` (the take's number of frames),
+        ``static``, ``action``, ``keyframes`` (all, sorted), ``kinds``, ``scores``, ``segments``,
+        ``parameters``."""
         return {
             "method": self.method,
             "fps": self.fps,
-            "frames": self.n_frames,
+            "n_frames": self.n_frames,
             "static": self.static.tolist(),
             "action": self.action.tolist(),
             "keyframes": self.frames.tolist(),

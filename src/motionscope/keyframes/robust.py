@@ -45,7 +45,7 @@ from collections.abc import Mapping
 import numpy as np
 from scipy.signal import find_peaks
 
-from motionscope.features.angles import Smoothing, bone_angle_rates, pose_speed
+from motionscope.features.angles import POSE_SMOOTHING, Smoothing, pose_rates
 from motionscope.keyframes.candidates import (
     bone_parameters,
     covering,
@@ -59,9 +59,6 @@ from motionscope.keyframes.candidates import (
 )
 from motionscope.keyframes.result import Keyframes
 from motionscope.motion import Motion
-
-POSE_SMOOTHING = Smoothing("butterworth", cutoff_hz=3.0)
-"""The smoothing of the bone angles before the pose speed is taken."""
 
 
 def chord_speed(motion: Motion, side: str, window_s: float) -> np.ndarray:
@@ -139,15 +136,15 @@ def robust_keyframes(
         RoleError: a role the bones, the centre vector or the wrists need is missing.
         ValueError: a bone has zero length in some frame.
     """
-    rates = bone_angle_rates(motion, bones, smoothing)
-    speed = pose_speed(rates)
+    rates = pose_rates(motion, bones, smoothing)
+    speed = rates.pose_speed_deg_s
     hands = np.maximum(*(chord_speed(motion, side, hand_window_s) for side in ("left", "right")))
     pose_scale = max(take_scale(speed, scale_quantile), pose_scale_floor_deg_s)
     hand_scale = max(take_scale(hands, scale_quantile), hand_scale_floor * motion.height_m)
     level = motion_level(speed, hands, pose_scale, hand_scale)
     stillness = np.clip(1 - level / still, 0, None)
     runs = pauses(stillness > 0, frames_in(merge_s, motion.fps))
-    turns = reversals(level, covering(runs, motion.frames), reversal_depth, reversal_ceiling)
+    turns = reversals(level, covering(runs, motion.n_frames), reversal_depth, reversal_ceiling)
     runs = np.concatenate((runs, np.column_stack((turns, turns + 1))))
     static = pause_states(runs[np.argsort(runs[:, 0])], stillness, motion.fps, pair_s)
     angles = rates.angles_deg

@@ -128,7 +128,7 @@ def simplify_keyframes(
     """
     if features not in ("positions", "angles"):
         raise OptionError(f"features must be positions or angles, got {features!r}")
-    n_frames = motion.frames
+    n_frames = motion.n_frames
     target = _target_count(n_frames, rate, count)
     if candidates is None:
         candidates = robust_keyframes(motion, bones=bones)

@@ -13,14 +13,13 @@ from pathlib import Path
 
 import numpy as np
 
-from motionscope.features.angles import bone_angle_rates, pose_speed
+from motionscope.features.angles import pose_speed
 from motionscope.features.directions import body_front, hand_direction
 from motionscope.features.facing import facing_heading
 from motionscope.features.symmetry import frontal_plane, symmetry_summary
 from motionscope.keyframes import Keyframes
-from motionscope.keyframes.robust import POSE_SMOOTHING
 from motionscope.motion import Motion
-from motionscope.figures.stick import body_bones
+from motionscope.stick import body_bones
 
 INT16_MAX = 32767
 FINEST_STEP_M = 0.001
@@ -74,7 +73,7 @@ def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None
 
     Keys: ``version``; ``name`` (the file name), ``format``, ``frames``, ``fps``,
     ``duration_s``, ``height_m``; ``joints`` (names), ``roles`` (role -> joint index), ``bones``
-    (parent, child pairs: ``viz.stick.body_bones``); ``positions`` (F, J, 3) m; ``heading_rad`` (F,), the per-frame facing
+    (parent, child pairs: ``motionscope.stick.body_bones``); ``positions`` (F, J, 3) m; ``heading_rad`` (F,), the per-frame facing
     heading that facing normalization removes; ``directions`` with ``right``, ``left`` and
     ``front`` (F, 3) unit vectors; ``frontal`` with ``right`` and ``left`` back-to-hand vectors
     (F, 3) m in the facing frame and ``arm_length_m``; ``pose_speed_deg_s`` (F,) (3 Hz smoothing,
@@ -87,7 +86,7 @@ def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None
         "version": VERSION,
         "name": name if name is not None else (Path(source.path).name if source.path else "motion"),
         "format": source.format,
-        "frames": motion.frames,
+        "frames": motion.n_frames,
         "fps": motion.fps,
         "duration_s": motion.duration_s,
         "height_m": motion.height_m,
@@ -106,7 +105,7 @@ def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None
             "left": packed_positions(plane.left),
             "arm_length_m": plane.arm_length_m,
         },
-        "pose_speed_deg_s": packed(pose_speed(bone_angle_rates(motion, smoothing=POSE_SMOOTHING)), "float32"),
+        "pose_speed_deg_s": packed(pose_speed(motion), "float32"),
         "keyframes": {
             "method": keyframes.method,
             "frames": keyframes.frames.tolist(),

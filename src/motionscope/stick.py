@@ -1,0 +1,30 @@
+"""The stick figure's geometry (the paper's "simple object"): which bones it draws and where
+they are. Figures and the viewer both draw it; this module needs neither matplotlib nor a page."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from motionscope.motion import Motion
+
+MIN_BONE_M = 1e-4
+"""Bones shorter than this (metres) in every frame, such as zero-length end sites, are left out."""
+
+
+def body_bones(motion: Motion) -> np.ndarray:
+    """``(B, 2)`` joint indices, parent then child, of the bones a stick figure draws: those below
+    the waist role in the hierarchy (not a floor-level root such as Bandai's ``joint_Root``
+    joined to the hips) that are longer than ``MIN_BONE_M`` in some frame (zero-length end sites
+    are left out)."""
+    skeleton = motion.skeleton
+    waist = motion.roles.index("waist")
+    children = np.array([j for j in range(skeleton.n_joints) if waist in skeleton.ancestors(j)], dtype=np.intp)
+    parents = skeleton.parents[children].astype(np.intp)
+    lengths = np.linalg.norm(motion.positions[:, children] - motion.positions[:, parents], axis=-1)
+    keep = lengths.max(axis=0, initial=0.0) > MIN_BONE_M
+    return np.column_stack((parents[keep], children[keep]))
+
+
+def bones(motion: Motion, frames: np.ndarray) -> np.ndarray:
+    """``(N, B, 2, 3)`` metres: each of ``body_bones``' parent and child position at ``frames``."""
+    return motion.positions[frames][:, body_bones(motion)]
