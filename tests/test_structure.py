@@ -84,6 +84,29 @@ def test_the_layers_are_one_way():
     assert not {m for m in io if m.startswith(above)}, "io/ must not import what is built on it"
 
 
+LAYERS = [
+    "errors", "kinematics", "skeleton", "channels", "roles", "motion", "canonical", "raw", "assemble",
+    "transform", "stick", "io", "features", "keyframes", "figures", "viewer", "summary", "demo",
+    "synthetic", "cli", "",
+]
+"""The README's Layout line, bottom first ("" is the package itself)."""
+
+
+def layer(module: str) -> int:
+    part = module.split(".")[1] if "." in module else ""
+    return LAYERS.index(part)
+
+
+def test_each_layer_imports_only_those_below_it():
+    upward = [
+        f"{module} -> {imported}"
+        for module, imported_modules in imports_of_ours().items()
+        for imported in imported_modules
+        if layer(imported) > layer(module)
+    ]
+    assert upward == []
+
+
 def test_kinematics_works_on_plain_arrays():
     """A three-joint arm: the shoulder turned 90 degrees about Z, the elbow 90 more; each
     bone 1 long along local X, so the hand ends at (-1, 1) from the shoulder at (2, 0, 0)."""
