@@ -112,15 +112,18 @@ def test_the_cli_goes_on_past_a_bad_frame_and_says_so_in_one_line(kick_with_a_ba
     result = CliRunner().invoke(app, [command[0], str(path), *options])
     assert result.exit_code == 0, result.output
     warned = [line for line in result.stderr.splitlines() if "warning" in line]
-    assert warned == [f"motionscope: warning: {path}: left_forearm has zero length (its two joints coincide) "
-                      "in frame 5; its angle there is interpolated from the frames around"]
+    expected = (
+        f"motionscope: warning: {path}: left_forearm has zero length (its two joints coincide) "
+        "in frame 5; its angle there is interpolated from the frames around"
+    )
+    assert warned == [expected]
 
 
 # --- the CLI: our errors once, anything else one line -------------------------------------
 
 
 def test_an_unexpected_fault_is_one_line_and_exit_1(monkeypatch, tmp_path, data_dir):
-    import motionscope.cli as cli
+    from motionscope import cli
 
     def broken(*args, **kwargs):
         raise np.linalg.LinAlgError("Singular matrix")

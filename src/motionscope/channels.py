@@ -26,11 +26,12 @@ def local_rotations(
     few multiply-adds over all frames.
     """
     chosen = list(range(skeleton.n_joints)) if joints is None else list(joints)
-    turns = [(slot, joint, axis) for slot, joint in enumerate(chosen) for axis in skeleton.rotation_orders[joint]]
-    columns = [skeleton.channel_column(joint, f"{axis}rotation") for _, joint, axis in turns]
+    orders = skeleton.rotation_orders or ()
+    turns = [(slot, joint, axis) for slot, joint in enumerate(chosen) for axis in orders[joint]]
+    columns = np.array([skeleton.channel_column(joint, f"{axis}rotation") for _, joint, axis in turns], dtype=np.intp)
     angles = np.radians(np.asarray(channel_values, dtype=np.float64)[:, columns].T)  # (turns, F)
     cosines, sines = np.cos(angles), np.sin(angles)
-    n_frames = angles.shape[1] if turns else len(channel_values)
+    n_frames = angles.shape[1]
     rotations = np.empty((len(chosen), 3, 3, n_frames))
     first = [True] * len(chosen)
     scratch = np.empty((2, 3, n_frames))
@@ -40,8 +41,8 @@ def local_rotations(
             first[slot] = False
         else:
             _turn_columns(rotations[slot], "XYZ".index(axis), cos, sin, scratch)
-    for slot in np.flatnonzero(first):  # no rotation channels: the identity
-        rotations[slot] = np.eye(3)[..., None]
+    for unturned in np.flatnonzero(first):  # no rotation channels: the identity
+        rotations[unturned] = np.eye(3)[..., None]
     if skeleton.axes is not None:
         axes = skeleton.axes[list(chosen)]
         rotations = np.einsum("jab,jbcf,jdc->jadf", axes, rotations, axes)
@@ -130,4 +131,5 @@ def chain_orientations(
     _, orientations = forward_kinematics(
         parents, translations, local_rotations(skeleton, channel_values, keep), root_rotation=root_rotation
     )
+    assert orientations is not None  # asked for
     return orientations[:, [index[j] for j in joints]]

@@ -14,8 +14,8 @@ import functools
 import inspect
 import json
 import os
-import warnings
 import typing
+import warnings
 from pathlib import Path
 from typing import Annotated
 
@@ -67,7 +67,7 @@ def user_errors(command):
             except (MotionscopeError, OSError) as error:
                 typer.echo(f"motionscope: error: {error}", err=True)
                 raise typer.Exit(2) from None
-            except Exception as error:  # noqa: BLE001  (a fault of ours: one line, not a traceback)
+            except Exception as error:  # a fault of ours: one line, not a traceback
                 if os.environ.get("MOTIONSCOPE_DEBUG"):
                     raise
                 typer.echo(

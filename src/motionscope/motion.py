@@ -95,6 +95,7 @@ class Motion:
         _, orientations = global_poses(
             self.skeleton, self.channel_values, root_rotation=self.to_canonical
         )
+        assert orientations is not None  # asked for
         return orientations
 
     @property
