@@ -42,9 +42,8 @@ def forward_kinematics(
     n_joints = len(parents)
     local = np.moveaxis(np.asarray(rotations, dtype=np.float64), 0, -1)  # (J, 3, 3, F)
     n_frames = local.shape[-1]
-    offsets = np.asarray(translations, dtype=np.float64)
-    moving = offsets.ndim == 3
-    offsets = np.moveaxis(offsets, 0, -1) if moving else offsets[..., None]  # (J, 3, F | 1)
+    offsets = np.asarray(translations, dtype=np.float64) * scale
+    offsets = np.ascontiguousarray(np.moveaxis(offsets, 0, -1)) if offsets.ndim == 3 else offsets[..., None]  # (J, 3, F | 1)
     has_children = np.zeros(n_joints, dtype=bool)
     has_children[parents[parents >= 0]] = True
     # Without orientations to return, a joint's frame is needed only while its subtree is being
@@ -53,14 +52,14 @@ def forward_kinematics(
     orientation = np.empty((slots.max() + 1, 3, 3, n_frames))
     position = np.empty((n_joints, 3, n_frames))
     turn = np.eye(3) if root_rotation is None else np.asarray(root_rotation, dtype=np.float64)
-    scratch = np.empty((2, 3, n_frames))
     for joint in range(n_joints):
         parent = parents[joint]
         above = turn[:, :, None] if parent < 0 else orientation[slots[parent]]
-        moved = _apply(above, offsets[joint] * scale)
-        position[joint] = moved if parent < 0 else position[parent] + moved
+        _apply(above, offsets[joint], out=position[joint])
+        if parent >= 0:
+            position[joint] += position[parent]
         if with_orientations or has_children[joint]:
-            _compose(above, local[joint], orientation[slots[joint]], scratch)
+            _compose(above, local[joint], orientation[slots[joint]])
     positions = position.transpose(2, 0, 1)
     orientations = orientation.transpose(3, 0, 1, 2) if with_orientations else None
     return positions, orientations
@@ -79,18 +78,12 @@ def _depth_slots(parents: np.ndarray) -> np.ndarray:
     return depth
 
 
-def _apply(frame: np.ndarray, vector: np.ndarray) -> np.ndarray:
-    """``(3, 3, F)`` (or ``(3, 3, 1)``) matrices times ``(3, F)`` or ``(3, 1)`` vectors -> ``(3, F)``."""
-    return frame[:, 0] * vector[0] + frame[:, 1] * vector[1] + frame[:, 2] * vector[2]
+def _apply(frame: np.ndarray, vector: np.ndarray, out: np.ndarray) -> None:
+    """``out <- frame @ vector`` for ``(3, 3, F)`` (or ``(3, 3, 1)``) matrices and ``(3, F)`` or
+    ``(3, 1)`` vectors, into ``(3, F)``."""
+    np.einsum("abf,bf->af", frame, np.broadcast_to(vector, out.shape), out=out)
 
 
-def _compose(above: np.ndarray, local: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> None:
-    """``out <- above @ local`` for ``(3, 3, F)`` matrices (``above`` may be ``(3, 3, 1)``),
-    without temporaries: column ``c`` of the product is ``sum_k above[:, k] * local[k, c]``."""
-    product = scratch[0]
-    for column in range(3):
-        target = out[:, column]
-        np.multiply(above[:, 0], local[0, column], out=target)
-        for k in (1, 2):
-            np.multiply(above[:, k], local[k, column], out=product)
-            target += product
+def _compose(above: np.ndarray, local: np.ndarray, out: np.ndarray) -> None:
+    """``out <- above @ local`` for ``(3, 3, F)`` matrices (``above`` may be ``(3, 3, 1)``)."""
+    np.einsum("abf,bcf->acf", np.broadcast_to(above, out.shape), local, out=out)
