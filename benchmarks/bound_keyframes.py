@@ -48,13 +48,13 @@ from scipy.spatial.transform import Rotation
 
 import motionscope
 from motionscope.keyframes.evaluate import (
-    _global_positions,
     reconstruct,
     reconstruction_error,
     uniform_frames,
 )
 from motionscope.keyframes.simplify import simplify_keyframes
 from motionscope.channels import local_rotations, local_translations
+from motionscope.kinematics import forward_kinematics
 from motionscope.motion import Motion
 
 SECTION = "# Keyframes: the best possible"
@@ -104,7 +104,10 @@ def rebuilt_from(
     slerped = np.repeat(poses.matrices[starts], len(offsets), axis=0) @ partial
     rotations = np.broadcast_to(np.eye(3), (skeleton.n_joints, len(fraction), 3, 3)).copy()
     rotations[poses.rotated] = slerped.swapaxes(0, 1)
-    return _global_positions(skeleton, rotations, translations.swapaxes(0, 1), motion.to_canonical)
+    positions, _ = forward_kinematics(
+        skeleton.parents, translations, rotations.swapaxes(0, 1), root_rotation=motion.to_canonical, with_orientations=False
+    )
+    return positions
 
 
 def frame_errors_cm(motion: Motion, rebuilt: np.ndarray, frames: np.ndarray) -> np.ndarray:
