@@ -32,7 +32,7 @@ def test_every_error_kind_is_a_motionscope_error_and_keeps_its_builtin_base():
 
 def test_no_bare_builtin_error_is_raised_in_the_package():
     """A ``raise ValueError/KeyError/RuntimeError(...)`` in src is an error of ours a user can
-    reach without our base class; the only ones left are caught where they are raised."""
+    reach without our base class."""
     bare = []
     for path in SRC.rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
@@ -40,10 +40,7 @@ def test_no_bare_builtin_error_is_raised_in_the_package():
                 called = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
                 if isinstance(called, ast.Name) and called.id in ("ValueError", "KeyError", "RuntimeError", "TypeError"):
                     bare.append(f"{path.relative_to(SRC)}:{node.lineno}")
-    # cli.parse_frames raises ValueError inside its own try to reach its except (OptionError);
-    # viewer.payload.packed refuses a dtype only motionscope's code passes.
-    allowed = {"cli.py", "viewer/payload.py"}
-    assert [b for b in bare if b.split(":")[0] not in allowed] == []
+    assert bare == []
 
 
 def test_directions_and_facing_refuse_a_bad_method_alike(demo_motion):

@@ -319,12 +319,12 @@ def parse_frames(text: str | None, option: str = "--frames") -> tuple[int | None
     if text is None:
         return None
     start, colon, stop = text.partition(":")
-    try:
-        if not colon:
-            raise ValueError
-        return (int(start) if start.strip() else None, int(stop) if stop.strip() else None)
-    except ValueError:
-        raise OptionError(f"{option} {text}: expected START:STOP, e.g. 120:480") from None
+    if colon:
+        try:
+            return (int(start) if start.strip() else None, int(stop) if stop.strip() else None)
+        except ValueError:
+            pass
+    raise OptionError(f"{option} {text}: expected START:STOP, e.g. 120:480")
 
 
 @app.command()

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from motionscope.errors import OptionError
 from motionscope.features.angles import pose_speed
 from motionscope.features.directions import body_front, hand_direction
 from motionscope.features.facing import facing_heading
@@ -41,7 +42,7 @@ def packed(values: np.ndarray, dtype: str, step: float | None = None, origin: np
     elif dtype == "float32":
         data = values.astype("<f4")
     else:
-        raise ValueError(f"dtype {dtype!r}: expected 'int16' or 'float32'")
+        raise OptionError(f"dtype {dtype!r}: expected 'int16' or 'float32'")
     entry["data"] = base64.b64encode(np.ascontiguousarray(data).tobytes()).decode("ascii")
     return entry
 
