@@ -47,13 +47,13 @@ from results import RESULTS, write_section
 from scipy.spatial.transform import Rotation
 
 import motionscope
+from motionscope.channels import local_rotations, local_translations
 from motionscope.keyframes.evaluate import (
     reconstruct,
     reconstruction_error,
     uniform_frames,
 )
 from motionscope.keyframes.simplify import simplify_keyframes
-from motionscope.channels import local_rotations, local_translations
 from motionscope.kinematics import forward_kinematics
 from motionscope.motion import Motion
 

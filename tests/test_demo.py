@@ -166,7 +166,6 @@ def test_write_demo_builds_the_take_once_and_writes_everything_the_cli_shows(tmp
     from typer.testing import CliRunner
 
     import motionscope.demo as demo_module
-
     from motionscope.cli import app
 
     load_module = importlib.import_module("motionscope.io.load")  # the module: io exports its load()

@@ -14,10 +14,10 @@ from motionscope.canonical import (
     standing_height,
     to_z_up,
 )
-from motionscope.errors import MotionFormatError, OptionError
-from motionscope.raw import RawMotion
 from motionscope.channels import global_poses
+from motionscope.errors import MotionFormatError, OptionError
 from motionscope.motion import Decided, Motion, SourceInfo
+from motionscope.raw import RawMotion
 from motionscope.roles import resolve_roles
 
 

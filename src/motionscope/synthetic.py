@@ -19,8 +19,8 @@ from scipy.spatial.transform import Rotation
 
 from motionscope.assemble import assemble
 from motionscope.demo import HIPS_STANDING_CM, JOINT_CHANNELS, skeleton
-from motionscope.raw import RawMotion
 from motionscope.motion import Decided, Motion
+from motionscope.raw import RawMotion
 from motionscope.skeleton import POSITION_CHANNELS
 
 ARMS_DOWN = np.array([-85.0, 0.0, 0.0])

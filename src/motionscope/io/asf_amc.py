@@ -29,8 +29,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, OptionError
-from motionscope.raw import RawMotion
 from motionscope.motion import Decided
+from motionscope.raw import RawMotion
 from motionscope.skeleton import ROTATION_CHANNELS, Skeleton
 
 CMU_FPS = 120.0

@@ -15,11 +15,11 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from motionscope.channels import local_rotations, local_translations
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
 from motionscope.io.atomic import atomic_output
-from motionscope.raw import RawMotion
-from motionscope.channels import local_rotations, local_translations
 from motionscope.motion import Decided
+from motionscope.raw import RawMotion
 from motionscope.skeleton import CHANNEL_NAMES, POSITION_CHANNELS, Skeleton
 
 _HEADER_LINE = re.compile(rb"^[ \t]*(Frames|Frame[ \t]+Time)[ \t]*:[ \t]*(\S*)[ \t]*\r?$", re.I | re.M)
