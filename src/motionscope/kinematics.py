@@ -42,8 +42,8 @@ def forward_kinematics(
     n_joints = len(parents)
     local = np.moveaxis(np.asarray(rotations, dtype=np.float64), 0, -1)  # (J, 3, 3, F)
     n_frames = local.shape[-1]
-    offsets = np.asarray(translations, dtype=np.float64) * scale
-    offsets = np.ascontiguousarray(np.moveaxis(offsets, 0, -1)) if offsets.ndim == 3 else offsets[..., None]  # (J, 3, F | 1)
+    offsets = np.asarray(translations, dtype=np.float64)
+    offsets = np.moveaxis(offsets, 0, -1) if offsets.ndim == 3 else offsets[..., None]  # (J, 3, F | 1)
     has_children = np.zeros(n_joints, dtype=bool)
     has_children[parents[parents >= 0]] = True
     # Without orientations to return, a joint's frame is needed only while its subtree is being
@@ -60,6 +60,8 @@ def forward_kinematics(
             position[joint] += position[parent]
         if with_orientations or has_children[joint]:
             _compose(above, local[joint], orientation[slots[joint]])
+    if scale != 1.0:  # rotations keep lengths: scaling every translation scales every position
+        position *= scale
     positions = position.transpose(2, 0, 1)
     orientations = orientation.transpose(3, 0, 1, 2) if with_orientations else None
     return positions, orientations
