@@ -4,6 +4,7 @@ stands and faces, mirror images, and one-handed against two-handed arm motions i
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,8 @@ from motionscope.features.symmetry import (
     frontal_plane,
     symmetry_index,
     symmetry_summary,
-    timing_lag_s,
+    timing_lag,
+    MIN_LAG_CORRELATION,
 )
 from motionscope.io.raw import RawMotion
 from motionscope.motion import Decided, Motion
@@ -29,7 +31,7 @@ MIRROR_Y = np.array([1.0, -1.0, 1.0])
 MEASURES = {
     "mean_height_diff_m", "mean_abs_height_diff_m", "mean_abs_height_diff_rel",
     "mean_mirror_distance_m", "mean_mirror_distance_rel", "symmetry_index", "lag_s",
-    "lag_correlation",
+    "lag_correlation", "lag_note",
 }
 REAL_TAKES = ("bvh/cmu/01_01.bvh", "bvh/bandai-2/dataset-2_wave-both-hands_normal_001.bvh")
 ONE_HANDED = ("left-hand", "right-hand")
@@ -134,8 +136,40 @@ def test_a_delayed_left_arm_gives_its_lag_with_the_documented_sign(demo, demo_pl
     for delay in (4, -7):  # frames the left arm runs late (negative: early)
         late = np.clip(np.arange(motion.frames) - delay, 0, motion.frames - 1)
         plane = FrontalPlane(demo_plane.right, demo_plane.left[late], demo_plane.arm_length_m)
-        assert timing_lag_s(plane, motion.fps, frames=first_stretch) == pytest.approx(delay / motion.fps)
-    assert timing_lag_s(demo_plane, motion.fps) == 0.0
+        lag = timing_lag(plane, motion.fps, frames=first_stretch)
+        assert lag.seconds == pytest.approx(delay / motion.fps) and lag.reason is None
+        assert lag.correlation > 0.99
+    assert timing_lag(demo_plane, motion.fps) == (0.0, pytest.approx(0.91, abs=0.01), None)
+
+
+def delayed(plane: FrontalPlane, frames: int) -> FrontalPlane:
+    """``plane`` with its left hand ``frames`` late (its first frame held)."""
+    late = np.clip(np.arange(len(plane.left)) - frames, 0, len(plane.left) - 1)
+    return FrontalPlane(plane.right, plane.left[late], plane.arm_length_m)
+
+
+def test_a_lag_beyond_the_search_bound_is_undetermined_not_the_bound(demo, demo_plane):
+    motion, truth = demo
+    first_stretch = slice(truth.holds[0].start, truth.holds[2].stop)
+    plane = delayed(demo_plane, 20)  # 0.67 s at 30 fps
+    assert timing_lag(plane, motion.fps, frames=first_stretch).seconds == pytest.approx(20 / motion.fps)
+    seconds, correlation, reason = timing_lag(plane, motion.fps, max_lag_s=0.3, frames=first_stretch)
+    assert seconds is None and correlation < 0.99
+    assert reason == "best shift +0.30 s is at the 0.3 s search bound"
+
+
+def test_a_weak_fit_or_a_still_hand_leaves_the_lag_undetermined(demo, demo_plane):
+    motion, truth = demo
+    still = FrontalPlane(demo_plane.right, np.repeat(demo_plane.left[:1], motion.frames, axis=0),
+                         demo_plane.arm_length_m)
+    assert timing_lag(still, motion.fps) == (None, None, "a hand does not move")
+    # The right hand against a left hand that moves differently: noise, whatever the best shift.
+    rng = np.random.default_rng(9)
+    noise = FrontalPlane(demo_plane.right, demo_plane.left + rng.normal(0, 0.3, demo_plane.left.shape),
+                         demo_plane.arm_length_m)
+    seconds, correlation, reason = timing_lag(noise, motion.fps)
+    assert seconds is None and correlation < MIN_LAG_CORRELATION
+    assert reason == f"weak fit (correlation {correlation:.2f} < 0.9)"
 
 
 # Invariance and mirror images ---------------------------------------------------------------
@@ -178,9 +212,11 @@ def test_a_mirror_image_swaps_the_hands_in_every_measure(data_dir: Path, delayed
     np.testing.assert_allclose(mirror.mirror_distance_m, plane.mirror_distance_m, atol=1e-9)
     before, after = symmetry_summary(motion), symmetry_summary(image)
     assert after["mean_height_diff_m"] == pytest.approx(-before["mean_height_diff_m"], abs=1e-9)
-    for key in MEASURES - {"mean_height_diff_m", "lag_s"}:
+    for key in MEASURES - {"mean_height_diff_m", "lag_s", "lag_note"}:
         assert after[key] == pytest.approx(before[key], abs=1e-9)
-    assert after["lag_s"] == -before["lag_s"]
+    swapped = {"+": "-", "-": "+"}
+    assert after["lag_note"] == (before["lag_note"] and re.sub(r"[+-](?=\d)", lambda m: swapped[m[0]], before["lag_note"]))
+    assert after["lag_s"] == (None if before["lag_s"] is None else -before["lag_s"])
     if take == "delayed demo":
         assert before["lag_s"] == pytest.approx(5 / motion.fps)
 
@@ -205,7 +241,8 @@ def test_a_single_frame_take_gives_a_result(demo):
     motion, _ = demo
     single = rebuilt(motion, motion.channel_values[:1])
     summary = symmetry_summary(single, [(0, 1)])
-    assert summary["lag_s"] == 0.0 and summary["segments"][0]["lag_s"] == 0.0
+    for measures in (summary, summary["segments"][0]):
+        assert measures["lag_s"] is None and measures["lag_note"] == "a hand does not move"
     assert summary["mean_mirror_distance_m"] < 1e-9 and summary["symmetry_index"] == pytest.approx(1.0)
 
 
@@ -249,3 +286,31 @@ def test_the_raised_hand_is_the_higher_one(bandai):
             assert right_higher_by < -0.5, (action, style, take, right_higher_by)
         else:
             assert right_higher_by > 0.5, (action, style, take, right_higher_by)
+
+
+def test_the_lag_is_undetermined_in_one_handed_takes_and_found_in_two_handed_ones(bandai):
+    at_bound = []
+    for (action, hands, style, take), (summary, _) in bandai.items():
+        if hands in ONE_HANDED:  # the other hand barely moves: its timing is noise
+            assert summary["lag_s"] is None, (action, hands, style, take, summary["lag_correlation"])
+            assert summary["lag_note"].startswith(("weak fit", "best shift")), summary["lag_note"]
+            at_bound += [summary["lag_note"]] if "the 1 s search bound" in summary["lag_note"] else []
+        else:  # in time to within one frame, with a close fit
+            assert summary["lag_note"] is None and abs(summary["lag_s"]) <= 1 / 30 + 1e-6
+            assert summary["lag_correlation"] > 0.95
+    assert at_bound, "no one-handed take whose best shift is the 1 s bound"  # the +1.000 s once reported
+    (summary, _) = bandai["wave", "right-hand", "elderly", "001"]
+    assert summary["lag_note"] == "best shift +1.00 s is at the 1 s search bound"
+
+
+def test_the_command_says_undetermined_and_why(data_dir: Path):
+    from typer.testing import CliRunner
+
+    from motionscope.cli import app
+
+    take = data_dir / "bvh/bandai-2/dataset-2_wave-right-hand_elderly_001.bvh"
+    result = CliRunner().invoke(app, ["symmetry", str(take)], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    assert "timing lag undetermined (best shift +1.00 s is at the 1 s search bound)" in " ".join(result.output.split())
+    parts = CliRunner().invoke(app, ["symmetry", str(take), "--segments", "0:40,40:"], env={"COLUMNS": "200"})
+    assert parts.exit_code == 0 and parts.output.count("undetermined (") == 3, parts.output

@@ -200,8 +200,7 @@ def symmetry(
     table.add_row("mean mirrored distance", f"{summary['mean_mirror_distance_m'] * 100:.1f} cm "
                   f"({summary['mean_mirror_distance_rel'] * 100:.0f} % of arm length)")
     table.add_row("symmetry index", f"{summary['symmetry_index']:.3f} (1 = mirror-symmetric)")
-    table.add_row("timing lag", f"{summary['lag_s']:+.3f} s (positive: left lags right; "
-                  f"correlation {summary['lag_correlation']:.2f}, low means the lag says little)")
+    table.add_row("timing lag", _lag_text(summary, long=True))
     Console().print(table)
     if summary["segments"]:
         parts = Table(title="per segment", title_justify="left")
@@ -210,9 +209,19 @@ def symmetry(
         for part in summary["segments"]:
             parts.add_row(
                 f"{part['start']}-{part['end']}", f"{part['mean_abs_height_diff_m'] * 100:.1f}",
-                f"{part['mean_mirror_distance_rel'] * 100:.0f}", f"{part['symmetry_index']:.3f}", f"{part['lag_s']:+.3f}",
+                f"{part['mean_mirror_distance_rel'] * 100:.0f}", f"{part['symmetry_index']:.3f}", _lag_text(part),
             )
         Console().print(parts)
+
+
+def _lag_text(measures: dict, long: bool = False) -> str:
+    """``+0.033 s``, or ``undetermined (reason)`` when the summary's ``lag_s`` is None."""
+    if measures["lag_s"] is None:
+        return f"undetermined ({measures['lag_note']})"
+    if not long:
+        return f"{measures['lag_s']:+.3f}"
+    return (f"{measures['lag_s']:+.3f} s (positive: left lags right; "
+            f"correlation {measures['lag_correlation']:.2f})")
 
 
 def _segments(motion: Motion, text: str | None, method: str) -> list[tuple[int, int]] | None:

@@ -22,8 +22,10 @@ Over a range of frames:
 * Timing lag: the shift of the left hand's mirrored frontal trajectory that best matches the
   right's (largest correlation of the mean-removed ``(y, z)`` trajectories over the frames
   they share, up to ``max_lag_s`` and half the frames); positive when the left lags the right.
-  Its correlation (1: the same path, that much later) says whether the lag means anything:
-  when one hand hardly moves it does not.
+  Its correlation (1: the same path, that much later) says whether the lag means anything.
+  The lag is *undetermined* (``None``, with the reason) when a hand does not move, when the
+  best shift lies on the search bound (the true one may lie beyond it), or when the
+  correlation there is below ``MIN_LAG_CORRELATION``.
 * Means are plain means over the frames, rests included: hanging arms are symmetric too, so a
   take with long rests reads as more symmetric than its movements alone. Pass the movements as
   segments to summarise them alone.
@@ -33,7 +35,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import numpy as np
 from scipy.signal import correlate, correlation_lags
@@ -47,7 +49,9 @@ MAX_LAG_S = 1.0
 """The longest lag looked for, seconds."""
 STILL_M = 1e-6
 """A hand whose frontal trajectory stays closer than this to its mean (RMS, metres) is still:
-it has no timing, and the lag is 0."""
+it has no timing, and the lag is undetermined."""
+MIN_LAG_CORRELATION = 0.9
+"""Below this correlation the two hands do not make the same movement and the lag is undetermined."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,29 +141,37 @@ def symmetry_index(plane: FrontalPlane, frames: slice = slice(None)) -> float:
     return float(1.0 - plane.mirror_distance_m[frames].sum() / total) if total > 0 else 1.0
 
 
-def timing_lag_s(
-    plane: FrontalPlane, fps: float, max_lag_s: float = MAX_LAG_S, frames: slice = slice(None)
-) -> float:
-    """Seconds by which the left hand lags the right over ``frames`` (negative: it leads).
+class Lag(NamedTuple):
+    """The left hand's timing lag behind the right over a range of frames.
+
+    Attributes:
+        seconds: positive when the left lags the right; ``None`` when undetermined.
+        correlation: in [-1, 1], the match at the best shift (1: the left repeats the right's
+            trajectory exactly, that much later); ``None`` when a hand is still.
+        reason: why the lag is undetermined, in words; ``None`` when it is determined.
+    """
+
+    seconds: float | None
+    correlation: float | None
+    reason: str | None
+
+
+def timing_lag(plane: FrontalPlane, fps: float, max_lag_s: float = MAX_LAG_S, frames: slice = slice(None)) -> Lag:
+    """The lag of the left hand behind the right over ``frames``.
 
     With ``r = (y_R, z_R)`` and the mirrored ``l = (-y_L, z_L)``, both less their means over
-    ``frames``: the lag ``k`` in whole frames whose correlation ``sum_n r(n) . l(n + k)``,
+    ``frames``: the shift ``k`` in whole frames whose correlation ``sum_n r(n) . l(n + k)``,
     divided by the norms of ``r`` and ``l`` over the frames the two overlap, is largest, for
-    ``|k|`` up to ``max_lag_s`` and half the frames. 0 if either hand is still (``STILL_M``),
-    which a single frame is.
+    ``|k|`` up to ``max_lag_s`` and half the frames. Undetermined (``seconds`` None, with the
+    ``reason``) if either hand is still (``STILL_M``; a single frame is), if the best ``k`` is
+    on that bound, or if its correlation is below ``MIN_LAG_CORRELATION``.
     """
-    return _best_lag(plane, fps, max_lag_s, frames)[0]
-
-
-def _best_lag(plane: FrontalPlane, fps: float, max_lag_s: float, frames: slice) -> tuple[float, float]:
-    """``timing_lag_s`` and its correlation, in [-1, 1] (1: the left repeats the right's
-    trajectory exactly, that much later); (0, 0) if a hand is still."""
     right = plane.right_yz[frames]
     left = plane.mirrored_left_yz[frames]
     right, left = right - right.mean(axis=0), left - left.mean(axis=0)
     n = len(right)
     if min(np.linalg.norm(right), np.linalg.norm(left)) < np.sqrt(n) * STILL_M:
-        return 0.0, 0.0
+        return Lag(None, None, "a hand does not move")
     lags = correlation_lags(n, n)
     products = correlate(left[:, 0], right[:, 0]) + correlate(left[:, 1], right[:, 1])
     # Cumulative energies: differences give each trajectory's energy over the frames it shares
@@ -169,14 +181,22 @@ def _best_lag(plane: FrontalPlane, fps: float, max_lag_s: float, frames: slice) 
     ahead, behind = np.maximum(lags, 0), np.maximum(-lags, 0)
     overlap = (energy_r[n - ahead] - energy_r[behind]) * (energy_l[n - behind] - energy_l[ahead])
     scores = np.divide(products, np.sqrt(overlap), out=np.zeros_like(products), where=overlap > 0)
-    scores[(np.abs(lags) > max_lag_s * fps) | (np.abs(lags) > n // 2)] = -np.inf
-    best = np.argmax(scores)
-    return float(lags[best] / fps), float(scores[best])
+    by_time = int(np.floor(max_lag_s * fps + 1e-9))
+    bound = min(by_time, n // 2)
+    scores[np.abs(lags) > bound] = -np.inf
+    best = int(np.argmax(scores))
+    seconds, correlation = float(lags[best] / fps), float(scores[best])
+    if bound > 0 and abs(lags[best]) == bound:
+        limit = f"the {max_lag_s:g} s search bound" if bound == by_time else "the search bound of half the frames"
+        return Lag(None, correlation, f"best shift {seconds:+.2f} s is at {limit}")
+    if correlation < MIN_LAG_CORRELATION:
+        return Lag(None, correlation, f"weak fit (correlation {correlation:.2f} < {MIN_LAG_CORRELATION})")
+    return Lag(seconds, correlation, None)
 
 
 def _measures(plane: FrontalPlane, fps: float, frames: slice) -> dict[str, float]:
     """The summary numbers over ``frames``."""
-    lag_s, correlation = _best_lag(plane, fps, MAX_LAG_S, frames)
+    lag = timing_lag(plane, fps, MAX_LAG_S, frames)
     height = plane.height_difference_m[frames]
     distance = plane.mirror_distance_m[frames]
     return {
@@ -186,8 +206,9 @@ def _measures(plane: FrontalPlane, fps: float, frames: slice) -> dict[str, float
         "mean_mirror_distance_m": float(distance.mean()),
         "mean_mirror_distance_rel": float(distance.mean() / plane.arm_length_m),
         "symmetry_index": symmetry_index(plane, frames),
-        "lag_s": lag_s,
-        "lag_correlation": correlation,
+        "lag_s": lag.seconds,
+        "lag_correlation": lag.correlation,
+        "lag_note": lag.reason,
     }
 
 
@@ -203,7 +224,8 @@ def symmetry_summary(
     ``end - 1``, as the demo's holds and movements). The result has ``mean_height_diff_m``
     (signed, positive: right higher), ``mean_abs_height_diff_m`` and ``_rel``,
     ``mean_mirror_distance_m`` and ``_rel``, ``symmetry_index``, ``lag_s`` (positive: left
-    lags) and ``lag_correlation``, ``arm_length_m``, ``facing``, and ``segments``: one dict
+    lags; None when undetermined), ``lag_correlation`` and ``lag_note`` (why the lag is
+    undetermined, else None), ``arm_length_m``, ``facing``, and ``segments``: one dict
     per segment with the same measures plus ``start`` and ``end`` ([] when none are given).
     """
     plane = frontal_plane(motion, facing, smooth_s)

@@ -30,7 +30,7 @@ function fillHeader() {
   fact(list, "mean height difference of the hands", number(s.mean_abs_height_diff_m, (v) => `${v.toFixed(3)} m`));
   fact(list, "mirror distance", number(s.mean_mirror_distance_m, (v) => `${v.toFixed(3)} m (${s.mean_mirror_distance_rel.toFixed(2)} × arm length)`));
   const fit = s.lag_correlation === null || s.lag_correlation === undefined ? [] : [`fit ${s.lag_correlation.toFixed(2)}`];
-  fact(list, "lag", number(s.lag_s, (v) => {
+  fact(list, "lag", s.lag_note ? `undetermined (${s.lag_note})` : number(s.lag_s, (v) => {
     const notes = [...(v > 0 ? ["left lags"] : v < 0 ? ["right lags"] : []), ...fit];
     return `${signed(v, 2)} s${notes.length ? ` (${notes.join(", ")})` : ""}`;
   }));
