@@ -95,8 +95,67 @@ def test_touch_orbits_with_one_finger_and_pinch_zooms_with_two(browser, demo_pag
         assert not viewer.problems
 
 
-def test_a_loop_keeps_playback_inside_it_and_l_loops_the_segment(page_for, demo_page):
-    viewer = page_for(demo_page)
+FAKE_CLOCK = """(() => {
+    // The page's clock, driven by the test: performance.now() and requestAnimationFrame only
+    // move when window.fakeClock.advance(ms) is called.
+    let now = 1000, queue = [], next = 0;
+    performance.now = () => now;
+    window.requestAnimationFrame = (callback) => { queue.push([++next, callback]); return next; };
+    window.cancelAnimationFrame = (id) => { queue = queue.filter(([queued]) => queued !== id); };
+    window.fakeClock = {
+        advance(ms) { now += ms; const due = queue; queue = []; for (const [, callback] of due) callback(now); },
+        get waiting() { return queue.length; },
+    };
+})();"""
+
+
+@pytest.fixture
+def clocked_page(browser, demo_page):
+    """The demo's viewer with a clock the test moves (``FAKE_CLOCK``)."""
+    context = browser.new_context(viewport={"width": 1280, "height": 720})
+    context.add_init_script(FAKE_CLOCK)
+    viewer = ViewerPage(context.new_page())
+    viewer.goto(demo_page)
+    yield viewer
+    context.close()
+
+
+def ticks(viewer, count: int, ms: float) -> list[int]:
+    """The frame after each of ``count`` animation frames ``ms`` apart."""
+    return viewer.evaluate("""([count, ms]) => {
+        const frames = [];
+        for (let i = 0; i < count; i++) { window.fakeClock.advance(ms); frames.push(window.motionscope.frame); }
+        return frames;
+    }""", [count, ms])
+
+
+@pytest.mark.parametrize("speed", [0.25, 0.5, 1, 1.5, 2])
+def test_playback_advances_the_frames_the_clock_and_speed_give(clocked_page, speed):
+    viewer = clocked_page
+    viewer.page.select_option("#speed", str(speed))
+    fps = viewer.evaluate("() => window.motionscope.fps")
+    viewer.evaluate("() => { window.motionscope.seek(10); window.motionscope.play(); }")
+    seen = ticks(viewer, 60, 1000 / 60)  # one second of 60 Hz animation frames
+    # frame = start + floor(elapsed s * fps * speed), whatever the tick rate: no drift, no skip.
+    assert seen == [10 + int(np.floor((k + 1) / 60 * fps * speed + 1e-9)) for k in range(60)]
+    late = ticks(viewer, 1, 500)  # a stalled tab: playback catches up, it does not slow down
+    assert late == [10 + int(np.floor(1.5 * fps * speed + 1e-9))]
+    viewer.evaluate("() => window.motionscope.pause()")
+    assert ticks(viewer, 5, 100) == late * 5 and viewer.evaluate("() => window.fakeClock.waiting") == 0
+    assert not viewer.problems
+
+
+def test_playback_stops_at_the_last_frame(clocked_page):
+    viewer = clocked_page
+    last = viewer.evaluate("() => window.motionscope.frames") - 1
+    viewer.evaluate(f"() => {{ window.motionscope.seek({last - 3}); window.motionscope.play(); }}")
+    assert ticks(viewer, 4, 1000 / 30) == [last - 2, last - 1, last, last]
+    assert viewer.evaluate("() => window.motionscope.playing") is False
+    assert not viewer.problems
+
+
+def test_a_loop_keeps_playback_inside_it_and_l_loops_the_segment(clocked_page):
+    viewer = clocked_page
     statics = [k["frame"] for k in viewer.evaluate("() => window.motionscope.keyframes") if k["kind"] == "static"]
     viewer.evaluate(f"() => window.motionscope.seek({statics[1] + 3})")
     viewer.page.keyboard.press("l")
@@ -104,41 +163,10 @@ def test_a_loop_keeps_playback_inside_it_and_l_loops_the_segment(page_for, demo_
     viewer.page.keyboard.press("Escape")
     assert viewer.evaluate("() => window.motionscope.loop") is None
     start = statics[1]
-    seen = viewer.evaluate(f"""async () => {{
-        const ms = window.motionscope;
-        ms.loop = [{start}, {start + 8}];
-        ms.play();
-        const frames = [];
-        const until = performance.now() + 1500;
-        while (performance.now() < until) {{
-            frames.push(ms.frame);
-            await new Promise((done) => requestAnimationFrame(done));
-        }}
-        ms.pause();
-        return frames;
-    }}""")
-    assert min(seen) >= start and max(seen) <= start + 8
-    assert any(b < a for a, b in pairwise(seen)), "playback never wrapped to the loop's start"
-    assert not viewer.problems
-
-
-@pytest.mark.parametrize("speed", [0.25, 2])
-def test_playback_runs_at_the_chosen_speed(page_for, demo_page, speed):
-    viewer = page_for(demo_page)
-    viewer.page.select_option("#speed", str(speed))
-    rate = viewer.evaluate("""async () => {
-        const ms = window.motionscope;
-        ms.seek(0);
-        ms.play();
-        await new Promise((done) => setTimeout(done, 150));
-        const f0 = ms.frame, t0 = performance.now();
-        await new Promise((done) => setTimeout(done, 1200));
-        const f1 = ms.frame, t1 = performance.now();
-        ms.pause();
-        return (f1 - f0) / ((t1 - t0) / 1000) / ms.fps;
-    }""")
-    # Frames follow the clock, so the rate is the speed within a frame or two over 1.2 s.
-    assert rate == pytest.approx(speed, abs=2.5 / (1.2 * 30))
+    viewer.evaluate(f"() => {{ window.motionscope.loop = [{start}, {start + 8}]; window.motionscope.seek({start}); window.motionscope.play(); }}")
+    fps = viewer.evaluate("() => window.motionscope.fps")
+    seen = ticks(viewer, 30, 1000 / fps)  # a frame a tick: 30 frames through a 9-frame loop
+    assert seen == [start + (k + 1) % 9 for k in range(30)]  # the overshoot kept: no stutter
     assert not viewer.problems
 
 

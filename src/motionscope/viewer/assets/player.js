@@ -64,7 +64,8 @@ class Player {
     if (!this.playing) return;
     const [start, end] = this.loop || [0, this.take.frames - 1];
     const elapsed = Math.max(0, now - this.clock.time) / 1000;  // rAF's time may precede the clock's
-    let frame = this.clock.frame + Math.floor(elapsed * this.take.fps * this.speed);
+    // A frame's time reached exactly (1/60 s ticks at 30 fps) must not fall short by rounding.
+    let frame = this.clock.frame + Math.floor(elapsed * this.take.fps * this.speed + 1e-6);
     if (frame > end) {
       if (this.loop) {
         frame = start + ((frame - start) % (end - start + 1));  // keep the overshoot: no stutter
