@@ -3,7 +3,8 @@
 Left, the stick figure at a few frames of the window with the right (red) and left (green)
 hand directions drawn from the wrists and the body front (blue) from the waist; right, the
 direction sphere: every frame's unit vectors meet it at a dot, joined frame by frame, so the
-dots' spacing shows the speed (see ``MAX_DOTS`` for long windows). All panels are seen from the
+dots' spacing shows the speed (see ``MAX_DOTS`` for long windows), fading in with time
+(``FADE_PIECES``) so that over a long take the latest movement stands out. All panels are seen from the
 same camera, in front of the body's mean heading and to its right.
 """
 
@@ -17,7 +18,7 @@ from matplotlib.figure import Figure
 from motionscope.features.directions import angular_speed, body_front, hand_direction
 from motionscope.motion import Motion
 from motionscope.figures import stick
-from motionscope.figures.style import FRONT, LEFT, RIGHT, dot_step, end_handles, frame_label, mark_ends, spread
+from motionscope.figures.style import BOX_ZOOM, FRONT, LEFT, RIGHT, dot_step, end_handles, faded_trace, frame_label, mark_ends, spread
 
 POSES = 4
 ELEVATION, AZIMUTH_OFFSET = 15.0, -40.0  # degrees; the camera's offset from the body's heading
@@ -74,8 +75,8 @@ def _sphere(ax, motion: Motion, window: range, directions: tuple[Direction, ...]
     for d in directions:
         trace = d.unit[window.start:window.stop]
         speed = angular_speed(trace, motion.fps).mean()
-        ax.plot(*trace.T, color=d.colour, marker=".", markersize=4, markevery=every, linewidth=1,
-                gid=f"{d.gid}.trace", label=f"{d.name} ${d.symbol}$, mean {speed:.0f}°/s")
+        faded_trace(ax, trace, d.colour, f"{d.gid}.trace", f"{d.name} ${d.symbol}$, mean {speed:.0f}°/s",
+                    every, marker=".", markersize=4, linewidth=1)
         mark_ends(ax, trace, d.colour, d.gid)
     handles = ax.get_legend_handles_labels()[0] + end_handles(motion, window)
     ax.legend(handles=handles, loc="upper left", fontsize=8, framealpha=0.9)
@@ -83,7 +84,7 @@ def _sphere(ax, motion: Motion, window: range, directions: tuple[Direction, ...]
         getattr(ax, f"set_{axis}lim")(-1, 1)
         getattr(ax, f"set_{axis}label")(f"{axis.upper()} (unit vector)", fontsize=8)
         getattr(ax, f"set_{axis}ticks")([-1, 0, 1])
-    ax.set_box_aspect((1, 1, 1))
+    ax.set_box_aspect((1, 1, 1), zoom=BOX_ZOOM)
     ax.tick_params(labelsize=7)
     dots = "a dot per frame" if every == 1 else f"a dot every {every} frames"
-    ax.set_title(f"direction sphere: {dots}", fontsize=10)
+    ax.set_title(f"direction sphere: {dots}, fainter the earlier", fontsize=10)

@@ -6,8 +6,9 @@ wherever there is more than one series. The paper's colours are kept (right hand
 green, body front blue); every other colour is colour-blind-safe.
 
 Speed: features are computed once over the whole take and only the window is drawn; a long
-window gets at most ``MAX_DOTS`` dots per trajectory (``style.py``), so a 10,000-frame take
-plots in a few seconds.
+window gets at most ``MAX_DOTS`` dots per trajectory (``style.py``), and trajectories fade in
+with time (``FADE_PIECES``), so a long take draws as few dots as a short one and its latest
+movement stands out.
 """
 
 from __future__ import annotations

@@ -2,7 +2,8 @@
 
 Left, the back-to-hand vectors ``v_R`` (red) and ``v_L`` (green) on the frontal plane of the
 facing-normalized body (Y, + = the body's left; Z up; the back at the origin), and the left
-mirrored, ``(-y_L, z_L)``, dashed: for a mirror-symmetric movement it lies on the right's.
+mirrored, ``(-y_L, z_L)``, dashed: for a mirror-symmetric movement it lies on the right's;
+all fade in with time (``FADE_PIECES``), so that over a long take the latest movement stands out.
 Right, the height difference ``z_R - z_L`` over time. Stretches where the heights differ by
 more than ``HEIGHT_TOLERANCE`` of the arm length are marked on both.
 """
@@ -14,7 +15,7 @@ from matplotlib.figure import Figure
 
 from motionscope.features.symmetry import frontal_plane
 from motionscope.motion import Motion
-from motionscope.figures.style import LEFT, OKABE_ITO, RIGHT, end_handles, mark_ends, single_point
+from motionscope.figures.style import LEFT, OKABE_ITO, RIGHT, end_handles, faded_trace, mark_ends, single_point
 
 HEIGHT_TOLERANCE = 0.10
 """Heights that differ by more than this fraction of the arm length are marked."""
@@ -31,18 +32,19 @@ def draw(fig: Figure, motion: Motion, window: range) -> None:
     marked = f"heights differ by > {HEIGHT_TOLERANCE:.0%} of arm length ({tolerance:.2f} m)"
     plane_ax, time_ax = fig.subplots(1, 2, width_ratios=(1, 1.4))
 
-    both_hands = np.concatenate([right, [[np.nan, np.nan]], left])  # one line, broken between the hands
-    stretches = np.where(np.concatenate([differs, [False], differs])[:, None], both_hands, np.nan)
-    plane_ax.plot(*stretches.T, color=MARK, linewidth=7, alpha=0.6, solid_capstyle="round", label=marked)
-    plane_ax.plot(*right.T, color=RIGHT, linewidth=3, label="right hand $v_R$", gid="right_hand.trace")
-    plane_ax.plot(*left.T, color=LEFT, linewidth=3, label="left hand $v_L$", gid="left_hand.trace")
-    plane_ax.plot(*mirrored.T, "--", color=LEFT, linewidth=1.2, label="left mirrored $(-y_L, z_L)$",
-                  gid="left_hand.mirrored")
+    for hand, points in (("right", right), ("left", left)):
+        stretches = np.where(differs[:, None], points, np.nan)
+        faded_trace(plane_ax, stretches, MARK, f"height_differs.{hand}", marked if hand == "right" else None,
+                    linewidth=7, solid_capstyle="round")
+    faded_trace(plane_ax, right, RIGHT, "right_hand.trace", "right hand $v_R$", linewidth=3)
+    faded_trace(plane_ax, left, LEFT, "left_hand.trace", "left hand $v_L$", linewidth=3)
+    faded_trace(plane_ax, mirrored, LEFT, "left_hand.mirrored", "left mirrored $(-y_L, z_L)$",
+                linestyle="--", linewidth=1.2)
     mark_ends(plane_ax, right, RIGHT, "right_hand")
     mark_ends(plane_ax, left, LEFT, "left_hand")
     plane_ax.plot(0, 0, "+", color="black", markersize=10, label="back")
     plane_ax.set_aspect("equal", adjustable="datalim")
-    plane_ax.set(title="frontal plane, seen from the front", xlabel="Y (m), + = body's left",
+    plane_ax.set(title="frontal plane, seen from the front (fainter the earlier)", xlabel="Y (m), + = body's left",
                  ylabel="Z (m), up from the back")
     plane_ax.grid(alpha=0.3)
 

@@ -9,7 +9,7 @@ from mpl_toolkits.mplot3d import Axes3D
 from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
 from motionscope.motion import Motion
-from motionscope.figures.style import BONES
+from motionscope.figures.style import BONES, BOX_ZOOM
 
 MIN_BONE_M = 1e-4
 """Bones shorter than this (metres) in every frame, such as zero-length end sites, are left out."""
@@ -52,6 +52,6 @@ def equal_box(ax: Axes3D, points: np.ndarray, size: float) -> None:
         getattr(ax, f"set_{axis}label")(f"{axis.upper()} (m)", fontsize=8, labelpad=-4)
     ax.zaxis.set_rotate_label(False)
     ax.zaxis.label.set_rotation(90)
-    ax.set_box_aspect((1, 1, 1))
+    ax.set_box_aspect((1, 1, 1), zoom=BOX_ZOOM)
     ax.locator_params(nbins=4)
     ax.tick_params(labelsize=6, pad=-2)

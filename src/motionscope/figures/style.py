@@ -15,10 +15,39 @@ OKABE_ITO = ("#E69F00", "#56B4E9", "#009E73", "#0072B2", "#D55E00", "#CC79A7", "
 """Okabe & Ito's palette, distinguishable with every common colour-vision deficiency (its
 yellow left out: too faint for lines on white)."""
 
+BOX_ZOOM = 0.8
+"""How much of its axes a 3-D box fills: at matplotlib's 1 its axis labels stick out of the axes,
+into the neighbouring panel or over the figure's edge."""
+
 MAX_DOTS = 300
 """Most dots drawn per trajectory: a longer window gets a dot every ``ceil(n / MAX_DOTS)``-th
 frame (still evenly spaced in time, so their spacing still shows speed); lines pass through
 every frame."""
+
+
+FADE_PIECES = 12
+FADE_FROM = 0.15
+"""A trajectory over a window is drawn in ``FADE_PIECES`` consecutive pieces whose opacity rises
+from about ``FADE_FROM`` at the window's start to 1 at its end, with the square of the time
+(the window's first half stays below 0.4): over a long take the latest movement stands out of
+the tangle, and the fading says which way time runs."""
+
+
+def faded_trace(ax, trace: np.ndarray, colour, gid: str, label: str | None = None, every: int = 1,
+                **style) -> list[Line2D]:
+    """Draw ``trace`` ``(N, 2 or 3)`` as pieces fading in with time (``FADE_PIECES``), ids
+    ``gid.0``, ``gid.1``, ...; each shares its last point with the next, so together they pass
+    through every point once. Dots (``marker`` in ``style``) fall every ``every``-th point of the
+    whole trace. The last, opaque piece carries ``label``."""
+    pieces = max(1, min(FADE_PIECES, len(trace) - 1))
+    bounds = np.linspace(0, len(trace) - 1, pieces + 1).round().astype(int)
+    lines = []
+    for k, (first, last) in enumerate(zip(bounds[:-1], bounds[1:])):
+        alpha = FADE_FROM + (1 - FADE_FROM) * ((k + 1) / pieces) ** 2
+        (line,) = ax.plot(*trace[first:last + 1].T, color=colour, alpha=alpha, markevery=((-first) % every, every),
+                          gid=f"{gid}.{k}", label=label if k == pieces - 1 else None, **style)
+        lines.append(line)
+    return lines
 
 
 def spread(window: range, count: int) -> np.ndarray:
