@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 import xml.etree.ElementTree as ET
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
@@ -19,8 +20,7 @@ from PIL import Image
 import motionscope
 from motionscope.demo import routine
 from motionscope.errors import OptionError
-from motionscope.figures import KINDS, plot, save_figure
-from motionscope.figures import stick
+from motionscope.figures import KINDS, plot, save_figure, stick
 from motionscope.figures.keyframes import STRIP_POSES
 from motionscope.figures.style import FADE_PIECES, MAX_DOTS, spread
 from motionscope.keyframes import extract_keyframes
@@ -222,7 +222,7 @@ def trace(fig, gid: str) -> np.ndarray:
         return points(line)
     parts = [points(line) for line in pieces(fig, gid)]
     assert parts, gid
-    for before, after in zip(parts, parts[1:]):
+    for before, after in pairwise(parts):
         np.testing.assert_array_equal(before[-1], after[0])
     return np.concatenate([parts[0], *(part[1:] for part in parts[1:])])
 
@@ -340,7 +340,7 @@ def test_the_keyframe_strip_shows_whole_poses_and_says_how_many(demo, data_dir, 
         xy = strip.transData.transform(np.concatenate(pose.get_segments()))
         assert np.all((xy >= [panel.x0, panel.y0]) & (xy <= [panel.x1, panel.y1])), pose.get_gid()
         boxes.append((xy.min(axis=0), xy.max(axis=0)))
-    for (_, right_end), (left_end, _) in zip(boxes, boxes[1:]):  # side by side, in order, apart
+    for (_, right_end), (left_end, _) in pairwise(boxes):  # side by side, in order, apart
         assert right_end[0] < left_end[0]
     top = max(high[1] for _, high in boxes)
     bottom = min(low[1] for low, _ in boxes)
@@ -377,6 +377,6 @@ def test_traces_fade_in_with_time(demo, kind, gids):
         lines = pieces(fig, gid)
         alphas = [line.get_alpha() for line in lines]
         assert len(lines) == FADE_PIECES and alphas[-1] == 1.0
-        assert alphas[0] < 0.2 and all(a < b for a, b in zip(alphas, alphas[1:])), (gid, alphas)
+        assert alphas[0] < 0.2 and all(a < b for a, b in pairwise(alphas)), (gid, alphas)
         assert len(trace(fig, gid)) == demo.frames
     assert any("fainter the earlier" in ax.get_title() for ax in fig.axes)

@@ -15,12 +15,12 @@ from motionscope.assemble import assemble
 from motionscope.demo import routine
 from motionscope.errors import OptionError
 from motionscope.features.symmetry import (
+    MIN_LAG_CORRELATION,
     FrontalPlane,
     frontal_plane,
     symmetry_index,
     symmetry_summary,
     timing_lag,
-    MIN_LAG_CORRELATION,
 )
 from motionscope.io.raw import RawMotion
 from motionscope.motion import Decided, Motion
@@ -159,7 +159,7 @@ def test_a_lag_beyond_the_search_bound_is_undetermined_not_the_bound(demo, demo_
 
 
 def test_a_weak_fit_or_a_still_hand_leaves_the_lag_undetermined(demo, demo_plane):
-    motion, truth = demo
+    motion, _ = demo
     still = FrontalPlane(demo_plane.right, np.repeat(demo_plane.left[:1], motion.frames, axis=0),
                          demo_plane.arm_length_m)
     assert timing_lag(still, motion.fps) == (None, None, "a hand does not move")

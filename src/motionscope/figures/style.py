@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 from matplotlib.lines import Line2D
 
@@ -42,7 +44,7 @@ def faded_trace(ax, trace: np.ndarray, colour, gid: str, label: str | None = Non
     pieces = max(1, min(FADE_PIECES, len(trace) - 1))
     bounds = np.linspace(0, len(trace) - 1, pieces + 1).round().astype(int)
     lines = []
-    for k, (first, last) in enumerate(zip(bounds[:-1], bounds[1:])):
+    for k, (first, last) in enumerate(pairwise(bounds)):
         alpha = FADE_FROM + (1 - FADE_FROM) * ((k + 1) / pieces) ** 2
         (line,) = ax.plot(*trace[first:last + 1].T, color=colour, alpha=alpha, markevery=((-first) % every, every),
                           gid=f"{gid}.{k}", label=label if k == pieces - 1 else None, **style)
