@@ -27,7 +27,7 @@ from motionscope.demo import routine
 from motionscope.features.facing import face_front
 from motionscope.io.bvh import write_bvh
 from motionscope.keyframes import extract_keyframes
-from motionscope.viewer import write_viewer
+from motionscope.viewer import page, write_viewer
 
 POSE_TOLERANCE_M = 0.002  # positions travel as int16 millimetres
 HOSTILE_JOINT = "<img src=x onerror=alert(1)>"
@@ -249,27 +249,14 @@ def test_the_header_and_joint_list_show_the_take(demo, demo_page):
 
 
 def test_play_advances_the_frame_and_pause_stops_it(demo_page):
+    # How many frames a tick advances is test_viewer_controls' (against a fake clock); here,
+    # that the real clock drives playback at all, and that pause stops it.
     viewer = demo_page
-    viewer.evaluate("() => motionscope.seek(0)")
-    # one second of playback, timed in the page
-    run = viewer.evaluate(
-        """async () => {
-            motionscope.speed = 1;
-            const start = performance.now(), first = motionscope.frame;
-            motionscope.play();
-            const playing = motionscope.playing;
-            await new Promise((done) => setTimeout(done, 1000));
-            const frame = motionscope.frame, seconds = (performance.now() - start) / 1000;
-            motionscope.pause();
-            return {first, frame, seconds, playing, after: motionscope.playing};
-        }"""
-    )
-    fps = viewer.evaluate("() => motionscope.fps")
-    assert run["playing"] is True and run["after"] is False, run
-    advanced = run["frame"] - run["first"]
-    assert 0.3 * fps * run["seconds"] <= advanced <= 1.5 * fps * run["seconds"], (
-        f"{advanced} frames in {run['seconds']:.2f} s at {fps} fps and speed 1: {run}"
-    )
+    viewer.evaluate("() => { motionscope.seek(0); motionscope.speed = 1; motionscope.play(); }")
+    assert viewer.evaluate("() => motionscope.playing") is True
+    viewer.page.wait_for_function("() => motionscope.frame > 0")
+    viewer.evaluate("() => motionscope.pause()")
+    assert viewer.evaluate("() => motionscope.playing") is False
     paused_at = viewer.evaluate("() => motionscope.frame")
     viewer.page.wait_for_timeout(300)
     assert viewer.evaluate("() => motionscope.frame") == paused_at, "the frame moved while paused"
@@ -635,3 +622,136 @@ def test_a_sample_of_bandai_takes_opens_cleanly(data_dir, corpus_page, tmp_path)
     assert len(paths) == 8, f"expected 4 takes from each of bandai-1 and bandai-2: {paths}"
     failures = [failure for path in paths if (failure := assert_opens_cleanly(corpus_page, path, tmp_path))]
     assert not failures, "\n".join(failures)
+
+
+def test_an_undetermined_lag_shows_as_undetermined_with_its_reason(data_dir, page_for, tmp_path):
+    take = data_dir / "bvh/bandai-2/dataset-2_wave-right-hand_elderly_001.bvh"
+    viewer = page_for(write_viewer(motionscope.load(take), tmp_path / "wave.html"))
+    facts = viewer.evaluate("""() => Object.fromEntries([...document.querySelectorAll("#symmetry div")]
+        .map((item) => [item.querySelector("dt").textContent, item.querySelector("dd").textContent]))""")
+    assert facts["lag"] == "undetermined (best shift +1.00 s is at the 1 s search bound)"
+    assert_clean(viewer)
+
+
+# The scripts' declarations ------------------------------------------------------------------
+
+JS_NAME = r"[A-Za-z_$][\w$]*"
+
+
+def js_code(text: str) -> str:
+    """A script without its comments, and with its string, template and regular-expression
+    literals emptied (a template's ``${...}`` code kept): what is left names variables."""
+    out, i, open_substitutions = [], 0, []  # brace depth inside each open ${...}
+
+    def template_text(i: int) -> int:
+        out.append('""')
+        while text[i] != "`":
+            if text.startswith("${", i):
+                open_substitutions.append(0)
+                return i + 2
+            i += 2 if text[i] == "\\" else 1
+        return i + 1
+
+    while i < len(text):
+        c = text[i]
+        if open_substitutions and c == "}" and open_substitutions[-1] == 0:
+            open_substitutions.pop()
+            i = template_text(i + 1)
+        elif text.startswith("//", i):
+            i = text.find("\n", i) % (len(text) + 1)
+        elif text.startswith("/*", i):
+            i = text.index("*/", i) + 2
+        elif c in "\"'":
+            j = i + 1
+            while text[j] != c:
+                j += 2 if text[j] == "\\" else 1
+            out.append('""')
+            i = j + 1
+        elif c == "`":
+            i = template_text(i + 1)
+        elif c == "/" and ("".join(out).rstrip()[-1:] or "(") in "(,=:[!&|?{};":
+            j, in_class = i + 1, False
+            while in_class or text[j] != "/":
+                in_class = (in_class or text[j] == "[") and text[j] != "]"
+                j += 2 if text[j] == "\\" else 1
+            out.append('""')
+            i = j + 1
+            while i < len(text) and text[i].isalpha():
+                i += 1
+        else:
+            if open_substitutions and c in "{}":
+                open_substitutions[-1] += 1 if c == "{" else -1
+            out.append(c)
+            i += 1
+    return "".join(out)
+
+
+def js_top_level(text: str) -> list[str]:
+    return re.findall(rf"^(?:const|let|var|function|class)\s+({JS_NAME})", text, re.MULTILINE)
+
+
+def js_bound(code: str) -> set[str]:
+    """Every name a script binds somewhere: declarations, destructuring, parameters, methods."""
+    names = set(re.findall(rf"\b(?:const|let|var|function|class)\s+({JS_NAME})", code))
+    for group in re.findall(r"\b(?:const|let|var)\s*[\[{]([^\]}=]*)[\]}]", code):
+        names |= set(re.findall(JS_NAME, group))
+    methods = rf"(?:\bfunction\s*{JS_NAME}?\s*|^\s*(?:static\s+)?({JS_NAME})\s*)\(([^()]*(?:\([^()]*\)[^()]*)*)\)\s*\{{"
+    for method, params in re.findall(methods, code, re.MULTILINE):
+        names |= {method} | set(re.findall(JS_NAME, re.sub(r"=[^,]*", "", params)))
+    for params in re.findall(r"\(([^()]*)\)\s*=>", code):
+        names |= set(re.findall(JS_NAME, re.sub(r"=[^,]*", "", params)))
+    return names | set(re.findall(rf"({JS_NAME})\s*=>", code))
+
+
+def js_read(code: str) -> set[str]:
+    """Names read as variables: not a property after a lone ``.``, not an object's key."""
+    names = set()
+    for match in re.finditer(rf"(?<![\w$]){JS_NAME}", code):
+        before = code[:match.start()]
+        if before.endswith(".") and not before.endswith("..."):
+            continue
+        if re.match(r"\s*:", code[match.end():]) and re.search(r"[{,]\s*$", before):
+            continue
+        names.add(match[0])
+    return names
+
+
+def test_each_script_declares_what_it_provides_and_uses():
+    headers = {header.name: header for header in page.scripts()}
+    texts = {name: (page.ASSETS / name).read_text(encoding="utf-8") for name in headers}
+    assert set(headers) == {entry.name for entry in page.ASSETS.iterdir() if entry.name.endswith(".js")}
+    provided_by = {name: script for script, header in headers.items() for name in header.provides}
+    for name, header in headers.items():
+        assert list(header.provides) == js_top_level(texts[name]), f"{name}: provides"
+        code = js_code(texts[name])
+        others = set(provided_by) - set(header.provides)
+        assert sorted(header.uses) == sorted((js_read(code) - js_bound(code)) & others), f"{name}: uses"
+    seen: set[str] = set()
+    for header in page.scripts():  # every used name provided by a script earlier on the page
+        assert set(header.uses) <= seen, (header.name, set(header.uses) - seen)
+        seen |= set(header.provides)
+    assert page.scripts()[-1].name == "app.js"
+
+
+def test_the_script_order_comes_from_the_declarations():
+    header = page.ScriptHeader
+    order = page.script_order([header("c.js", ("C",), ("A", "B")), header("b.js", ("B",), ("A",)),
+                               header("a.js", ("A",), ())])
+    assert [h.name for h in order] == ["a.js", "b.js", "c.js"]
+    with pytest.raises(ValueError, match="c.js uses D, which no script provides"):
+        page.script_order([header("c.js", ("C",), ("D",))])
+    with pytest.raises(ValueError, match="a.js and b.js both provide 'A'"):
+        page.script_order([header("a.js", ("A",), ()), header("b.js", ("A",), ())])
+    with pytest.raises(ValueError, match="a.js, b.js use each other's names in a cycle"):
+        page.script_order([header("a.js", ("A",), ("B",)), header("b.js", ("B",), ("A",))])
+    assert page.script_header("x.js", "// x\n// provides: A, B,\n//   C\n// uses:\n") == header("x.js", ("A", "B", "C"), ())
+    with pytest.raises(ValueError, match="x.js: expected one '// provides: ...' and one '// uses: ...' line"):
+        page.script_header("x.js", "// provides: A\n")
+
+
+def test_the_declarations_reader_finds_what_a_script_reads():
+    code = js_code("""const a = `${b(`${c}`)} text ${d ? "e" : 'f'}`; // g
+        function h(i, { j } = {}) { return i + j + k.l + m; } /* n */ const re = /o[/]p/g; q(...r);
+        const s = { t: u, [v]: 1 }; w => x;""")
+    one_letter = {chr(c) for c in range(ord("a"), ord("z") + 1)}
+    assert (js_read(code) - js_bound(code)) & one_letter == {"b", "c", "d", "k", "m", "q", "r", "u", "v", "x"}

@@ -1,5 +1,9 @@
 """The viewer page: one HTML file with the project's own CSS and JavaScript and the take's
-payload inlined, so it opens from disk with no network and no server."""
+payload inlined, so it opens from disk with no network and no server.
+
+The scripts share one scope (one function around them all); each says in its header what it
+provides and what it uses of the others, and the page puts them in an order that satisfies
+those declarations (``script_order``), so no list here has to be kept in step with them."""
 
 from __future__ import annotations
 
@@ -7,20 +11,67 @@ import html
 import json
 import re
 from importlib import resources
+from typing import NamedTuple
 
 ASSETS = resources.files("motionscope.viewer") / "assets"
-SCRIPTS = (
-    "data.js",  # the payload decoded into typed arrays
-    "colours.js",  # the theme's colours, read from CSS
-    "camera.js",  # orbit, zoom and pan by mouse and touch
-    "figure.js",  # the stick figure on its floor, with the hand directions and body front
-    "sphere.js",  # the direction sphere
-    "frontal.js",  # the frontal (YZ) plane
-    "timeline.js",  # pose speed, keyframe markers, seeking and the loop
-    "strip.js",  # keyframe thumbnails
-    "player.js",  # the frame, playback, speed and loop
-    "app.js",  # wiring: header, controls, keyboard, window.motionscope
-)
+_HEADER = re.compile(r"^// (provides|uses):(.*(?:\n//   .*)*)", re.MULTILINE)  # "//   " continues a line
+
+
+class ScriptHeader(NamedTuple):
+    """What one of the page's scripts declares in its header comment: ``// provides: A, B``
+    (the names it defines at its top level, which every later script sees, the scripts sharing
+    one scope) and ``// uses: C, D`` (the names of other scripts it needs)."""
+
+    name: str
+    provides: tuple[str, ...]
+    uses: tuple[str, ...]
+
+
+def script_header(name: str, text: str) -> ScriptHeader:
+    """The header of the script ``name``; ``ValueError`` unless it has exactly one ``provides``
+    and one ``uses`` line."""
+    found: dict[str, list[tuple[str, ...]]] = {"provides": [], "uses": []}
+    for match in _HEADER.finditer(text):
+        words = match.group(2).replace("\n//", " ").split(",")
+        found[match.group(1)].append(tuple(word.strip() for word in words if word.strip()))
+    if len(found["provides"]) != 1 or len(found["uses"]) != 1:
+        raise ValueError(f"viewer script {name}: expected one '// provides: ...' and one '// uses: ...' line")
+    return ScriptHeader(name, found["provides"][0], found["uses"][0])
+
+
+def script_order(headers: list[ScriptHeader]) -> list[ScriptHeader]:
+    """The scripts in an order where each comes after every script that provides a name it uses
+    (by name where there is a choice); ``ValueError`` for a name no script provides, a name two
+    provide, or scripts that use each other's names in a cycle."""
+    provider: dict[str, str] = {}
+    for header in headers:
+        for provided in header.provides:
+            if provided in provider:
+                raise ValueError(f"viewer scripts {provider[provided]} and {header.name} both provide '{provided}'")
+            provider[provided] = header.name
+    needs = {}
+    for header in headers:
+        missing = [used for used in header.uses if used not in provider]
+        if missing:
+            raise ValueError(f"viewer script {header.name} uses {', '.join(missing)}, which no script provides")
+        needs[header.name] = {provider[used] for used in header.uses} - {header.name}
+    by_name = {header.name: header for header in headers}
+    ordered: list[ScriptHeader] = []
+    while needs:
+        ready = sorted(name for name, before in needs.items() if not before)
+        if not ready:
+            raise ValueError(f"viewer scripts {', '.join(sorted(needs))} use each other's names in a cycle")
+        ordered.append(by_name[ready[0]])
+        del needs[ready[0]]
+        for before in needs.values():
+            before.discard(ready[0])
+    return ordered
+
+
+def scripts() -> list[ScriptHeader]:
+    """The page's scripts (every ``assets/*.js``), in the order their headers require."""
+    names = sorted(entry.name for entry in ASSETS.iterdir() if entry.name.endswith(".js"))
+    return script_order([script_header(name, _asset(name)) for name in names])
 
 
 def _asset(name: str) -> str:
@@ -36,7 +87,7 @@ def _script_safe_json(payload: dict) -> str:
 
 def viewer_html(payload: dict) -> str:
     """The page for ``payload`` (see ``payload.viewer_payload``)."""
-    script = "\n".join(f"// ---- {name}\n{_asset(name)}" for name in SCRIPTS)
+    script = "\n".join(f"// ---- {header.name}\n{_asset(header.name)}" for header in scripts())
     if "</script" in script.lower():
         raise AssertionError("a viewer script contains '</script'")  # would end the element early
     parts = {

@@ -1,5 +1,11 @@
 // The page: the header, the controls and keyboard, every panel drawn for the current frame,
 // and window.motionscope for scripts and tests.
+// provides: take, $, colours, facing, fact, signed, fillHeader, camera, frontal, figureScreen,
+//   player, timeline, strip, homeView, render, bold, readout, keyframeFrom, loopSegment,
+//   setFacing, stepSpeed, ownKey, onKey, wire
+// uses: FrontalPlot, KeyframeStrip, OrbitCamera, Player, SPEEDS, TRAIL_S, Timeline,
+//   attachOrbitControls, drawFigure, drawSphere, fitCanvas, framingDistance, jointAt, loadTake,
+//   nearestJoint, readColours, vectorAt
 
 const take = loadTake(JSON.parse(document.getElementById("motionscope-data").textContent));
 const $ = (id) => document.getElementById(id);

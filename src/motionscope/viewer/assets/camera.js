@@ -1,5 +1,7 @@
 // An orbit camera about a target point (Z up), with perspective or orthographic projection,
 // and the mouse and touch gestures that move it.
+// provides: OrbitCamera, attachOrbitControls
+// uses:
 
 class OrbitCamera {
   constructor({ azimuth = -2.2, elevation = 0.25, distance = 4, fov = 0.8 } = {}) {

@@ -1,4 +1,6 @@
 // The theme's colours, read from the CSS custom properties (light or dark, as the system is).
+// provides: COLOUR_NAMES, readColours, fitCanvas, drawLabel, drawArrow
+// uses:
 
 const COLOUR_NAMES = ["bg", "panel", "fg", "muted", "line", "grid", "bone", "right", "left", "front", "static", "action", "shape", "loop", "accent"];
 

@@ -1,5 +1,7 @@
 // The payload (see motionscope/viewer/payload.py) decoded into typed arrays, and the
 // facing-normalized copies of the figure and the directions.
+// provides: decodeArray, normalized, turnedToFront, loadTake, jointAt, vectorAt
+// uses:
 
 /** Float32Array of an entry {dtype, shape, data[, step, origin]}: int16 as origin + step * q. */
 function decodeArray(entry) {

@@ -1,5 +1,7 @@
 // The 3-D view: the stick figure on a floor grid, the hands' pointing directions (red right,
 // green left) and the body front (blue), seen through the orbit camera.
+// provides: GRID_STEP_M, GRID_HALF_M, ARROW_HEIGHTS, figureSpan, figureTarget, framingDistance, drawFloor, drawFigure, nearestJoint
+// uses: drawArrow, jointAt, vectorAt
 
 const GRID_STEP_M = 0.5;
 const GRID_HALF_M = 3;

@@ -3,6 +3,8 @@
 // hand mirrored (-y, z) dashed so a mirror-symmetric movement lies on the right hand's trace.
 // The whole take is drawn faintly once (cached); each frame adds the trailing window and the
 // current points.
+// provides: FrontalPlot
+// uses: TRAIL_S, drawLabel
 
 class FrontalPlot {
   constructor(take) {

@@ -1,5 +1,7 @@
 // The current frame and playback: play and pause, speed (0.25x to 2x) and a loop between two
 // frames. Every change calls `render()` at once, so a seek is drawn before it returns.
+// provides: SPEEDS, Player
+// uses:
 
 const SPEEDS = [0.25, 0.5, 1, 1.5, 2];
 

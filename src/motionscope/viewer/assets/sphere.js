@@ -1,6 +1,8 @@
 // The direction sphere: each hand's pointing direction as a point on a unit sphere, with a dot
 // per frame over a trailing window, so that the dots' spacing shows the speed of turning.
 // Seen orthographically from the figure camera's direction, so both views turn together.
+// provides: TRAIL_S, sphereProjector, drawGreatCircle, drawTrail, drawSphere, angularSpeed
+// uses: drawArrow, drawLabel, vectorAt
 
 const TRAIL_S = 1.5;
 

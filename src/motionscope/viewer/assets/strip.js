@@ -1,5 +1,7 @@
 // The keyframe strip: each keyframe's pose as a small stick figure (facing front, seen from
 // the front and a little to the side), with its time; clicking one seeks to it.
+// provides: THUMB, THUMB_VIEW, drawPose, KeyframeStrip
+// uses: CurrentMark, OrbitCamera, jointAt
 
 const THUMB = { width: 62, height: 74 };
 const THUMB_VIEW = new OrbitCamera({ azimuth: -0.35, elevation: 0.12 });

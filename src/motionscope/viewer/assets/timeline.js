@@ -1,6 +1,8 @@
 // The timeline: the pose speed curve (deg/s) with the keyframes marked, the playhead and the
 // loop. Click or drag to seek; shift-drag to loop a span; the markers are buttons that seek
 // to their keyframe.
+// provides: KIND_SYMBOL, TIMELINE_MARGIN, Timeline, CurrentMark
+// uses:
 
 const KIND_SYMBOL = { static: "▼", action: "▲", shape: "•" };
 const TIMELINE_MARGIN = { left: 46, right: 12, top: 18, bottom: 18 };
