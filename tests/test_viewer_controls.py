@@ -346,3 +346,44 @@ def test_a_name_holding_the_template_s_markers_stays_a_name(tmp_path, name):
     data = re.search(r'id="motionscope-data">(.*?)</script>', page, re.S).group(1)
     assert json.loads(data)["name"] == name
     assert page.count("<style>") == 1 and page.count('id="motionscope-data"') == 1
+
+
+TEXT_RECORDER = """(() => {
+    // Every text drawn on a canvas, with where its box lies in the canvas's own pixels.
+    window.drawnTexts = [];
+    const fillText = CanvasRenderingContext2D.prototype.fillText;
+    CanvasRenderingContext2D.prototype.fillText = function (text, x, y, ...rest) {
+        const width = this.measureText(text).width, align = this.textAlign;
+        const left = align === "right" || align === "end" ? x - width : align === "center" ? x - width / 2 : x;
+        const t = this.getTransform();
+        window.drawnTexts.push({ canvas: this.canvas.id, text: String(text), left: t.a * left + t.e,
+            right: t.a * (left + width) + t.e, canvasWidth: this.canvas.width });
+        return fillText.call(this, text, x, y, ...rest);
+    };
+})();"""
+
+
+@pytest.mark.parametrize("viewport", [(1280, 720), (768, 1024)])
+@pytest.mark.parametrize("take", ["demo", "hdm05"])
+def test_every_label_drawn_on_a_panel_lies_inside_it(browser, demo_page, data_dir, tmp_path, viewport, take):
+    if take == "hdm05":
+        folder = data_dir / "asf_amc/hdm05"
+        motion = motionscope.load(folder / "HDM_bd_depositFloorR_001_120.amc", skeleton=folder / "HDM_bd.asf")
+        path = write_viewer(motion, tmp_path / "hdm05.html")
+    else:
+        path = demo_page
+    context = browser.new_context(viewport={"width": viewport[0], "height": viewport[1]})
+    try:
+        context.add_init_script(TEXT_RECORDER)
+        viewer = ViewerPage(context.new_page())
+        viewer.goto(path)
+        frames = viewer.evaluate("() => window.motionscope.frames")
+        texts = []
+        for frame in (0, frames // 3, frames // 2, frames - 1):  # hands level, apart, either higher
+            texts += viewer.evaluate(f"() => {{ window.drawnTexts = []; window.motionscope.seek({frame}); return window.drawnTexts; }}")
+        assert any(t["text"] == "Δz" for t in texts)
+        outside = [t for t in texts if t["canvas"] and (t["left"] < 0 or t["right"] > t["canvasWidth"] + 0.5)]
+        assert not outside, outside[:5]
+        assert not viewer.problems
+    finally:
+        context.close()

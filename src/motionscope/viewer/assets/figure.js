@@ -1,10 +1,13 @@
 // The 3-D view: the stick figure on a floor grid, the hands' pointing directions (red right,
 // green left) and the body front (blue), seen through the orbit camera.
-// provides: GRID_STEP_M, GRID_HALF_M, ARROW_HEIGHTS, figureSpan, figureTarget, framingDistance, drawFloor, drawFigure, nearestJoint
+// provides: GRID_STEP_M, GRID_HALF_M, SHADOW_WIDTH_PX, SHADOW_BLUR_PX, ARROW_HEIGHTS, figureSpan,
+//   figureTarget, framingDistance, drawFloor, drawFigure, nearestJoint
 // uses: drawArrow, jointAt, vectorAt
 
 const GRID_STEP_M = 0.5;
 const GRID_HALF_M = 3;
+const SHADOW_WIDTH_PX = 9;
+const SHADOW_BLUR_PX = 3;
 
 const ARROW_HEIGHTS = 0.28;  // the direction arrows' length, in body heights
 
@@ -57,8 +60,11 @@ function drawFigure({ ctx, width, height, take, frame, faced, camera, colours })
 
   const screen = [];
   for (let j = 0; j < take.joints; j++) screen.push(project(jointAt(positions, take.joints, frame, j)));
-  // The shadow on the floor, then the bones.
-  ctx.strokeStyle = colours.grid; ctx.lineWidth = 3; ctx.lineCap = "round";
+  // The shadow on the floor, then the bones. The shadow is a soft, faint smudge (wide, blurred,
+  // translucent), darker than the floor in both themes: drawn crisp, it read as a second figure.
+  ctx.save();
+  ctx.strokeStyle = colours.shadow; ctx.lineWidth = SHADOW_WIDTH_PX; ctx.lineCap = "round"; ctx.lineJoin = "round";
+  ctx.filter = `blur(${SHADOW_BLUR_PX}px)`;
   ctx.beginPath();
   for (const [parent, child] of take.bones) {
     const a = jointAt(positions, take.joints, frame, parent), b = jointAt(positions, take.joints, frame, child);
@@ -66,7 +72,8 @@ function drawFigure({ ctx, width, height, take, frame, faced, camera, colours })
     if (pa && pb) { ctx.moveTo(pa[0], pa[1]); ctx.lineTo(pb[0], pb[1]); }
   }
   ctx.stroke();
-  ctx.strokeStyle = colours.bone; ctx.lineWidth = 3.5;
+  ctx.restore();
+  ctx.strokeStyle = colours.bone; ctx.lineWidth = 3.5; ctx.lineCap = "round";
   ctx.beginPath();
   for (const [parent, child] of take.bones) {
     const a = screen[parent], b = screen[child];

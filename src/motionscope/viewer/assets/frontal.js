@@ -98,8 +98,9 @@ class FrontalPlot {
 
     const r = [right[frame * 3 + 1], right[frame * 3 + 2]], l = [left[frame * 3 + 1], left[frame * 3 + 2]];
     const pr = map(r[0], r[1]), pl = map(l[0], l[1]), pm = map(-l[0], l[1]);
-    // The two heights, and the difference between them at the right edge.
-    const edge = width - 14;
+    // The two heights, and the difference between them at the right edge, its label inside.
+    ctx.font = "11px system-ui, sans-serif";
+    const edge = width - ctx.measureText("Δz").width - 5;
     ctx.lineWidth = 1; ctx.setLineDash([2, 3]);
     ctx.strokeStyle = colours.right; ctx.beginPath(); ctx.moveTo(pr[0], pr[1]); ctx.lineTo(edge, pr[1]); ctx.stroke();
     ctx.strokeStyle = colours.left; ctx.beginPath(); ctx.moveTo(pl[0], pl[1]); ctx.lineTo(edge, pl[1]); ctx.stroke();
