@@ -194,7 +194,7 @@ def timing_lag(plane: FrontalPlane, fps: float, max_lag_s: float = MAX_LAG_S, fr
     return Lag(seconds, correlation, None)
 
 
-def _measures(plane: FrontalPlane, fps: float, frames: slice) -> dict[str, float]:
+def _measures(plane: FrontalPlane, fps: float, frames: slice) -> dict[str, float | str | None]:
     """The summary numbers over ``frames``."""
     lag = timing_lag(plane, fps, MAX_LAG_S, frames)
     height = plane.height_difference_m[frames]

@@ -141,4 +141,4 @@ def _draw_strip(ax, motion: Motion, strip: _Strip, total: int) -> None:
 def _lines(points: np.ndarray, gid: str):
     from matplotlib.collections import LineCollection
 
-    return LineCollection(points, colors=BONES, linewidths=1.6, capstyle="round", gid=gid)
+    return LineCollection(list(points), colors=BONES, linewidths=1.6, capstyle="round", gid=gid)
