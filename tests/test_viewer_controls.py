@@ -387,3 +387,61 @@ def test_every_label_drawn_on_a_panel_lies_inside_it(browser, demo_page, data_di
         assert not viewer.problems
     finally:
         context.close()
+
+
+FIGURE_LUMINANCE = """() => {
+    // The figure canvas composited over its panel's colour: (width, height, luminance 0..255 per pixel).
+    const canvas = document.getElementById("figure"), { width, height } = canvas;
+    const data = canvas.getContext("2d").getImageData(0, 0, width, height).data;
+    const css = getComputedStyle(document.documentElement);
+    const rgb = (name) => {
+        const probe = document.createElement("div");
+        probe.style.color = css.getPropertyValue(name); document.body.append(probe);
+        const value = getComputedStyle(probe).color.match(/[\\d.]+/g).map(Number); probe.remove();
+        return value;
+    };
+    const panel = rgb("--panel"), bone = rgb("--bone");
+    const lum = ([r, g, b]) => 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    const out = new Array(width * height);
+    for (let i = 0; i < width * height; i++) {
+        const a = data[4 * i + 3] / 255;
+        out[i] = lum([0, 1, 2].map((c) => a * data[4 * i + c] + (1 - a) * panel[c]));
+    }
+    return { width, height, pixels: out, panel: lum(panel), bone: lum(bone) };
+}"""
+
+
+@pytest.mark.parametrize("scheme", ["light", "dark"])
+def test_the_floor_shadow_is_faint_and_soft_not_a_second_figure(browser, data_dir, tmp_path, scheme):
+    folder = data_dir / "asf_amc/hdm05"  # where the crisp shadow read as a second figure
+    motion = motionscope.load(folder / "HDM_bd_depositFloorR_001_120.amc", skeleton=folder / "HDM_bd.asf")
+    path = write_viewer(motion, tmp_path / "hdm05.html")
+    images = {}
+    for shadow in (True, False):
+        context = browser.new_context(viewport={"width": 1280, "height": 720}, color_scheme=scheme)
+        try:
+            if not shadow:  # the same page with the shadow's colour made transparent
+                context.add_init_script("""new MutationObserver((_, observer) => {
+                    if (!document.documentElement) return;
+                    document.documentElement.style.setProperty("--shadow", "transparent");
+                    observer.disconnect();
+                }).observe(document, { childList: true });""")
+            viewer = ViewerPage(context.new_page())
+            viewer.goto(path)
+            viewer.evaluate("() => window.motionscope.seek(200)")
+            images[shadow] = viewer.evaluate(FIGURE_LUMINANCE)
+            assert not viewer.problems
+        finally:
+            context.close()
+    shape = (images[True]["height"], images[True]["width"])
+    lit, dark = (np.asarray(images[s]["pixels"]).reshape(shape) for s in (False, True))
+    darkening = lit - dark  # what the shadow adds
+    contrast = abs(images[True]["panel"] - images[True]["bone"])  # the bones against the panel
+    assert darkening.max() > 0.02 * contrast, "no shadow drawn"
+    assert darkening.max() < 0.25 * contrast, darkening.max() / contrast  # faint beside the bones
+    # Soft: no hard edge, no line to read as a bone, between neighbouring pixels where nothing
+    # else (a bone, an arrow, the grid) is drawn.
+    bare = np.abs(lit - images[True]["panel"]) < 1
+    pairs = bare[:, 1:] & bare[:, :-1]
+    steps = np.abs(np.diff(darkening, axis=1))[pairs].max()
+    assert steps < 0.05 * contrast, steps / contrast
