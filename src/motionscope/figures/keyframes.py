@@ -25,6 +25,9 @@ from motionscope.figures.stick import bones
 from motionscope.figures.style import BONES, OKABE_ITO, spread
 
 STRIP_POSES = 12
+STRIP_WIDTH_ROWS = 5.0
+"""The strip's width in units of the figure grid's row heights (13 x 10 in, rows 1.1, 0.9 and
+about 1.5): a strip whose poses' box is ``h`` high and ``w`` wide gets a row ``5 h / w``."""
 POSE_GAP = 0.15
 """The space between two poses of the strip, as a fraction of the body's height."""
 KIND_STYLE = {  # kind -> (colour, marker): Okabe-Ito blue and vermilion, grey for "shape"
@@ -73,6 +76,8 @@ def _legend_beside(ax, fontsize: int) -> None:
 
 
 class _Strip(NamedTuple):
+    """The strip's poses laid out, and the box they need."""
+
     frames: np.ndarray  # (N,) the keyframes shown, at most STRIP_POSES
     kinds: np.ndarray  # (N,) their kinds
     poses: np.ndarray  # (N, B, 2, 2) metres, each bone's ends seen from the front, side by side
@@ -83,10 +88,10 @@ class _Strip(NamedTuple):
 
     @property
     def height_ratio(self) -> float:
-        """The strip's row height for the keyframe figure's grid, relative to the speed panel's
-        1.1, so that its poses, drawn to scale, fill the figure's width without a gap above."""
+        """The strip's row height in the keyframe figure's grid (the rows above are 1.1 and 0.9),
+        so that its poses, drawn to scale, fill the panel's width without a gap above them."""
         width, height = np.ptp(self.xlim), np.ptp(self.ylim)
-        return float(np.clip(5.0 * height / width, 0.6, 1.6))
+        return float(np.clip(STRIP_WIDTH_ROWS * height / width, 0.6, 1.6))
 
 
 def _strip(motion: Motion, frames: np.ndarray, kinds: np.ndarray) -> _Strip:
