@@ -1,5 +1,11 @@
 // The page: the header, the controls and keyboard, every panel drawn for the current frame,
 // and window.motionscope for scripts and tests.
+// provides: take, $, colours, facing, fact, signed, fillHeader, camera, frontal, figureScreen,
+//   player, timeline, strip, homeView, render, bold, readout, keyframeFrom, loopSegment,
+//   setFacing, stepSpeed, ownKey, onKey, wire
+// uses: FrontalPlot, KeyframeStrip, OrbitCamera, Player, SPEEDS, TRAIL_S, Timeline,
+//   attachOrbitControls, drawFigure, drawSphere, fitCanvas, framingDistance, jointAt, loadTake,
+//   nearestJoint, readColours, vectorAt
 
 const take = loadTake(JSON.parse(document.getElementById("motionscope-data").textContent));
 const $ = (id) => document.getElementById(id);
@@ -30,7 +36,7 @@ function fillHeader() {
   fact(list, "mean height difference of the hands", number(s.mean_abs_height_diff_m, (v) => `${v.toFixed(3)} m`));
   fact(list, "mirror distance", number(s.mean_mirror_distance_m, (v) => `${v.toFixed(3)} m (${s.mean_mirror_distance_rel.toFixed(2)} × arm length)`));
   const fit = s.lag_correlation === null || s.lag_correlation === undefined ? [] : [`fit ${s.lag_correlation.toFixed(2)}`];
-  fact(list, "lag", number(s.lag_s, (v) => {
+  fact(list, "lag", s.lag_note ? `undetermined (${s.lag_note})` : number(s.lag_s, (v) => {
     const notes = [...(v > 0 ? ["left lags"] : v < 0 ? ["right lags"] : []), ...fit];
     return `${signed(v, 2)} s${notes.length ? ` (${notes.join(", ")})` : ""}`;
   }));
