@@ -448,13 +448,46 @@ def test_default_asf_is_the_subject_file_beside_the_amc(tmp_path, cmu):
     assert not np.allclose(raw.skeleton.offsets, given.skeleton.offsets)
 
 
-def test_no_asf_beside_the_amc_says_what_was_tried(tmp_path, cmu):
+def test_the_skeleton_is_found_as_users_name_it(data_dir, tmp_path, cmu):
+    """HDM05 names its skeleton by the subject's whole prefix (HDM_dg.asf beside
+    HDM_dg_*.amc, with HDM_bd.asf and HDM_bk.asf there too): the longest ASF whose name starts
+    the AMC's is taken; in a folder with one ASF of another name, that one."""
+    hdm05 = data_dir / "asf_amc/hdm05"
+    amc = sorted(hdm05.glob("HDM_dg_*.amc"))[0]
+    assert (hdm05 / "HDM_bd.asf").is_file() and (hdm05 / "HDM_bk.asf").is_file()
+    found = read_asf_amc(amc)
+    given = read_asf_amc(amc, skeleton=hdm05 / "HDM_dg.asf")
+    assert np.array_equal(found.skeleton.offsets, given.skeleton.offsets)
+    assert not np.allclose(found.skeleton.offsets, read_asf(hdm05 / "HDM_bd.asf").skeleton.offsets)
+    # "HDM.asf" also starts the AMC's name, but "HDM_dg.asf" is the longer match
+    (tmp_path / "HDM.asf").write_bytes((hdm05 / "HDM_bd.asf").read_bytes())
+    (tmp_path / "HDM_dg.asf").write_bytes((hdm05 / "HDM_dg.asf").read_bytes())
+    (tmp_path / amc.name).write_bytes(amc.read_bytes())
+    assert np.array_equal(read_asf_amc(tmp_path / amc.name).skeleton.offsets, given.skeleton.offsets)
+    # the only ASF in a folder, whatever its name
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    (alone / "skeleton.asf").write_text((cmu / "02.asf").read_text())
+    (alone / "walk.amc").write_text((cmu / "02_01.amc").read_text())
+    assert np.array_equal(read_asf_amc(alone / "walk.amc").channel_values, read_asf_amc(cmu / "02_01.amc").channel_values)
+
+
+def test_no_fitting_asf_says_what_fits_and_how_to_pass_one(tmp_path, cmu):
+    from motionscope.io.asf_amc import SkeletonNotFoundError
+
     amc = tmp_path / "02_01.amc"
     amc.write_text((cmu / "02_01.amc").read_text())
     with pytest.raises(MotionFileNotFoundError) as caught:
         read_asf_amc(amc)
     message = str(caught.value)
-    assert str(amc) in message and str(tmp_path / "02.asf") in message and "skeleton=" in message
+    assert message.startswith(f"{amc}: no skeleton found: expected an .asf whose name starts '02_01'")
+    assert "there is no .asf beside it" in message and message.endswith("skeleton='SKELETON.asf'")
+    (tmp_path / "07.asf").write_text("")
+    (tmp_path / "11.asf").write_text("")
+    with pytest.raises(SkeletonNotFoundError) as caught:
+        read_asf_amc(amc)
+    assert "none of the .asf files beside it (07.asf, 11.asf) fits" in str(caught.value)
+    assert str(caught.value.on_command_line()).endswith("Pass the skeleton with --skeleton SKELETON.asf")
 
 
 def test_frame_rate_default_and_override(cmu):
@@ -463,3 +496,29 @@ def test_frame_rate_default_and_override(cmu):
     assert read_asf_amc(cmu / "02_03.amc", fps=60).fps == Decided(60.0, "given")
     with pytest.raises(ValueError, match="fps"):
         read_asf_amc(cmu / "02_03.amc", fps=0)
+
+
+def test_the_command_line_finds_hdm05_skeletons_and_names_its_option(data_dir, tmp_path, cmu):
+    from tests.command import motionscope, one_line_error
+
+    amc = sorted((data_dir / "asf_amc/hdm05").glob("HDM_dg_*.amc"))[0]
+    found = motionscope("info", amc, "--json")
+    assert found.returncode == 0, found.stderr
+    assert '"format": "asf/amc"' in found.stdout
+    lonely = tmp_path / "02_01.amc"
+    lonely.write_text((cmu / "02_01.amc").read_text())
+    message = one_line_error(motionscope("info", lonely))
+    assert message.endswith("Pass the skeleton with --skeleton SKELETON.asf") and "skeleton=" not in message
+    message = one_line_error(motionscope("info", cmu / "02.asf"))
+    assert message == (
+        f"motionscope: error: {cmu / '02.asf'}: an ASF is a skeleton, not a motion: "
+        f"expected the .amc motion as the file, with --skeleton {cmu / '02.asf'}"
+    )
+
+
+def test_an_asf_given_as_the_motion_says_to_pass_it_as_the_skeleton(cmu):
+    import motionscope
+
+    with pytest.raises(MotionFormatError, match=r"02.asf: an ASF is a skeleton, not a motion: expected the "
+                       r"\.amc motion as the file, with skeleton='.*02.asf'$"):  # fmt: skip
+        motionscope.load(cmu / "02.asf")

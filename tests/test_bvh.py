@@ -90,7 +90,8 @@ def test_role_override_and_missing_role_error(data_dir):
 def test_overrides_of_up_units_and_fps(data_dir):
     path = data_dir / "bvh/bandai-1/dataset-1_bow_active_001.bvh"
     inferred = motionscope.load(path)
-    given = motionscope.load(path, up="y", units="mm", fps=60)
+    with pytest.warns(motionscope.UnitsWarning, match=r"'mm' make the body 0.156 m tall.*'cm', which gives 1.56 m"):
+        given = motionscope.load(path, up="y", units="mm", fps=60)
     assert given.source.up_axis.how == given.source.units.how == given.source.fps.how == "given"
     assert given.fps == 60 and given.duration_s == pytest.approx(inferred.duration_s / 2, rel=1e-5)
     np.testing.assert_allclose(given.positions * 10, inferred.positions, atol=1e-12)
@@ -245,3 +246,43 @@ def test_a_joint_name_with_spaces_runs_to_the_end_of_its_line(tmp_path):
     again = motionscope.load(tmp_path / "again.bvh")
     assert again.skeleton.names == motion.skeleton.names
     np.testing.assert_allclose(again.channel_values, values, atol=1e-6)
+
+
+def test_a_folder_is_named_as_a_folder_with_what_to_pass(data_dir):
+    folder = data_dir / "bvh/cmu"
+    with pytest.raises(MotionFormatError) as caught:
+        motionscope.load(folder)
+    assert str(caught.value) == f"{folder}: is a folder: expected a motion file in it (.bvh (BVH), .amc (ASF/AMC))"
+    assert not isinstance(caught.value, FileNotFoundError)
+
+
+def test_given_units_that_make_an_implausible_body_warn_with_the_inferred_unit(data_dir):
+    """CMU's BVH is in the ASF unit (0.0564 m): read as cm its subject is 0.27 m tall."""
+    path = data_dir / "bvh/cmu/01_01.bvh"
+    inferred = motionscope.load(path)
+    assert inferred.source.units.value == "asf"
+    with pytest.warns(motionscope.UnitsWarning) as caught:
+        given = motionscope.load(path, units="cm")
+    assert issubclass(motionscope.UnitsWarning, UserWarning) and len(caught) == 1
+    expected_cm = inferred.height_m / (0.0254 / 0.45) * 0.01
+    assert given.height_m == pytest.approx(expected_cm, rel=1e-9)
+    assert str(caught[0].message) == (
+        f"units 'cm' make the body {expected_cm:.3g} m tall, outside the plausible 1.0-2.4 m; "
+        f"inferred from the body instead: 'asf', which gives {inferred.height_m:.2f} m"
+    )
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        motionscope.load(path, units="asf")  # a plausible given unit: no warning
+
+
+def test_the_command_line_shows_the_units_warning_as_one_line(data_dir):
+    from tests.command import motionscope as command
+
+    result = command("info", data_dir / "bvh/cmu/01_01.bvh", "--units", "cm", "--json")
+    assert result.returncode == 0, result.stderr
+    assert result.stderr.splitlines() == [
+        "motionscope: warning: units 'cm' make the body 0.268 m tall, outside the plausible 1.0-2.4 m; "
+        "inferred from the body instead: 'asf', which gives 1.51 m"
+    ]

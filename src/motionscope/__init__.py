@@ -10,6 +10,7 @@ References cited in the modules:
   simplification.
 """
 
+from motionscope.canonical import UnitsWarning
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, RoleError
 from motionscope.io.load import load
 from motionscope.motion import Decided, Motion, SourceInfo
@@ -23,6 +24,7 @@ __all__ = [
     "RoleError",
     "Skeleton",
     "SourceInfo",
+    "UnitsWarning",
     "load",
 ]
 __version__ = "0.1.0"

@@ -13,12 +13,15 @@ from motionscope.canonical import (
     parse_up_axis,
     standing_height,
     to_z_up,
+    warn_if_implausible,
 )
 from motionscope.errors import MotionFormatError, OptionError
-from motionscope.io.raw import RawMotion
+from motionscope.io.raw import RawMotion, implausible_fps, shown
 from motionscope.kinematics import forward_kinematics
 from motionscope.motion import Decided, Motion, SourceInfo
 from motionscope.roles import resolve_roles
+
+MAX_POSITION_M = 1e5  # 100 km from the origin: no capture volume is larger
 
 
 def assemble(
@@ -37,7 +40,9 @@ def assemble(
     """
     skeleton = raw.skeleton
     _check_finite(raw)
-    source_positions, _ = forward_kinematics(skeleton, raw.channel_values, with_orientations=False)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is named below, by joint and frame
+        source_positions, _ = forward_kinematics(skeleton, raw.channel_values, with_orientations=False)
+    _check_positions(raw, source_positions, 1.0, "source units")
     resolved = resolve_roles(skeleton, roles, source=raw.path)
 
     if up is not None:
@@ -48,17 +53,21 @@ def assemble(
     if units is not None:
         name, metres_per_unit = parse_units(units)
         unit = Decided(name, "given")
+        warn_if_implausible(height, name, metres_per_unit)
     elif raw.units is not None and raw.metres_per_unit is not None:
         unit, metres_per_unit = raw.units, raw.metres_per_unit
     else:
         unit = infer_units(height)
         metres_per_unit = parse_units(unit.value)[1]
+    _check_positions(raw, source_positions, metres_per_unit, "m")
     if fps is not None:
-        if not fps > 0:
-            raise OptionError(f"fps must be positive, got {fps}")
+        if implausible_fps(fps):
+            raise OptionError(f"fps {implausible_fps(fps)}")
         rate = Decided(float(fps), "given")
     else:
         rate = raw.fps
+        if implausible_fps(rate.value):
+            raise MotionFormatError(raw.path, f"the frame rate is {implausible_fps(rate.value)}")
 
     rotation = to_z_up(up_axis.value)
     positions = _turned(source_positions, rotation, metres_per_unit)
@@ -90,8 +99,26 @@ def _check_finite(raw: RawMotion) -> None:
         channel = raw.skeleton.channels[joint][column - raw.skeleton.channel_starts[joint]]
         raise MotionFormatError(
             raw.path,
-            f"{channel} of joint '{raw.skeleton.names[joint]}' is {raw.channel_values[frame, column]}: "
+            f"{channel} of joint '{shown(raw.skeleton.names[joint])}' is {raw.channel_values[frame, column]}: "
             "expected a finite number",
+            frame=frame,
+        )
+
+
+def _check_positions(raw: RawMotion, positions: np.ndarray, metres_per_unit: float, unit: str) -> None:
+    """Refuse a joint position that is not finite or lies beyond ``MAX_POSITION_M`` (in
+    ``unit``: source units for the first check, before the unit is known, then metres), naming
+    the first such frame and joint."""
+    limit = MAX_POSITION_M if unit == "m" else np.inf
+    with np.errstate(over="ignore", invalid="ignore"):
+        far = ~(np.abs(positions) * metres_per_unit <= limit)
+    if far.any():
+        frame, joint, _ = (int(i[0]) for i in np.nonzero(far))
+        value = positions[frame, joint] * metres_per_unit
+        raise MotionFormatError(
+            raw.path,
+            f"joint '{shown(raw.skeleton.names[joint])}' is at {np.array2string(value, precision=3)} {unit}: "
+            f"expected a finite position within {MAX_POSITION_M:g} m",
             frame=frame,
         )
 

@@ -15,6 +15,8 @@ unit from the body itself, and converting to it.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from motionscope.errors import OptionError, RoleError
@@ -70,8 +72,8 @@ def parse_units(text: str | float) -> tuple[str, float]:
             raise OptionError(
                 f"units '{text}' is neither one of {', '.join(METRES_PER_UNIT)} nor metres per unit"
             ) from None
-    if not metres > 0:
-        raise OptionError(f"units must be a positive number of metres per unit, got {text}")
+    if not 0 < metres < np.inf:
+        raise OptionError(f"units must be a positive finite number of metres per unit, got {text}")
     return f"{metres:g} m", metres
 
 
@@ -132,6 +134,28 @@ def standing_height(positions: np.ndarray, skeleton: Skeleton, roles: Roles, up_
 def _below(skeleton: Skeleton, joint: int) -> list[int]:
     """``joint`` and all its descendants."""
     return [joint] + [j for j in range(skeleton.n_joints) if joint in skeleton.ancestors(j)]
+
+
+class UnitsWarning(UserWarning):
+    """A length unit the user gave makes the body an implausible human height."""
+
+
+def warn_if_implausible(height: float, name: str, metres_per_unit: float) -> None:
+    """Warn (``UnitsWarning``) when ``height`` source units in the given unit fall outside
+    ``PLAUSIBLE_HEIGHT_M``, saying which unit the body itself suggests and the height it gives."""
+    low, high = PLAUSIBLE_HEIGHT_M
+    metres = height * metres_per_unit
+    if low <= metres <= high:
+        return
+    inferred = infer_units(height).value
+    warnings.warn(
+        UnitsWarning(
+            f"units '{name}' make the body {metres:.3g} m tall, outside the plausible {low:.1f}-{high:.1f} m; "
+            f"inferred from the body instead: '{inferred}', which gives "
+            f"{height * METRES_PER_UNIT[inferred]:.2f} m"
+        ),
+        stacklevel=4,
+    )
 
 
 def infer_units(height: float) -> Decided[str]:

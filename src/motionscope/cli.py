@@ -7,10 +7,12 @@ and exit status 2.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import inspect
 import json
 import typing
+import warnings
 from pathlib import Path
 from typing import Annotated
 
@@ -18,7 +20,9 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from motionscope.canonical import UnitsWarning
 from motionscope.errors import MotionFormatError, OptionError, RoleError
+from motionscope.io.asf_amc import SkeletonNeeded
 from motionscope.io.bvh import write_bvh
 from motionscope.io.load import load
 from motionscope.io.table import position_table, write_table
@@ -52,12 +56,33 @@ def user_errors(command):
     @functools.wraps(command)
     def run(*args, **kwargs):
         try:
-            return command(*args, **kwargs)
+            with _one_line_warnings():
+                return command(*args, **kwargs)
         except (MotionFormatError, RoleError, OptionError, OSError) as error:
+            if isinstance(error, SkeletonNeeded):
+                error = error.on_command_line()
             typer.echo(f"motionscope: error: {error}", err=True)
             raise typer.Exit(2) from None
 
     return run
+
+
+@contextlib.contextmanager
+def _one_line_warnings():
+    """Within it, a motionscope warning (``UnitsWarning``) is one line on stderr, each time it
+    is issued; other warnings show as Python shows them."""
+    with warnings.catch_warnings():
+        python_way = warnings.showwarning
+
+        def show(message, category, filename, lineno, file=None, line=None) -> None:
+            if issubclass(category, UnitsWarning):
+                typer.echo(f"motionscope: warning: {message}", err=True)
+            else:
+                python_way(message, category, filename, lineno, file, line)
+
+        warnings.simplefilter("always", UnitsWarning)
+        warnings.showwarning = show
+        yield
 
 
 LOAD_OPTIONS = {"skeleton": SkeletonOption, "roles": RolesOption, "up": UpOption, "units": UnitsOption, "fps": FpsOption}

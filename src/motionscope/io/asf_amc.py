@@ -21,6 +21,7 @@ Mapped onto the generic ``Skeleton``:
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,12 +30,13 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, OptionError
-from motionscope.io.raw import RawMotion
+from motionscope.io.raw import RawMotion, implausible_fps, shown
 from motionscope.motion import Decided
 from motionscope.skeleton import ROTATION_CHANNELS, Skeleton
 
 CMU_FPS = 120.0
 INCH_M = 0.0254
+MAX_LENGTH = 1e6  # ASF units: a bone or root position farther than this is no body
 _DOF_CHANNELS = {
     "tx": "Xposition", "ty": "Yposition", "tz": "Zposition",
     "rx": "Xrotation", "ry": "Yrotation", "rz": "Zrotation",
@@ -95,7 +97,7 @@ class _Bone:
 def _lines(path: Path, what: str) -> list[str]:
     if not path.is_file():
         raise MotionFileNotFoundError(path, f"no such {what} file")
-    return path.read_text(encoding="utf-8", errors="replace").splitlines()
+    return path.read_text(encoding="utf-8-sig", errors="replace").splitlines()
 
 
 def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
@@ -111,17 +113,22 @@ def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
     bone: _Bone | None = None
     hierarchy: list[tuple[int, list[str]]] = []
 
-    def numbers(tokens: list[str], count: int, line: int) -> np.ndarray:
-        """The ``count`` numbers after the keyword ``tokens[0]``."""
+    def numbers(tokens: list[str], count: int, line: int, limit: float = MAX_LENGTH) -> np.ndarray:
+        """The ``count`` finite numbers, each at most ``limit`` in size, after the keyword
+        ``tokens[0]``."""
         values = tokens[1 : count + 1]
         try:
             if len(values) == count:
-                return np.array([float(v) for v in values])
+                parsed = np.array([float(v) for v in values])
+                if np.all(np.abs(parsed) <= limit):
+                    return parsed
         except ValueError:
             pass
-        found = " ".join(tokens[1:]) or "nothing"
+        found = shown(" ".join(tokens[1:])) or "nothing"
         raise MotionFormatError(
-            path, f"'{tokens[0]}': expected {count} number(s), found '{found}'", line=line
+            path,
+            f"'{shown(tokens[0])}': expected {count} finite number(s) of at most {limit:g}, found '{found}'",
+            line=line,
         )
 
     for line, text in enumerate(lines, start=1):
@@ -137,8 +144,8 @@ def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
         elif section == ":units":
             if key == "length":
                 length, length_stated = float(numbers(tokens, 1, line)[0]), True
-                if not length > 0:
-                    raise MotionFormatError(path, "':units length': expected a positive number", line=line)
+                if not length > 0 or not math.isfinite(INCH_M / length):
+                    raise MotionFormatError(path, "':units length': expected a positive finite number", line=line)
             elif key == "angle":
                 angle = tokens[1].lower() if len(tokens) > 1 else ""
                 if angle not in ("deg", "rad"):
@@ -157,14 +164,14 @@ def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
             if key == "begin":
                 bone = _Bone("", line)
             elif bone is None:
-                raise MotionFormatError(path, f"expected 'begin' of a bone, found '{tokens[0]}'", line=line)
+                raise MotionFormatError(path, f"expected 'begin' of a bone, found '{shown(tokens[0])}'", line=line)
             elif key == "end":
                 if not bone.name or bone.direction is None or bone.length is None:
                     raise MotionFormatError(
                         path, "bone ends without a name, direction and length: expected all three", line=line
                     )
                 if bone.name in bones or bone.name == "root":
-                    raise MotionFormatError(path, f"bone '{bone.name}' is defined twice", line=line)
+                    raise MotionFormatError(path, f"bone '{shown(bone.name)}' is defined twice", line=line)
                 bones[bone.name] = bone
                 bone = None
             elif key == "name":
@@ -173,6 +180,8 @@ def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
                 bone.direction = numbers(tokens, 3, line)
             elif key == "length":
                 bone.length = float(numbers(tokens, 1, line)[0])
+                if bone.length < 0:
+                    raise MotionFormatError(path, f"'length' is {bone.length:g}: expected a length of 0 or more", line=line)
             elif key == "axis":
                 bone.axis_angles = numbers(tokens, 3, line)
                 bone.axis_order = _axis_order(path, tokens[4:5], line)
@@ -187,7 +196,7 @@ def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
             raise MotionFormatError(
                 path,
                 f"no {required} section: expected the sections :root, :bonedata and :hierarchy",
-                line=len(lines),
+                line=max(len(lines), 1),
             )
     skeleton = _skeleton(path, root, root_position, bones, hierarchy, degrees=angle == "deg")
     return AsfSkeleton(str(path), skeleton, length, length_stated, angle)
@@ -196,7 +205,7 @@ def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
 def _axis_order(path: Path, token: list[str], line: int) -> str:
     order = token[0].upper() if token else ""
     if sorted(order) != ["X", "Y", "Z"]:
-        raise MotionFormatError(path, f"expected an axis order such as XYZ, found '{order}'", line=line)
+        raise MotionFormatError(path, f"expected an axis order such as XYZ, found '{shown(order)}'", line=line)
     return order
 
 
@@ -209,7 +218,7 @@ def _check_dofs(path: Path, dofs: tuple[str, ...], line: int, translations: bool
         if dof not in allowed:
             raise MotionFormatError(
                 path,
-                f"unsupported dof '{dof}': expected one of {', '.join(allowed)}"
+                f"unsupported dof '{shown(dof)}': expected one of {', '.join(allowed)}"
                 + ("" if translations else " (only the root translates)"),
                 line=line,
             )
@@ -230,17 +239,17 @@ def _skeleton(
         for name in (parent, *kids):
             if name != "root" and name not in bones:
                 raise MotionFormatError(
-                    path, f":hierarchy names bone '{name}': expected a bone from :bonedata", line=line
+                    path, f":hierarchy names bone '{shown(name)}': expected a bone from :bonedata", line=line
                 )
         for kid in kids:
             if kid == "root" or kid in attached:
-                raise MotionFormatError(path, f"bone '{kid}' has a second parent in :hierarchy", line=line)
+                raise MotionFormatError(path, f"bone '{shown(kid)}' has a second parent in :hierarchy", line=line)
             attached.add(kid)
         children.setdefault(parent, []).extend(kids)
     for bone in bones.values():
         if bone.name not in attached:
             raise MotionFormatError(
-                path, f"bone '{bone.name}' is not attached: expected it in :hierarchy", line=bone.line
+                path, f"bone '{shown(bone.name)}' is not attached: expected it in :hierarchy", line=bone.line
             )
 
     names, parents, offsets, channels, end_sites, orders, axes = [], [], [], [], [], [], []
@@ -255,19 +264,28 @@ def _skeleton(
         axes.append(frame)
         return len(names) - 1
 
-    def visit(bone: _Bone, parent: int, offset: np.ndarray) -> None:
+    pending: list[tuple[_Bone, int, np.ndarray]] = [(root, -1, root_position)]
+    while pending:  # an explicit stack, so the depth of a skeleton is not limited by Python's
+        bone, parent, offset = pending.pop()
         if bone is root:  # fixed-axis rotations in the order the root's order line lists them
             fixed = "".join(d[1].upper() for d in bone.dofs if d[0] == "r")
         else:  # in the order of the bone's axis token, for the dofs it has
             fixed = "".join(a for a in bone.axis_order if f"r{a.lower()}" in bone.dofs)
         joint = add(bone.name, parent, offset, bone.dofs, fixed[::-1], bone.frame(degrees))
         end = np.zeros(3) if bone is root else bone.direction * bone.length
-        for kid in children.get(bone.name, []):
-            visit(bones[kid], joint, end)
-        if bone is not root and bone.name not in children:
+        kids = children.get(bone.name, [])
+        if bone is not root and not kids:
             add(f"{bone.name}_end", joint, end, (), "", np.eye(3), end_site=True)
-
-    visit(root, -1, root_position)
+        pending.extend((bones[kid], joint, end) for kid in reversed(kids))
+    placed = set(names)
+    for bone in bones.values():
+        if bone.name not in placed:
+            raise MotionFormatError(
+                path,
+                f"bone '{shown(bone.name)}' is not connected to the root: expected a chain of "
+                ":hierarchy lines from root to it (a loop?)",
+                line=bone.line,
+            )
     return Skeleton(
         names=tuple(names),
         parents=np.array(parents),
@@ -279,18 +297,53 @@ def _skeleton(
     )
 
 
+class SkeletonNeeded(MotionFormatError):
+    """An AMC motion needs its ASF skeleton passed: none was found beside it, or the ASF was
+    given as the motion. The message spells the way to pass it for Python (``skeleton=``);
+    ``on_command_line()`` gives the same error spelled for the CLI (``--skeleton``)."""
+
+    def __init__(self, path: str | os.PathLike[str], template: str, asf: str = "SKELETON.asf", *, cli: bool = False) -> None:
+        self.template, self.asf = template, asf
+        option = f"--skeleton {asf}" if cli else f"skeleton='{asf}'"
+        super().__init__(path, template.format(option=option))
+
+    def on_command_line(self) -> SkeletonNeeded:
+        return type(self)(self.path, self.template, self.asf, cli=True)
+
+
+class SkeletonNotFoundError(SkeletonNeeded, MotionFileNotFoundError):
+    """No ASF skeleton beside an AMC motion, and none was given."""
+
+
 def default_asf(amc_path: str | os.PathLike[str]) -> Path:
-    """The ASF beside an AMC named by its subject prefix (``02_01.amc`` -> ``02.asf``)."""
+    """The ASF beside an AMC, as users name them: the longest ASF whose name (without
+    ``.asf``) starts the AMC's (``02_01.amc`` -> ``02.asf``, ``HDM_dg_06-03_03_120.amc`` ->
+    ``HDM_dg.asf``), else the only ASF in the folder."""
     amc_path = Path(amc_path)
-    subject = amc_path.stem.split("_")[0]
-    tried = [amc_path.with_name(f"{subject}{suffix}") for suffix in (".asf", ".ASF")]
-    for candidate in tried:
-        if candidate.is_file():
-            return candidate
-    raise MotionFileNotFoundError(
+    folder = amc_path.parent
+    found = sorted(p for p in folder.iterdir() if p.suffix.lower() == ".asf" and p.is_file())
+    named = [p for p in found if amc_path.stem.startswith(p.stem)]
+    if named:
+        return max(named, key=lambda p: len(p.stem))
+    if len(found) == 1:
+        return found[0]
+    if found:
+        reason = f"none of the .asf files beside it ({shown(', '.join(p.name for p in found))}) fits"
+    else:
+        reason = "there is no .asf beside it"
+    raise SkeletonNotFoundError(
         amc_path,
-        f"no skeleton found (tried {', '.join(map(str, tried))}): pass skeleton= with the .asf path",
+        _literal(
+            f"no skeleton found: expected an .asf whose name starts '{shown(amc_path.stem)}', or the "
+            f"only .asf in the folder; {reason}. Pass the skeleton with "
+        )
+        + "{option}",
     )
+
+
+def _literal(text: str) -> str:
+    """``text`` safe inside a ``str.format`` template (file names may hold braces)."""
+    return text.replace("{", "{{").replace("}", "}}")
 
 
 def read_asf_amc(
@@ -316,8 +369,8 @@ def read_asf_amc(
         skeleton = read_asf(default_asf(amc_path) if skeleton is None else skeleton)
     if fps is None:
         rate = Decided(CMU_FPS, "default", "AMC stores no frame rate; CMU captures at 120 fps")
-    elif not 0 < fps < float("inf"):
-        raise OptionError(f"fps must be positive, got {fps}")
+    elif implausible_fps(fps):
+        raise OptionError(f"fps {implausible_fps(fps)}")
     else:
         rate = Decided(float(fps), "given")
     return RawMotion(
@@ -347,7 +400,7 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
         if missing:
             raise MotionFormatError(
                 path,
-                f"frame {frame_number} has no line for bone(s) {', '.join(missing)}: "
+                f"frame {frame_number} has no line for bone(s) {shown(', '.join(missing))}: "
                 "expected one line per bone with dof in every frame",
                 line=frame_line,
                 frame=frames - 1,
@@ -363,25 +416,25 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
         if frame is None and head.startswith(":"):
             angle = {":DEGREES": "deg", ":RADIANS": "rad"}.get(head.upper(), angle)
             continue
-        if len(tokens) == 1 and head.isdigit():
+        if len(tokens) == 1 and head.isascii() and head.isdigit():
             if frame is not None:
                 close_frame()
                 if int(head) != frame_number + 1:
                     raise MotionFormatError(
                         path,
-                        f"frame number {head} follows {frame_number}: expected {frame_number + 1}",
+                        f"frame number {shown(head)} follows {frame_number}: expected {frame_number + 1}",
                         line=line,
                     )
             frame, frame_line, frame_number = [None] * skel.n_joints, line, int(head)
             frames += 1
             continue
         if frame is None:
-            raise MotionFormatError(path, f"expected a frame number, found '{head}'", line=line)
+            raise MotionFormatError(path, f"expected a frame number, found '{shown(head)}'", line=line)
         slot = slots.get(head)
         if slot is None:
             raise MotionFormatError(
                 path,
-                f"bone '{head}' is not in the skeleton {asf.path}: "
+                f"bone '{shown(head)}' is not in the skeleton {asf.path}: "
                 "expected a bone of the ASF (wrong skeleton for this motion?)",
                 line=line,
             )
@@ -390,14 +443,14 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
             dofs = " ".join(skel.channels[joint]) or "none"
             raise MotionFormatError(
                 path,
-                f"bone '{head}' has {len(tokens) - 1} values: expected {count} ({dofs})",
+                f"bone '{shown(head)}' has {len(tokens) - 1} values: expected {count} ({dofs})",
                 line=line,
             )
         if frame[joint] is not None:
-            raise MotionFormatError(path, f"bone '{head}' appears twice in frame {frame_number}", line=line)
+            raise MotionFormatError(path, f"bone '{shown(head)}' appears twice in frame {frame_number}", line=line)
         frame[joint] = tokens[1:]
     if frame is None:
-        raise MotionFormatError(path, "no frames: expected a frame number after the header", line=len(lines))
+        raise MotionFormatError(path, "no frames: expected a frame number after the header", line=max(len(lines), 1))
     close_frame()
     try:
         values = np.array(tokens_out, dtype=np.float64).reshape(frames, skel.n_channels)
@@ -421,6 +474,6 @@ def _non_numeric(path: Path, lines: list[str]) -> MotionFormatError:
                 float(token)
             except ValueError:
                 return MotionFormatError(
-                    path, f"value {position} of bone '{name}' is '{token}': expected a number", line=line
+                    path, f"value {position} of bone '{shown(name)}' is '{shown(token)}': expected a number", line=line
                 )
-    return MotionFormatError(path, "the frame values could not be read as numbers", line=len(lines))
+    return MotionFormatError(path, "the frame values could not be read as numbers", line=max(len(lines), 1))

@@ -17,13 +17,16 @@ from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
 from motionscope.io.atomic import atomic_output
-from motionscope.io.raw import RawMotion
+from motionscope.io.raw import RawMotion, implausible_fps, shown
 from motionscope.kinematics import local_rotations, local_translations
 from motionscope.motion import Decided
 from motionscope.skeleton import CHANNEL_NAMES, POSITION_CHANNELS, Skeleton
 
 _HEADER_LINE = re.compile(rb"^[ \t]*(Frames|Frame[ \t]+Time)[ \t]*:[ \t]*(\S*)[ \t]*\r?$", re.I | re.M)
-_MOTION_LINE = re.compile(rb"^[ \t]*MOTION[ \t]*\r?$", re.M)
+_MOTION_LINE = re.compile(rb"^[ \t]*MOTION[ \t]*\r?$", re.I | re.M)
+_LONE_CR = re.compile(rb"\r(?!\n)")
+MAX_OFFSET = 1e6  # source units: no bone is a kilometre long in any unit a capture is stored in
+MAX_CHANNELS = 6
 _WHITESPACE = np.zeros(256, dtype=bool)
 _WHITESPACE[[9, 10, 11, 12, 13, 32]] = True
 
@@ -33,7 +36,7 @@ def read_bvh(path: str | os.PathLike[str]) -> RawMotion:
     path = Path(path)
     if not path.is_file():
         raise MotionFileNotFoundError(path, "no such file")
-    data = path.read_bytes()
+    data = _normalised(path.read_bytes())
     motion = _MOTION_LINE.search(data)
     if motion is None:
         lines = data.count(b"\n") + (not data.endswith(b"\n"))
@@ -53,18 +56,30 @@ def read_bvh(path: str | os.PathLike[str]) -> RawMotion:
     )
 
 
+def _normalised(data: bytes) -> bytes:
+    """The file's bytes as the parser reads them: without a UTF-8 byte-order mark, and with
+    old Mac CR-only line endings turned into LF (CRLF is read as it is)."""
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
+    if b"\r" in data and data.count(b"\r") != data.count(b"\r\n"):
+        data = _LONE_CR.sub(b"\n", data)
+    return data
+
+
 def _tokens(text: str) -> list[tuple[str, int]]:
     """Whitespace-separated tokens with their 1-based line numbers; braces stand alone."""
     tokens = []
-    for number, line in enumerate(text.splitlines(), start=1):
+    for number, line in enumerate(text.split("\n"), start=1):  # numbered as the bytes count lines
         for token in line.replace("{", " { ").replace("}", " } ").split():
             tokens.append((token, number))
     return tokens
 
 
 def _parse_hierarchy(path: Path, text: str) -> Skeleton:
+    """The joints, parents first, read with an explicit stack of open joints (no recursion,
+    so the depth of a hierarchy is not limited by Python's stack)."""
     tokens = _tokens(text)
-    last_line = max(len(text.splitlines()), 1)
+    last_line = max(text.rstrip("\n").count("\n") + 1, 1)
     position = 0
 
     def take(expected: str | None = None) -> tuple[str, int]:
@@ -76,7 +91,7 @@ def _parse_hierarchy(path: Path, text: str) -> Skeleton:
         token, line = tokens[position]
         position += 1
         if expected is not None and token.upper() != expected.upper():
-            raise MotionFormatError(path, f"expected '{expected}', found '{token}'", line=line)
+            raise MotionFormatError(path, f"expected '{expected}', found '{shown(token)}'", line=line)
         return token, line
 
     def peek() -> str:
@@ -91,11 +106,42 @@ def _parse_hierarchy(path: Path, text: str) -> Skeleton:
 
     def number(token: str, line: int, what: str) -> float:
         try:
-            return float(token)
+            value = float(token)
         except ValueError:
-            raise MotionFormatError(path, f"expected a number for {what}, found '{token}'", line=line) from None
+            raise MotionFormatError(path, f"expected a number for {what}, found '{shown(token)}'", line=line) from None
+        if not abs(value) <= MAX_OFFSET:
+            raise MotionFormatError(
+                path, f"{what} is {shown(token)}: expected a finite length of at most {MAX_OFFSET:g}", line=line
+            )
+        return value
 
-    def joint(parent: int, end_site: bool) -> None:
+    def channel_list(name: str) -> tuple[str, ...]:
+        _, line = take()
+        count_token, _ = take()
+        if not count_token.isdigit() or int(count_token) > MAX_CHANNELS:
+            raise MotionFormatError(
+                path,
+                f"CHANNELS of joint '{shown(name)}' is followed by '{shown(count_token)}': "
+                f"expected a channel count from 0 to {MAX_CHANNELS}",
+                line=line,
+            )
+        listed = tuple(take()[0] for _ in range(int(count_token)))
+        for channel in listed:
+            if channel not in CHANNEL_NAMES:
+                raise MotionFormatError(
+                    path,
+                    f"unknown channel '{shown(channel)}' of joint '{shown(name)}': expected one of "
+                    + ", ".join(CHANNEL_NAMES),
+                    line=line,
+                )
+        if len(set(listed)) < len(listed):
+            raise MotionFormatError(
+                path, f"joint '{shown(name)}' lists a channel twice: expected each at most once", line=line
+            )
+        return listed
+
+    def open_joint(parent: int, end_site: bool) -> int:
+        """Read a joint's name, '{', OFFSET and CHANNELS; return its index."""
         if end_site:
             name, line = f"{names[parent]}_end", tokens[position - 1][1]
             while name in seen:
@@ -108,54 +154,43 @@ def _parse_hierarchy(path: Path, text: str) -> Skeleton:
                 name += " " + take()[0]  # a name with spaces runs to the end of its line
             if name in seen:
                 raise MotionFormatError(
-                    path, f"duplicate joint name '{name}' (first at line {seen[name]})", line=line
+                    path, f"duplicate joint name '{shown(name)}' (first at line {seen[name]})", line=line
                 )
         seen[name] = line
-        index = len(names)
         names.append(name)
         parents.append(parent)
         end_sites.append(end_site)
         take("{")
         _, line = take("OFFSET")
         offsets.append([number(take()[0], line, "OFFSET") for _ in range(3)])
-        joint_channels: tuple[str, ...] = ()
-        if peek().upper() == "CHANNELS":
-            _, line = take()
-            count_token, _ = take()
-            count = int(number(count_token, line, "the channel count"))
-            joint_channels = tuple(take()[0] for _ in range(count))
-            for channel in joint_channels:
-                if channel not in CHANNEL_NAMES:
-                    raise MotionFormatError(
-                        path,
-                        f"unknown channel '{channel}' of joint '{name}': expected one of "
-                        + ", ".join(CHANNEL_NAMES),
-                        line=line,
-                    )
-        channels.append(joint_channels)
-        while True:
-            token, line = take()
-            upper = token.upper()
-            if upper == "}":
-                return
-            if upper == "JOINT":
-                joint(index, end_site=False)
-            elif upper == "END":
-                take("Site")
-                joint(index, end_site=True)
-            else:
-                raise MotionFormatError(
-                    path, f"expected JOINT, End Site or '}}' in joint '{name}', found '{token}'", line=line
-                )
+        channels.append(channel_list(name) if peek().upper() == "CHANNELS" else ())
+        return len(names) - 1
 
     take("HIERARCHY")
     take("ROOT")
-    joint(-1, end_site=False)
+    open_joints = [open_joint(-1, end_site=False)]
+    while open_joints:
+        token, line = take()
+        upper = token.upper()
+        if upper == "}":
+            open_joints.pop()
+        elif upper == "JOINT":
+            open_joints.append(open_joint(open_joints[-1], end_site=False))
+        elif upper == "END":
+            take("Site")
+            open_joints.append(open_joint(open_joints[-1], end_site=True))
+        else:
+            raise MotionFormatError(
+                path,
+                f"expected JOINT, End Site or '}}' in joint '{shown(names[open_joints[-1]])}', "
+                f"found '{shown(token)}'",
+                line=line,
+            )
     if position < len(tokens):
         token, line = tokens[position]
         if token.upper() == "ROOT":
             raise MotionFormatError(path, "a second ROOT: only one skeleton per file is supported", line=line)
-        raise MotionFormatError(path, f"unbalanced braces: '{token}' after the root joint closed", line=line)
+        raise MotionFormatError(path, f"unbalanced braces: '{shown(token)}' after the root joint closed", line=line)
     return Skeleton(
         names=tuple(names),
         parents=np.array(parents),
@@ -173,7 +208,7 @@ def _parse_motion_header(path: Path, data: bytes, start: int, motion_line: int) 
         match = _HEADER_LINE.search(data, position)
         blank = match is not None and not data[position : match.start()].strip()
         line = data.count(b"\n", 0, match.start() if match else position) + 1
-        if match is None or not blank or b" ".join(match.group(1).split()).decode().lower() != key:
+        if match is None or not blank or b" ".join(match.group(1).split()).decode("ascii").lower() != key:
             spelled = "Frames: N" if key == "frames" else "Frame Time: SECONDS"
             raise MotionFormatError(path, f"expected '{spelled}' after MOTION (line {motion_line})", line=line)
         found[key] = (match.group(2), line)
@@ -183,15 +218,22 @@ def _parse_motion_header(path: Path, data: bytes, start: int, motion_line: int) 
     try:
         frames = int(frames_text)
     except ValueError:
-        raise MotionFormatError(path, f"expected a whole number of frames, found '{frames_text.decode()}'", line=frames_line) from None
+        raise MotionFormatError(
+            path, f"expected a whole number of frames, found '{shown(frames_text)}'", line=frames_line
+        ) from None
     if frames <= 0:
         raise MotionFormatError(path, f"the file has {frames} frames: expected at least one", line=frames_line)
     try:
         frame_time = float(time_text)
     except ValueError:
-        raise MotionFormatError(path, f"expected a frame time in seconds, found '{time_text.decode()}'", line=time_line) from None
+        raise MotionFormatError(
+            path, f"expected a frame time in seconds, found '{shown(time_text)}'", line=time_line
+        ) from None
     if not frame_time > 0:
-        raise MotionFormatError(path, f"Frame Time must be positive seconds, found {time_text.decode()}", line=time_line)
+        raise MotionFormatError(path, f"Frame Time must be positive seconds, found {shown(time_text)}", line=time_line)
+    why = implausible_fps(1.0 / frame_time)
+    if why is not None:
+        raise MotionFormatError(path, f"Frame Time {shown(time_text)} s gives {why}", line=time_line)
     return frames, frame_time, position
 
 
@@ -201,6 +243,8 @@ def _parse_frames(path: Path, body: bytes, first_line: int, frames: int, n_chann
     Only when that fails or gives another shape is the block searched for the first bad row.
     """
     values = _read_rows_arrow(body, n_channels)
+    if values is None and not body.strip():
+        _raise_bad_rows(path, body, first_line, frames, n_channels)  # numpy would warn: no data
     if values is None:
         try:
             values = np.loadtxt(io.BytesIO(body), dtype=np.float64, comments=None, ndmin=2)
@@ -298,7 +342,7 @@ def _raise_non_numeric(path: Path, text: str, first_line: int) -> None:
                 float(token)
             except ValueError:
                 raise MotionFormatError(
-                    path, f"value {column} is '{token}': expected a number", line=first_line + offset
+                    path, f"value {column} is '{shown(token)}': expected a number", line=first_line + offset
                 ) from None
     raise MotionFormatError(path, "the MOTION block could not be read as numbers", line=first_line)
 
@@ -354,26 +398,35 @@ def write_bvh(
     skeleton, channel_values = bvh_layout(skeleton, np.asarray(channel_values, dtype=np.float64))
     with atomic_output(path) as out:
         out.write("HIERARCHY\n")
-        _write_joint(out, skeleton, 0, 0)
+        _write_hierarchy(out, skeleton)
         out.write(f"MOTION\nFrames: {channel_values.shape[0]}\nFrame Time: {1.0 / fps!r}\n")
         for row in channel_values.tolist():
             out.write(" ".join(map(repr, row)))
             out.write("\n")
 
 
-def _write_joint(out, skeleton: Skeleton, joint: int, depth: int) -> None:
-    pad = "\t" * depth
-    if skeleton.end_sites[joint]:
-        out.write(f"{pad}End Site\n")
-    else:
-        keyword = "ROOT" if joint == 0 else "JOINT"
-        out.write(f"{pad}{keyword} {skeleton.names[joint]}\n")
-    out.write(f"{pad}{{\n")
-    offset = " ".join(repr(float(v)) for v in skeleton.offsets[joint])
-    out.write(f"{pad}\tOFFSET {offset}\n")
-    if not skeleton.end_sites[joint]:
-        chans = skeleton.channels[joint]
-        out.write(f"{pad}\tCHANNELS {len(chans)} {' '.join(chans)}\n")
-    for child in skeleton.children(joint):
-        _write_joint(out, skeleton, child, depth + 1)
-    out.write(f"{pad}}}\n")
+def _write_hierarchy(out, skeleton: Skeleton) -> None:
+    """The joints depth-first from the root, with an explicit stack (any depth)."""
+    children: list[list[int]] = [[] for _ in range(skeleton.n_joints)]
+    for joint, parent in enumerate(skeleton.parents[1:].tolist(), start=1):
+        children[parent].append(joint)
+    pending: list[tuple[int, int]] = [(0, 0)]  # (joint, depth); a negative joint closes ~joint
+    while pending:
+        joint, depth = pending.pop()
+        pad = "\t" * depth
+        if joint < 0:
+            out.write(f"{pad}}}\n")
+            continue
+        if skeleton.end_sites[joint]:
+            out.write(f"{pad}End Site\n")
+        else:
+            keyword = "ROOT" if joint == 0 else "JOINT"
+            out.write(f"{pad}{keyword} {skeleton.names[joint]}\n")
+        out.write(f"{pad}{{\n")
+        offset = " ".join(repr(float(v)) for v in skeleton.offsets[joint])
+        out.write(f"{pad}\tOFFSET {offset}\n")
+        if not skeleton.end_sites[joint]:
+            chans = skeleton.channels[joint]
+            out.write(f"{pad}\tCHANNELS {len(chans)} {' '.join(chans)}\n")
+        pending.append((~joint, depth))
+        pending.extend((child, depth + 1) for child in reversed(children[joint]))

@@ -10,7 +10,9 @@ from pathlib import Path
 
 from motionscope.assemble import assemble
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
+from motionscope.io.asf_amc import SkeletonNeeded, read_asf_amc
 from motionscope.io.bvh import read_bvh
+from motionscope.io.raw import shown
 from motionscope.motion import Motion
 
 FORMATS = {".bvh": "BVH", ".amc": "ASF/AMC"}
@@ -29,34 +31,46 @@ def load(
 
     Args:
         path: a ``.bvh`` or ``.amc`` file.
-        skeleton: the ``.asf`` for an AMC (default: the one beside it named by its subject).
+        skeleton: the ``.asf`` for an AMC (default: the longest ``.asf`` beside it whose name
+            starts the AMC's, else the only one there).
         roles: role -> joint name overrides, or a TOML/JSON file of them.
         up: the source's up axis (``"+Y"``, ``"z"``, ...) instead of inferring it.
         units: the source's length unit (``"cm"``, ``"m"``, ``"mm"``, ``"in"``, ``"asf"``) or
             metres per unit, instead of inferring it.
-        fps: frames per second instead of the file's (AMC stores none: 120 by default).
+        fps: frames per second instead of the file's (AMC stores none: 120 by default);
+            0.01 to 10,000.
 
     Raises:
         MotionFileNotFoundError: the file (or its skeleton) does not exist.
-        MotionFormatError: the file is not what its type promises (file, line, expectation).
+        MotionFormatError: the file is not what its type promises (file, line, expectation);
+            ``SkeletonNeeded`` where an AMC's skeleton must be passed.
         RoleError: a role override names an unknown role or joint.
     """
     path = Path(path)
+    if path.is_dir():
+        raise MotionFormatError(path, f"is a folder: expected a motion file in it ({_known()})")
     if not path.is_file():
         raise MotionFileNotFoundError(path, "no such file")
     suffix = path.suffix.lower()
     if suffix == ".bvh":
         raw = read_bvh(path)
     elif suffix == ".amc":
-        from motionscope.io.asf_amc import read_asf_amc
-
         raw = read_asf_amc(path, skeleton=skeleton)
+    elif suffix == ".asf":
+        raise SkeletonNeeded(
+            path,
+            "an ASF is a skeleton, not a motion: expected the .amc motion as the file, with {option}",
+            str(path),
+        )
     else:
-        known = ", ".join(f"{s} ({name})" for s, name in FORMATS.items())
-        raise MotionFormatError(path, f"unknown file type '{suffix}': expected one of {known}")
+        raise MotionFormatError(path, f"unknown file type '{shown(suffix)}': expected one of {_known()}")
     if roles is not None and not isinstance(roles, Mapping):
         roles = read_roles_file(roles)
     return assemble(raw, up=up, units=units, roles=roles, fps=fps)
+
+
+def _known() -> str:
+    return ", ".join(f"{suffix} ({name})" for suffix, name in FORMATS.items())
 
 
 def read_roles_file(path: str | os.PathLike[str]) -> dict[str, str]:

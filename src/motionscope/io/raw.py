@@ -31,3 +31,23 @@ class RawMotion:
     format: str
     units: Decided[str] | None = None
     metres_per_unit: float | None = None
+
+
+FPS_RANGE = (0.01, 10_000.0)  # a frame per 100 s to 10 kHz: anything outside is not a capture rate
+SHOWN_CHARS = 40
+
+
+def shown(token: str | bytes) -> str:
+    """A token from a file as an error message quotes it: decoded, at most ``SHOWN_CHARS``
+    characters (then an ellipsis), so a 10 MB line never becomes a 10 MB message."""
+    if isinstance(token, bytes):
+        token = token[: SHOWN_CHARS * 4].decode("utf-8", errors="replace")
+    return token if len(token) <= SHOWN_CHARS else token[:SHOWN_CHARS] + "…"
+
+
+def implausible_fps(fps: float) -> str | None:
+    """Why ``fps`` cannot be a frame rate (not finite, or outside ``FPS_RANGE``), or None."""
+    low, high = FPS_RANGE
+    if fps != fps or not low <= fps <= high:
+        return f"{fps:g} fps: expected a finite frame rate from {low:g} to {high:g} fps"
+    return None
