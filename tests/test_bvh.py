@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -286,3 +288,146 @@ def test_the_command_line_shows_the_units_warning_as_one_line(data_dir):
         "motionscope: warning: units 'cm' make the body 0.268 m tall, outside the plausible 1.0-2.4 m; "
         "inferred from the body instead: 'asf', which gives 1.51 m"
     ]
+
+
+# --- what fuzzing the reader found: each a one-line error naming the line, or a plain read ---
+
+FRAME_TIME = b"Frame Time: 0.03333333333333333"
+
+
+@pytest.mark.parametrize(
+    "edit, line, expected",
+    [
+        (lambda b: b.replace(b"CHANNELS 3", b"CHANNELS inf", 1), 9, "CHANNELS of joint 'A' is followed by 'inf': expected a channel count from 0 to 6"),
+        (lambda b: b.replace(b"CHANNELS 3", b"CHANNELS nan", 1), 9, "followed by 'nan': expected a channel count"),
+        (lambda b: b.replace(b"CHANNELS 3", b"CHANNELS 99999999999999999999", 1), 9, "expected a channel count from 0 to 6"),
+        (lambda b: b.replace(b"CHANNELS 3 Z", b"CHANNELS 3 Zrotation Zrotation Z", 1), 9, "lists a channel twice"),
+        (lambda b: b.replace(b"Frames: 4", b"Frames: 4\xff"), 31, "expected a whole number of frames, found '4\ufffd'"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: 0.0\xe93"), 32, "expected a frame time in seconds, found '0.0\ufffd3'"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: inf"), 32, "Frame Time inf s gives 0 fps: expected a finite frame rate from 0.01 to 10000 fps"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: 1e-320"), 32, "Frame Time 1e-320 s gives inf fps: expected a finite"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: 1e308"), 32, "Frame Time 1e308 s gives 1e-308 fps: expected"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: nan"), 32, "Frame Time must be positive"),
+        (lambda b: b.replace(b"OFFSET 0 0 0", b"OFFSET nan 0 0"), 4, "OFFSET is nan: expected a finite length of at most 1e\\+06"),
+        (lambda b: b.replace(b"OFFSET 0 0 0", b"OFFSET 0 -inf 0"), 4, "OFFSET is -inf: expected a finite length"),
+        (lambda b: b.replace(b"OFFSET 0 0 0", b"OFFSET 0 0 1e308"), 4, "OFFSET is 1e308: expected a finite length"),
+    ],
+    ids=["channels-inf", "channels-nan", "channels-huge", "channel-twice", "frames-not-utf8", "frame-time-not-utf8",
+         "frame-time-inf", "frame-time-denormal", "frame-time-huge", "frame-time-nan", "offset-nan", "offset-inf",
+         "offset-huge"],
+)
+def test_fuzzed_headers_name_the_line(tmp_path, edit, line, expected):
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "fuzzed.bvh"
+    path.write_bytes(edit(text.encode()))
+    with pytest.raises(MotionFormatError, match=expected) as error:
+        motionscope.load(path)
+    assert str(error.value).startswith(f"{path} line {line}:"), str(error.value)
+
+
+def with_root_x(folder, frame: int, x: str):
+    """chain_bvh's 4 frames with the root's Xposition in ``frame`` set to ``x``."""
+    text, _ = chain_bvh("ZXY", frames=4)
+    lines = text.splitlines()
+    lines[FIRST_ROW + frame] = f"{x} " + lines[FIRST_ROW + frame].split(" ", 1)[1]
+    path = folder / f"root_x_{x}.bvh"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_a_root_position_beyond_reach_is_named_by_frame_and_joint(tmp_path):
+    path = with_root_x(tmp_path, 2, "1e308")
+    with pytest.raises(MotionFormatError) as error:
+        motionscope.load(path)
+    assert re.fullmatch(
+        rf"{re.escape(str(path))} frame 2: joint 'Hips' is at \(1e\+308, [-0-9.e+]+, [-0-9.e+]+\) source units: "
+        r"expected a finite position within 1e\+08 source units of the origin",
+        str(error.value),
+    ), str(error.value)
+    assert error.value.frame == 2
+    path = with_root_x(tmp_path, 1, "5e7")  # 50,000 km as metres: finite, but no capture
+    with pytest.warns(motionscope.UnitsWarning), pytest.raises(
+        MotionFormatError, match=r"frame 1: joint 'Hips' is at \(5e\+07, .*\) m: expected a finite position within 100000 m"
+    ):
+        motionscope.load(path, units="m")
+
+
+def test_given_fps_outside_a_capture_rate_is_refused(tmp_path):
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "ok.bvh"
+    path.write_text(text)
+    for fps in (float("inf"), float("nan"), 0.0, 1e-9, 1e5):
+        with pytest.raises(motionscope.errors.OptionError, match="expected a finite frame rate from 0.01 to 10000 fps"):
+            motionscope.load(path, fps=fps)
+    assert motionscope.load(path, fps=10_000).fps == 10_000
+
+
+def test_no_numpy_warning_before_the_error_of_a_motion_without_rows(tmp_path):
+    import warnings
+
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "empty.bvh"
+    path.write_text(text.split("Frame Time")[0] + "Frame Time: 0.1\n")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(MotionFormatError, match="truncated: 'Frames: 4' but only 0 rows"):
+            motionscope.load(path)
+
+
+def test_an_echoed_token_is_cut_to_forty_characters(tmp_path):
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "long.bvh"
+    path.write_text(text.replace("Zrotation", "Z" * 10**6, 1))
+    with pytest.raises(MotionFormatError) as error:
+        motionscope.load(path)
+    assert f"unknown channel '{'Z' * 40}…' of joint 'Hips'" in str(error.value)
+    assert len(str(error.value)) < 300 + len(str(path))
+
+
+@pytest.mark.parametrize(
+    "dialect",
+    [lambda t: "\ufeff" + t, lambda t: t.replace("\n", "\r"),
+     lambda t: t.replace("MOTION", "motion").replace("Frames:", "frames:").replace("Frame Time", "FRAME TIME"),
+     lambda t: t.replace("HIERARCHY", "hierarchy").replace("OFFSET", "offset").replace("End Site", "end site")],
+    ids=["bom", "cr-only", "lowercase-motion", "lowercase-hierarchy"],
+)
+def test_what_other_tools_write_is_read_the_same(tmp_path, dialect):
+    text, values = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "dialect.bvh"
+    path.write_bytes(dialect(text).encode())
+    raw = read_bvh(path)
+    np.testing.assert_array_equal(raw.channel_values, values)
+    assert raw.skeleton.names == read_bvh(_plain(tmp_path, text)).skeleton.names
+
+
+def _plain(folder, text: str):
+    path = folder / "plain.bvh"
+    path.write_text(text)
+    return path
+
+
+def deep_bvh(depth: int, step: float) -> str:
+    """A root and ``depth`` nested joints, each ``step`` above its parent, one frame at rest."""
+    lines = ["HIERARCHY", "ROOT J0", "{", "OFFSET 0 0 0", "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"]
+    for joint in range(1, depth + 1):
+        lines += [f"JOINT J{joint}", "{", f"OFFSET 0 {step!r} 0", "CHANNELS 3 Zrotation Xrotation Yrotation"]
+    lines += ["End Site", "{", f"OFFSET 0 {step!r} 0", "}"] + ["}"] * (depth + 1)
+    lines += ["MOTION", "Frames: 1", "Frame Time: 0.01", " ".join(["0"] * (6 + 3 * depth))]
+    return "\n".join(lines) + "\n"
+
+
+def test_a_thousand_nested_joints_load_and_write_back(tmp_path):
+    """Depth is not limited by Python's stack: 1,000 joints each 1.7 mm above the last make a
+    1.7 m column, read as metres (cm would give 1.7 cm), Y up turned to Z up."""
+    depth, step = 1000, 0.0017
+    path = tmp_path / "deep.bvh"
+    path.write_text(deep_bvh(depth, step))
+    motion = motionscope.load(path)
+    assert motion.skeleton.n_joints == depth + 2 and motion.source.units.value == "m"
+    np.testing.assert_allclose(motion.positions[0, :, 2], np.arange(depth + 2) * step, rtol=1e-9, atol=1e-12)
+    raw = read_bvh(path)
+    out = tmp_path / "again.bvh"
+    write_bvh(out, raw.skeleton, raw.channel_values, raw.fps.value)
+    again = read_bvh(out)
+    np.testing.assert_array_equal(again.skeleton.parents, raw.skeleton.parents)
+    np.testing.assert_array_equal(again.skeleton.offsets, raw.skeleton.offsets)

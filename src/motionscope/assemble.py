@@ -7,6 +7,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from motionscope.canonical import (
+    METRES_PER_UNIT,
     infer_units,
     infer_up_axis,
     parse_units,
@@ -39,10 +40,19 @@ def assemble(
     inferred; the motion's ``source`` records which way each was decided.
     """
     skeleton = raw.skeleton
+    if fps is not None:
+        if implausible_fps(fps):
+            raise OptionError(f"fps {implausible_fps(fps)}")
+        rate = Decided(float(fps), "given")
+    else:
+        rate = raw.fps
+        if implausible_fps(rate.value):
+            raise MotionFormatError(raw.path, f"the frame rate is {implausible_fps(rate.value)}")
     _check_finite(raw)
     with np.errstate(over="ignore", invalid="ignore"):  # an overflow is named below, by joint and frame
         source_positions, _ = forward_kinematics(skeleton, raw.channel_values, with_orientations=False)
-    _check_positions(raw, source_positions, 1.0, "source units")
+    # within MAX_POSITION_M in any unit inference may choose, so inference itself cannot overflow
+    _check_positions(raw, source_positions, 1.0, MAX_POSITION_M / min(METRES_PER_UNIT.values()), "source units")
     resolved = resolve_roles(skeleton, roles, source=raw.path)
 
     if up is not None:
@@ -59,16 +69,7 @@ def assemble(
     else:
         unit = infer_units(height)
         metres_per_unit = parse_units(unit.value)[1]
-    _check_positions(raw, source_positions, metres_per_unit, "m")
-    if fps is not None:
-        if implausible_fps(fps):
-            raise OptionError(f"fps {implausible_fps(fps)}")
-        rate = Decided(float(fps), "given")
-    else:
-        rate = raw.fps
-        if implausible_fps(rate.value):
-            raise MotionFormatError(raw.path, f"the frame rate is {implausible_fps(rate.value)}")
-
+    _check_positions(raw, source_positions, metres_per_unit, MAX_POSITION_M, "m")
     rotation = to_z_up(up_axis.value)
     positions = _turned(source_positions, rotation, metres_per_unit)
     return Motion(
@@ -105,20 +106,18 @@ def _check_finite(raw: RawMotion) -> None:
         )
 
 
-def _check_positions(raw: RawMotion, positions: np.ndarray, metres_per_unit: float, unit: str) -> None:
-    """Refuse a joint position that is not finite or lies beyond ``MAX_POSITION_M`` (in
-    ``unit``: source units for the first check, before the unit is known, then metres), naming
-    the first such frame and joint."""
-    limit = MAX_POSITION_M if unit == "m" else np.inf
+def _check_positions(raw: RawMotion, positions: np.ndarray, scale: float, limit: float, unit: str) -> None:
+    """Refuse a joint position (``positions * scale``, in ``unit``) that is not finite or lies
+    more than ``limit`` from the origin on an axis, naming the first such frame and joint."""
     with np.errstate(over="ignore", invalid="ignore"):
-        far = ~(np.abs(positions) * metres_per_unit <= limit)
+        far = ~(np.abs(positions) * scale <= limit)
     if far.any():
         frame, joint, _ = (int(i[0]) for i in np.nonzero(far))
-        value = positions[frame, joint] * metres_per_unit
+        value = "(" + ", ".join(f"{v:.4g}" for v in positions[frame, joint] * scale) + ")"
         raise MotionFormatError(
             raw.path,
-            f"joint '{shown(raw.skeleton.names[joint])}' is at {np.array2string(value, precision=3)} {unit}: "
-            f"expected a finite position within {MAX_POSITION_M:g} m",
+            f"joint '{shown(raw.skeleton.names[joint])}' is at {value} {unit}: "
+            f"expected a finite position within {limit:g} {unit} of the origin",
             frame=frame,
         )
 
