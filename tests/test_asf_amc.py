@@ -522,3 +522,70 @@ def test_an_asf_given_as_the_motion_says_to_pass_it_as_the_skeleton(cmu):
     with pytest.raises(MotionFormatError, match=r"02.asf: an ASF is a skeleton, not a motion: expected the "
                        r"\.amc motion as the file, with skeleton='.*02.asf'$"):  # fmt: skip
         motionscope.load(cmu / "02.asf")
+
+
+# --- what fuzzing the reader found ----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "old, new, expected",
+    [
+        ("length 2.52691", "length nan", "'length': expected 1 finite number"),
+        ("length 2.52691", "length inf", "'length': expected 1 finite number"),
+        ("length 2.52691", "length -2", "'length' is -2: expected a length of 0 or more"),
+        ("direction 0.655637 -0.713449 0.247245", "direction 0.655637 nan 0.247245", "'direction': expected 3 finite number"),
+        ("direction 0.655637 -0.713449 0.247245", "direction -inf 0 1", "'direction': expected 3 finite number"),
+        ("direction 0.655637 -0.713449 0.247245", "direction 1e308 0 1", "'direction': expected 3 finite number.* of at most 1e\\+06"),
+        ("length 0.45", "length inf", "'length': expected 1 finite number"),
+        ("length 0.45", "length 1e-320", "':units length': expected a positive finite number"),
+        ("position 0 0 0", "position nan 0 0", "'position': expected 3 finite number"),
+        ("orientation 0 0 0", "orientation 0 inf 0", "'orientation': expected 3 finite number"),
+    ],
+    ids=["length-nan", "length-inf", "length-negative", "direction-nan", "direction-inf", "direction-huge",
+         "units-length-inf", "units-length-denormal", "root-position-nan", "root-orientation-inf"],
+)
+def test_non_finite_or_absurd_geometry_is_refused_with_its_line(tmp_path, texts, old, new, expected):
+    asf, amc = texts
+    n = starting(asf, old)
+    asf[n - 1] = asf[n - 1].replace(old, new)
+    asf_path = write(tmp_path, "02.asf", asf)
+    with pytest.raises(MotionFormatError, match=expected) as caught:
+        read_asf_amc(write(tmp_path, "02_01.amc", amc))
+    assert str(caught.value).startswith(f"{asf_path} line {n}: ")
+
+
+def chain_asf(bones: int, length: float) -> tuple[str, str]:
+    """An ASF of ``bones`` bones chained straight up from the root (+Y), each ``length``
+    inches, and an AMC of one frame at rest."""
+    asf = [":version 1.10", ":name chain", ":units", "  length 1", "  angle deg", ":root",
+           "  order TX TY TZ RX RY RZ", "  axis XYZ", "  position 0 0 0", "  orientation 0 0 0", ":bonedata"]  # fmt: skip
+    for bone in range(1, bones + 1):
+        asf += ["  begin", f"    id {bone}", f"    name b{bone}", "    direction 0 1 0", f"    length {length!r}",
+                "    axis 0 0 0 XYZ", "    dof rx ry rz", "  end"]  # fmt: skip
+    asf += [":hierarchy", "  begin", "    root b1"] + [f"    b{b} b{b + 1}" for b in range(1, bones)] + ["  end"]
+    amc = [":FULLY-SPECIFIED", ":DEGREES", "1", "root 0 0 0 0 0 0"] + [f"b{b} 0 0 0" for b in range(1, bones + 1)]
+    return "\n".join(asf) + "\n", "\n".join(amc) + "\n"
+
+
+def test_1500_chained_bones_load(tmp_path):
+    """Depth is not limited by Python's stack (the fuzzer hit it at 950 through the CLI): 1,500
+    bones of 1.7 m / 1,500 make a column 1.7 m tall."""
+    bones, length = 1500, 1.7 / 0.0254 / 1500
+    asf, amc = chain_asf(bones, length)
+    (tmp_path / "chain.asf").write_text(asf)
+    (tmp_path / "chain_01.amc").write_text(amc)
+    import motionscope
+
+    motion = motionscope.load(tmp_path / "chain_01.amc")
+    assert motion.skeleton.n_joints == bones + 2  # root, the bones, the last one's end site
+    expected = np.concatenate(([0.0], np.arange(bones + 1) * length * 0.0254))
+    np.testing.assert_allclose(motion.positions[0, :, 2], expected, rtol=1e-9, atol=1e-12)
+
+
+def test_a_loop_in_the_hierarchy_is_named(tmp_path):
+    asf, amc = chain_asf(4, 10.0)
+    asf = asf.replace("    b3 b4\n", "    b3 b4\n    b4 b1\n").replace("    root b1\n", "")
+    (tmp_path / "chain.asf").write_text(asf)
+    (tmp_path / "chain_01.amc").write_text(amc)
+    with pytest.raises(MotionFormatError, match=r"bone 'b1' is not connected to the root: expected a chain"):
+        read_asf_amc(tmp_path / "chain_01.amc")
