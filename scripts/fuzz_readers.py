@@ -5,8 +5,9 @@ sorts every outcome: loaded with finite positions, the promised one-line ``Motio
 or a fault (any other exception, a warning, a non-finite position, a long or multi-line
 message), with one reproducer kept per kind of fault.
 
-    python scripts/fuzz_readers.py --examples 5000 --keep /tmp/fuzz-faults
+    PYTHONPATH=src:. python scripts/fuzz_readers.py --examples 5000 --keep /tmp/fuzz-faults
 
+Run from the checkout with its code on the path (``PYTHONPATH=src``), as the tests are.
 Deterministic for a given ``--examples``; exits 1 if any fault was found.
 """
 
@@ -19,16 +20,12 @@ import tempfile
 import warnings
 from pathlib import Path
 
+import numpy as np
 from hypothesis import given, settings
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(ROOT / "src"), str(ROOT)]
-
-import numpy as np  # noqa: E402
-
-import motionscope  # noqa: E402
-from motionscope.errors import MotionFormatError  # noqa: E402
-from tests.test_fuzz import AMC, ASF, BVH, FUZZ, MAX_MESSAGE, mutated  # noqa: E402
+import motionscope
+from motionscope.errors import MotionFormatError
+from tests.test_fuzz import AMC, ASF, BVH, FUZZ, MAX_MESSAGE, mutated
 
 
 def outcome(motion_file: Path) -> str:

@@ -453,7 +453,7 @@ def test_the_skeleton_is_found_as_users_name_it(data_dir, tmp_path, cmu):
     HDM_dg_*.amc, with HDM_bd.asf and HDM_bk.asf there too): the longest ASF whose name starts
     the AMC's is taken; in a folder with one ASF of another name, that one."""
     hdm05 = data_dir / "asf_amc/hdm05"
-    amc = sorted(hdm05.glob("HDM_dg_*.amc"))[0]
+    amc = min(hdm05.glob("HDM_dg_*.amc"))
     assert (hdm05 / "HDM_bd.asf").is_file() and (hdm05 / "HDM_bk.asf").is_file()
     found = read_asf_amc(amc)
     given = read_asf_amc(amc, skeleton=hdm05 / "HDM_dg.asf")
@@ -501,7 +501,7 @@ def test_frame_rate_default_and_override(cmu):
 def test_the_command_line_finds_hdm05_skeletons_and_names_its_option(data_dir, tmp_path, cmu):
     from tests.command import motionscope, one_line_error
 
-    amc = sorted((data_dir / "asf_amc/hdm05").glob("HDM_dg_*.amc"))[0]
+    amc = min((data_dir / "asf_amc/hdm05").glob("HDM_dg_*.amc"))
     found = motionscope("info", amc, "--json")
     assert found.returncode == 0, found.stderr
     assert '"format": "asf/amc"' in found.stdout
@@ -589,3 +589,11 @@ def test_a_loop_in_the_hierarchy_is_named(tmp_path):
     (tmp_path / "chain_01.amc").write_text(amc)
     with pytest.raises(MotionFormatError, match=r"bone 'b1' is not connected to the root: expected a chain"):
         read_asf_amc(tmp_path / "chain_01.amc")
+
+
+def test_a_frame_number_of_thousands_of_digits_is_refused(tmp_path, texts):
+    """Found by fuzzing: int() refuses strings past 4,300 digits with a ValueError of its own."""
+    asf, amc = texts
+    n = line_number(amc, "2")
+    amc[n - 1] = "2" * 5000
+    expect_error(amc_with(tmp_path, asf, amc), n, "frame number " + "2" * 40 + "…", "at most 18 digits")

@@ -285,8 +285,10 @@ def test_the_command_line_shows_the_units_warning_as_one_line(data_dir):
     result = command("info", data_dir / "bvh/cmu/01_01.bvh", "--units", "cm", "--json")
     assert result.returncode == 0, result.stderr
     assert result.stderr.splitlines() == [
-        "motionscope: warning: units 'cm' make the body 0.268 m tall, outside the plausible 1.0-2.4 m; "
-        "inferred from the body instead: 'asf', which gives 1.51 m"
+        (
+            "motionscope: warning: units 'cm' make the body 0.268 m tall, outside the plausible 1.0-2.4 m; "
+            "inferred from the body instead: 'asf', which gives 1.51 m"
+        )
     ]
 
 
@@ -431,3 +433,12 @@ def test_a_thousand_nested_joints_load_and_write_back(tmp_path):
     again = read_bvh(out)
     np.testing.assert_array_equal(again.skeleton.parents, raw.skeleton.parents)
     np.testing.assert_array_equal(again.skeleton.offsets, raw.skeleton.offsets)
+
+
+def test_a_channel_count_of_thousands_of_digits_is_refused(tmp_path):
+    """Found by fuzzing: int() refuses strings past 4,300 digits with a ValueError of its own."""
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "digits.bvh"
+    path.write_text(text.replace("CHANNELS 3", "CHANNELS " + "3" * 5000, 1))
+    with pytest.raises(MotionFormatError, match=r"line 9: CHANNELS of joint 'A' is followed by '3{40}…': expected a channel count from 0 to 6"):
+        motionscope.load(path)

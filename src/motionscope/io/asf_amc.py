@@ -417,6 +417,8 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
             angle = {":DEGREES": "deg", ":RADIANS": "rad"}.get(head.upper(), angle)
             continue
         if len(tokens) == 1 and head.isascii() and head.isdigit():
+            if len(head) > 18:  # int() would refuse past 4,300 digits
+                raise MotionFormatError(path, f"frame number {shown(head)}: expected at most 18 digits", line=line)
             if frame is not None:
                 close_frame()
                 if int(head) != frame_number + 1:

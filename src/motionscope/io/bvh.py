@@ -27,6 +27,7 @@ _MOTION_LINE = re.compile(rb"^[ \t]*MOTION[ \t]*\r?$", re.I | re.M)
 _LONE_CR = re.compile(rb"\r(?!\n)")
 MAX_OFFSET = 1e6  # source units: no bone is a kilometre long in any unit a capture is stored in
 MAX_CHANNELS = 6
+_CHANNEL_COUNTS = tuple(str(count) for count in range(MAX_CHANNELS + 1))
 _WHITESPACE = np.zeros(256, dtype=bool)
 _WHITESPACE[[9, 10, 11, 12, 13, 32]] = True
 
@@ -118,14 +119,14 @@ def _parse_hierarchy(path: Path, text: str) -> Skeleton:
     def channel_list(name: str) -> tuple[str, ...]:
         _, line = take()
         count_token, _ = take()
-        if not count_token.isdigit() or int(count_token) > MAX_CHANNELS:
+        if count_token not in _CHANNEL_COUNTS:
             raise MotionFormatError(
                 path,
                 f"CHANNELS of joint '{shown(name)}' is followed by '{shown(count_token)}': "
                 f"expected a channel count from 0 to {MAX_CHANNELS}",
                 line=line,
             )
-        listed = tuple(take()[0] for _ in range(int(count_token)))
+        listed = tuple(take()[0] for _ in range(_CHANNEL_COUNTS.index(count_token)))
         for channel in listed:
             if channel not in CHANNEL_NAMES:
                 raise MotionFormatError(

@@ -48,6 +48,6 @@ def shown(token: str | bytes) -> str:
 def implausible_fps(fps: float) -> str | None:
     """Why ``fps`` cannot be a frame rate (not finite, or outside ``FPS_RANGE``), or None."""
     low, high = FPS_RANGE
-    if fps != fps or not low <= fps <= high:
+    if not low <= fps <= high:  # NaN compares false, so it is refused too
         return f"{fps:g} fps: expected a finite frame rate from {low:g} to {high:g} fps"
     return None
