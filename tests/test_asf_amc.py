@@ -597,3 +597,19 @@ def test_a_frame_number_of_thousands_of_digits_is_refused(tmp_path, texts):
     n = line_number(amc, "2")
     amc[n - 1] = "2" * 5000
     expect_error(amc_with(tmp_path, asf, amc), n, "frame number " + "2" * 40 + "…", "at most 18 digits")
+
+
+def test_radians_too_large_for_degrees_are_named_without_a_numpy_warning(tmp_path, texts):
+    """Found by review: 1e307 rad overflowed in the conversion with a RuntimeWarning."""
+    import warnings
+
+    import motionscope
+
+    asf, amc = texts
+    amc = [":RADIANS" if line.startswith(":DEGREES") else line for line in amc]
+    amc[starting(amc, "lfemur ") - 1] = "lfemur 1e307 0 0"
+    path = amc_with(tmp_path, asf, amc)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(MotionFormatError, match=r"frame 0: Xrotation of joint 'lfemur' is inf: expected a finite number"):
+            motionscope.load(path)

@@ -188,7 +188,12 @@ def _huge_token(draw, text: bytes) -> bytes:
     return text[:at] + draw(st.sampled_from([b"x", b"9", b"{", b"Zrotation "])) * 100_000 + text[at:]
 
 
-MUTATIONS = [_truncate, _flip_byte, _insert_bytes, _lines, _number, _number, _keyword_case, _encoding, _huge_token]
+def _angle_unit(draw, text: bytes) -> bytes:
+    """Angles read as radians (AMC ``:RADIANS``, ASF ``angle rad``), so values are converted."""
+    return text.replace(b":DEGREES", b":RADIANS").replace(b"angle deg", b"angle rad")
+
+
+MUTATIONS = [_angle_unit, _truncate, _flip_byte, _insert_bytes, _lines, _number, _number, _keyword_case, _encoding, _huge_token]
 
 
 # ---------------------------------------------------------------- the promise

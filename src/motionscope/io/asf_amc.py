@@ -461,7 +461,8 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
     if angle == "rad":
         layout = [c for chans in skel.channels for c in chans]
         rotations = [i for i, c in enumerate(layout) if c in ROTATION_CHANNELS]
-        values[:, rotations] = np.degrees(values[:, rotations])
+        with np.errstate(over="ignore"):  # a value past 1.7e306 rad becomes inf, named by assemble
+            values[:, rotations] = np.degrees(values[:, rotations])
     return values
 
 
