@@ -266,13 +266,16 @@ def _skeleton(
 
     pending: list[tuple[_Bone, int, np.ndarray]] = [(root, -1, root_position)]
     while pending:  # an explicit stack, so the depth of a skeleton is not limited by Python's
-        bone, parent, offset = pending.pop()
+        bone, above, offset = pending.pop()
         if bone is root:  # fixed-axis rotations in the order the root's order line lists them
             fixed = "".join(d[1].upper() for d in bone.dofs if d[0] == "r")
         else:  # in the order of the bone's axis token, for the dofs it has
             fixed = "".join(a for a in bone.axis_order if f"r{a.lower()}" in bone.dofs)
-        joint = add(bone.name, parent, offset, bone.dofs, fixed[::-1], bone.frame(degrees))
-        end = np.zeros(3) if bone is root else bone.direction * bone.length
+        joint = add(bone.name, above, offset, bone.dofs, fixed[::-1], bone.frame(degrees))
+        if bone is root or bone.direction is None or bone.length is None:  # bones have both ('end')
+            end = np.zeros(3)
+        else:
+            end = bone.direction * bone.length
         kids = children.get(bone.name, [])
         if bone is not root and not kids:
             add(f"{bone.name}_end", joint, end, (), "", np.eye(3), end_site=True)
@@ -303,12 +306,12 @@ class SkeletonNeeded(MotionFormatError):
     ``on_command_line()`` gives the same error spelled for the CLI (``--skeleton``)."""
 
     def __init__(self, path: str | os.PathLike[str], template: str, asf: str = "SKELETON.asf", *, cli: bool = False) -> None:
-        self.template, self.asf = template, asf
+        self.given, self.template, self.asf = path, template, asf
         option = f"--skeleton {asf}" if cli else f"skeleton='{asf}'"
         super().__init__(path, template.format(option=option))
 
     def on_command_line(self) -> SkeletonNeeded:
-        return type(self)(self.path, self.template, self.asf, cli=True)
+        return type(self)(self.given, self.template, self.asf, cli=True)
 
 
 class SkeletonNotFoundError(SkeletonNeeded, MotionFileNotFoundError):
@@ -395,8 +398,8 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
     frame: list[list[str] | None] | None = None
     frame_line = frame_number = frames = 0
 
-    def close_frame() -> None:
-        missing = [skel.names[j] for j in moving if frame[j] is None]
+    def close_frame(bone_values: list[list[str] | None]) -> None:
+        missing = [skel.names[j] for j in moving if bone_values[j] is None]
         if missing:
             raise MotionFormatError(
                 path,
@@ -406,7 +409,7 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
                 frame=frames - 1,
             )
         for j in moving:
-            tokens_out.extend(frame[j])
+            tokens_out.extend(bone_values[j] or ())
 
     for line, text in enumerate(lines, start=1):
         tokens = text.split()
@@ -420,7 +423,7 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
             if len(head) > 18:  # int() would refuse past 4,300 digits
                 raise MotionFormatError(path, f"frame number {shown(head)}: expected at most 18 digits", line=line)
             if frame is not None:
-                close_frame()
+                close_frame(frame)
                 if int(head) != frame_number + 1:
                     raise MotionFormatError(
                         path,
@@ -453,7 +456,7 @@ def _read_amc(path: Path, asf: AsfSkeleton) -> np.ndarray:
         frame[joint] = tokens[1:]
     if frame is None:
         raise MotionFormatError(path, "no frames: expected a frame number after the header", line=max(len(lines), 1))
-    close_frame()
+    close_frame(frame)
     try:
         values = np.array(tokens_out, dtype=np.float64).reshape(frames, skel.n_channels)
     except ValueError:

@@ -11,6 +11,7 @@ import io
 import os
 import re
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -304,7 +305,7 @@ def _block_size(length: int) -> int:
     return max(1 << 20, length // (os.cpu_count() or 1) + 1)
 
 
-def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> None:
+def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> NoReturn:
     """Name the first row that is missing, extra, of the wrong length or not numeric."""
     raw = np.frombuffer(body, dtype=np.uint8)
     space = _WHITESPACE[raw]
@@ -335,7 +336,7 @@ def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_cha
     _raise_non_numeric(path, body.decode("ascii", errors="replace"), first_line)
 
 
-def _raise_non_numeric(path: Path, text: str, first_line: int) -> None:
+def _raise_non_numeric(path: Path, text: str, first_line: int) -> NoReturn:
     """Find the first value that is not a number (only on the error path)."""
     for offset, line in enumerate(text.splitlines()):
         for column, token in enumerate(line.split(), start=1):
