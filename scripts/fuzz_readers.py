@@ -1,7 +1,7 @@
 """Fuzz the readers at length and tally what happens (the long run before a release).
 
 Uses the mutations of ``tests/test_fuzz.py`` on its small valid BVH and ASF/AMC files and
-sorts every outcome: loaded with finite positions, the promised one-line ``MotionFormatError``,
+sorts every outcome: loaded with finite positions, the promised one-line ``MotionscopeError``,
 or a fault (any other exception, a warning, a non-finite position, a long or multi-line
 message), with one reproducer kept per kind of fault.
 
@@ -24,7 +24,7 @@ import numpy as np
 from hypothesis import given, settings
 
 import motionscope
-from motionscope.errors import MotionFormatError
+from motionscope.errors import MotionscopeError
 from tests.test_fuzz import AMC, ASF, BVH, FUZZ, MAX_MESSAGE, mutated
 
 
@@ -34,9 +34,9 @@ def outcome(motion_file: Path) -> str:
         warnings.simplefilter("error")
         try:
             motion = motionscope.load(motion_file)
-        except MotionFormatError as error:
+        except MotionscopeError as error:
             message = str(error)
-            if "\n" in message or len(message) > len(str(error.path)) + MAX_MESSAGE:
+            if "\n" in message or len(message) > len(str(getattr(error, "path", ""))) + MAX_MESSAGE:
                 return "fault: a message on several lines or quoting a whole long token"
             return "error"
         except (Exception, RecursionError) as error:  # noqa: BLE001 - a fault is what we count

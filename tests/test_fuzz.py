@@ -1,6 +1,6 @@
 """Fuzzing the readers: a mutated BVH or ASF/AMC either loads as a motion whose every position
-is finite, or fails with a ``MotionFormatError`` of one line, never another exception, a
-warning or a traceback.
+is finite, or fails with one line of the project's error family (``MotionscopeError``; a
+reader's is a ``MotionFormatError``), never another exception, a warning or a traceback.
 
 The mutations are those that found the readers' faults: truncations, flipped and inserted
 bytes, deleted and repeated lines, wrong counts, non-finite and absurd numbers, keywords in
@@ -26,7 +26,7 @@ from typer.testing import CliRunner
 import motionscope
 from motionscope.cli import app
 from motionscope.demo import skeleton as demo_skeleton
-from motionscope.errors import MotionFormatError
+from motionscope.errors import MotionscopeError
 from motionscope.io.bvh import write_bvh
 
 EXAMPLES = int(os.environ.get("MOTIONSCOPE_FUZZ_EXAMPLES", "300"))
@@ -200,14 +200,14 @@ MUTATIONS = [_angle_unit, _truncate, _flip_byte, _insert_bytes, _lines, _number,
 
 
 def loads_or_fails_clearly(path: Path, **options) -> None:
-    """``load`` returns finite positions, or raises one MotionFormatError line; no warning."""
+    """``load`` returns finite positions, or raises one MotionscopeError line; no warning."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a numpy or scipy warning becomes a failure here
         try:
             motion = motionscope.load(path, **options)
-        except MotionFormatError as error:
+        except MotionscopeError as error:
             message = str(error)
-            if "\n" in message or len(message) > len(str(error.path)) + MAX_MESSAGE:
+            if "\n" in message or len(message) > len(str(getattr(error, "path", ""))) + MAX_MESSAGE:
                 pytest.fail(f"not one short line ({len(message)} characters): {message[:300]}")
             return
     if not np.isfinite(motion.positions).all():

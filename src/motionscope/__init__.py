@@ -11,8 +11,15 @@ References cited in the modules:
 """
 
 from motionscope.canonical import UnitsWarning
-from motionscope.errors import MotionFileNotFoundError, MotionFormatError, RoleError
-from motionscope.io.load import load
+from motionscope.errors import (
+    MotionFileNotFoundError,
+    MotionFormatError,
+    MotionscopeError,
+    MotionscopeWarning,
+    OptionError,
+    RoleError,
+)
+from motionscope.io import load, save
 from motionscope.motion import Decided, Motion, SourceInfo
 from motionscope.skeleton import Skeleton
 
@@ -21,10 +28,15 @@ __all__ = [
     "Motion",
     "MotionFileNotFoundError",
     "MotionFormatError",
+    "MotionscopeError",
+    "MotionscopeWarning",
+    "OptionError",
     "RoleError",
     "Skeleton",
     "SourceInfo",
     "UnitsWarning",
+    "UnitsWarning",
     "load",
+    "save",
 ]
 __version__ = "0.1.0"

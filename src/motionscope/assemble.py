@@ -16,10 +16,10 @@ from motionscope.canonical import (
     to_z_up,
     warn_if_implausible,
 )
+from motionscope.channels import global_poses
 from motionscope.errors import MotionFormatError, OptionError
-from motionscope.io.raw import RawMotion, implausible_fps, shown
-from motionscope.kinematics import forward_kinematics
 from motionscope.motion import Decided, Motion, SourceInfo
+from motionscope.raw import RawMotion, implausible_fps, shown
 from motionscope.roles import resolve_roles
 
 MAX_POSITION_M = 1e5  # 100 km from the origin: no capture volume is larger
@@ -50,7 +50,7 @@ def assemble(
             raise MotionFormatError(raw.path, f"the frame rate is {implausible_fps(rate.value)}")
     _check_finite(raw)
     with np.errstate(over="ignore", invalid="ignore"):  # an overflow is named below, by joint and frame
-        source_positions, _ = forward_kinematics(skeleton, raw.channel_values, with_orientations=False)
+        source_positions, _ = global_poses(skeleton, raw.channel_values, with_orientations=False)
     # within MAX_POSITION_M in any unit inference may choose, so inference itself cannot overflow
     _check_positions(raw, source_positions, 1.0, MAX_POSITION_M / min(METRES_PER_UNIT.values()), "source units")
     resolved = resolve_roles(skeleton, roles, source=raw.path)

@@ -19,10 +19,10 @@ import warnings
 
 import numpy as np
 
-from motionscope.errors import OptionError, RoleError
+from motionscope.errors import MotionscopeWarning, OptionError, RoleError
 from motionscope.motion import Decided
-from motionscope.skeleton import Skeleton
 from motionscope.roles import Roles
+from motionscope.skeleton import Skeleton
 
 UP_AXES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")
 
@@ -121,22 +121,22 @@ def standing_height(positions: np.ndarray, skeleton: Skeleton, roles: Roles, up_
         for hip, knee, ankle in legs
     ])
     sole = np.mean([
-        np.median(up[:, ankle] - up[:, _below(skeleton, ankle)].min(axis=1)) for _, _, ankle in legs
+        np.median(up[:, ankle] - up[:, _descendants(skeleton, ankle)].min(axis=1)) for _, _, ankle in legs
     ])
     height = trunk + leg + sole
-    above = _below(skeleton, head)[1:]
+    above = _descendants(skeleton, head)[1:]
     crown = np.percentile(distance(positions[:, above], positions[:, [head]]).max(axis=1), 95) if above else 0.0
     if crown < HEAD_TOP_MIN_SHARE * height:
         return float(height / HEAD_JOINT_SHARE)
     return float(height + crown)
 
 
-def _below(skeleton: Skeleton, joint: int) -> list[int]:
-    """``joint`` and all its descendants."""
+def _descendants(skeleton: Skeleton, joint: int) -> list[int]:
+    """``joint`` and all its descendants, ``joint`` first."""
     return [joint] + [j for j in range(skeleton.n_joints) if joint in skeleton.ancestors(j)]
 
 
-class UnitsWarning(UserWarning):
+class UnitsWarning(MotionscopeWarning):
     """A length unit the user gave makes the body an implausible human height."""
 
 

@@ -1,16 +1,19 @@
 """The ``motionscope`` command: a thin face over the Python API.
 
-Every command that reads a motion takes the options of ``motionscope.load``. A file that cannot
-be read, or an option that cannot be used, ends the command with a one-line message on stderr
-and exit status 2.
+Every command that reads a motion takes the options of ``motionscope.load``. Each command
+parses its options, calls one function of the Python API and prints what it returned. A file
+that cannot be read, or an option that cannot be used (any ``MotionscopeError``), ends the
+command with a one-line message on stderr and exit status 2; a warning is one line too. Any
+other exception is a fault of motionscope's: one line, exit status 1, and the traceback only
+with ``MOTIONSCOPE_DEBUG=1``.
 """
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import inspect
 import json
+import os
 import typing
 import warnings
 from pathlib import Path
@@ -20,12 +23,11 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from motionscope.canonical import UnitsWarning
-from motionscope.errors import MotionFormatError, OptionError, RoleError
+from motionscope.errors import MotionscopeError, OptionError
+from motionscope.io import load, save
 from motionscope.io.asf_amc import SkeletonNeeded
-from motionscope.io.bvh import write_bvh
-from motionscope.io.load import load
-from motionscope.io.table import position_table, write_table
+from motionscope.io.save import save_format
+from motionscope.io.table import write_table
 from motionscope.motion import Motion
 from motionscope.summary import motion_info
 
@@ -51,38 +53,39 @@ FpsOption = Annotated[float | None, typer.Option("--fps", help="Frames per secon
 
 
 def user_errors(command):
-    """Turn errors a user can act on into one line on stderr and exit status 2."""
+    """Turn errors a user can act on into one line on stderr and exit status 2, warnings into
+    one line each, and any other exception into one line and exit status 1."""
 
     @functools.wraps(command)
     def run(*args, **kwargs):
-        try:
-            with _one_line_warnings():
+        with warnings.catch_warnings():
+            warnings.simplefilter("default")
+            warnings.showwarning = _one_line_warning
+            try:
                 return command(*args, **kwargs)
-        except (MotionFormatError, RoleError, OptionError, OSError) as error:
-            if isinstance(error, SkeletonNeeded):
-                error = error.on_command_line()
-            typer.echo(f"motionscope: error: {error}", err=True)
-            raise typer.Exit(2) from None
+            except (typer.Exit, typer.Abort, typer.BadParameter):
+                raise
+            except (MotionscopeError, OSError) as error:
+                if isinstance(error, SkeletonNeeded):  # name the option, not the Python argument
+                    error = error.on_command_line()
+                typer.echo(f"motionscope: error: {error}", err=True)
+                raise typer.Exit(2) from None
+            except Exception as error:  # a fault of ours: one line, not a traceback
+                if os.environ.get("MOTIONSCOPE_DEBUG"):
+                    raise
+                typer.echo(
+                    f"motionscope: internal error: {type(error).__name__}: {error} "
+                    "(please report it; MOTIONSCOPE_DEBUG=1 shows the traceback)",
+                    err=True,
+                )
+                raise typer.Exit(1) from None
 
     return run
 
 
-@contextlib.contextmanager
-def _one_line_warnings():
-    """Within it, a motionscope warning (``UnitsWarning``) is one line on stderr, each time it
-    is issued; other warnings show as Python shows them."""
-    with warnings.catch_warnings():
-        python_way = warnings.showwarning
-
-        def show(message, category, filename, lineno, file=None, line=None) -> None:
-            if issubclass(category, UnitsWarning):
-                typer.echo(f"motionscope: warning: {message}", err=True)
-            else:
-                python_way(message, category, filename, lineno, file, line)
-
-        warnings.simplefilter("always", UnitsWarning)
-        warnings.showwarning = show
-        yield
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as one line on stderr: ``motionscope: warning: ...``."""
+    typer.echo(f"motionscope: warning: {message}", err=True)
 
 
 LOAD_OPTIONS = {"skeleton": SkeletonOption, "roles": RolesOption, "up": UpOption, "units": UnitsOption, "fps": FpsOption}
@@ -163,15 +166,8 @@ def export(
     load_options: dict | None = None,
 ) -> None:
     """Global joint positions (metres, Z up) per frame as CSV or Parquet, or the motion as BVH."""
-    suffix = output.suffix.lower()
-    if suffix not in (".csv", ".parquet", ".bvh"):
-        raise OptionError(f"{output}: expected an output ending in .csv, .parquet, .bvh")
-    motion = load(path, **load_options)
-    if suffix == ".bvh":
-        write_bvh(output, motion.skeleton, motion.channel_values, motion.fps)
-    else:
-        write_table(output, *position_table(motion))
-    typer.echo(f"wrote {output}")
+    save_format(output)  # a wrong suffix is refused before the take is read
+    typer.echo(f"wrote {save(load(path, **load_options), output)}")
 
 
 @app.command()
@@ -249,7 +245,7 @@ def _segments(motion: Motion, text: str | None, method: str) -> list[tuple[int, 
 
         return extract_keyframes(motion, method).segments()
     ranges = [parse_frames(part, "--segments") for part in text.split(",")]
-    return [(start or 0, motion.frames if stop is None else stop) for start, stop in ranges]
+    return [(start or 0, motion.n_frames if stop is None else stop) for start, stop in ranges]
 
 
 @app.command()
@@ -326,12 +322,12 @@ def parse_frames(text: str | None, option: str = "--frames") -> tuple[int | None
     if text is None:
         return None
     start, colon, stop = text.partition(":")
-    try:
-        if not colon:
-            raise ValueError
-        return (int(start) if start.strip() else None, int(stop) if stop.strip() else None)
-    except ValueError:
-        raise OptionError(f"{option} {text}: expected START:STOP, e.g. 120:480") from None
+    if colon:
+        try:
+            return (int(start) if start.strip() else None, int(stop) if stop.strip() else None)
+        except ValueError:
+            pass
+    raise OptionError(f"{option} {text}: expected START:STOP, e.g. 120:480")
 
 
 @app.command()
@@ -364,24 +360,13 @@ def demo(
     open_page: Annotated[bool, typer.Option("--open", help="Open the viewer in the default browser.")] = False,
 ) -> None:
     """Write the built-in demo routine (a radio-calisthenics-like take), its figures and viewer."""
-    from motionscope.demo import routine, write_demo
-    from motionscope.viewer import write_viewer
-    from motionscope.figures import KINDS, save_figure
-    from motionscope.figures import plot as draw
+    from motionscope.demo import write_demo
 
-    bvh = write_demo(output)
-    typer.echo(f"wrote {bvh}")
-    motion, truth = routine()
-    first_stretch = (truth.movements[0].start, truth.movements[1].stop)  # one raise and lowering
-    windows = {"directions": first_stretch, "facing": first_stretch}
-    for kind in KINDS:
-        figure = save_figure(draw(motion, kind, frames=windows.get(kind)), output / f"demo-{kind}.png")
-        typer.echo(f"wrote {figure}")
-    recorded = load(bvh)
-    page = write_viewer(recorded, output / "demo.html")
-    typer.echo(f"wrote {page}")
-    print_info(motion_info(recorded), Console())
-    show(page, open_page)
+    written = write_demo(output)
+    for written_path in written.paths:
+        typer.echo(f"wrote {written_path}")
+    print_info(motion_info(written.motion), Console())
+    show(written.viewer, open_page)
 
 
 def main() -> None:

@@ -12,8 +12,8 @@ from motionscope.assemble import assemble
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
 from motionscope.io.asf_amc import SkeletonNeeded, read_asf_amc
 from motionscope.io.bvh import read_bvh
-from motionscope.io.raw import shown
 from motionscope.motion import Motion
+from motionscope.raw import shown
 
 FORMATS = {".bvh": "BVH", ".amc": "ASF/AMC"}
 
