@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -90,7 +92,8 @@ def test_role_override_and_missing_role_error(data_dir):
 def test_overrides_of_up_units_and_fps(data_dir):
     path = data_dir / "bvh/bandai-1/dataset-1_bow_active_001.bvh"
     inferred = motionscope.load(path)
-    given = motionscope.load(path, up="y", units="mm", fps=60)
+    with pytest.warns(motionscope.UnitsWarning, match=r"'mm' make the body 0.156 m tall.*'cm', which gives 1.56 m"):
+        given = motionscope.load(path, up="y", units="mm", fps=60)
     assert given.source.up_axis.how == given.source.units.how == given.source.fps.how == "given"
     assert given.fps == 60 and given.duration_s == pytest.approx(inferred.duration_s / 2, rel=1e-5)
     np.testing.assert_allclose(given.positions * 10, inferred.positions, atol=1e-12)
@@ -245,3 +248,197 @@ def test_a_joint_name_with_spaces_runs_to_the_end_of_its_line(tmp_path):
     again = motionscope.load(tmp_path / "again.bvh")
     assert again.skeleton.names == motion.skeleton.names
     np.testing.assert_allclose(again.channel_values, values, atol=1e-6)
+
+
+def test_a_folder_is_named_as_a_folder_with_what_to_pass(data_dir):
+    folder = data_dir / "bvh/cmu"
+    with pytest.raises(MotionFormatError) as caught:
+        motionscope.load(folder)
+    assert str(caught.value) == f"{folder}: is a folder: expected a motion file in it (.bvh (BVH), .amc (ASF/AMC))"
+    assert not isinstance(caught.value, FileNotFoundError)
+
+
+def test_given_units_that_make_an_implausible_body_warn_with_the_inferred_unit(data_dir):
+    """CMU's BVH is in the ASF unit (0.0564 m): read as cm its subject is 0.27 m tall."""
+    path = data_dir / "bvh/cmu/01_01.bvh"
+    inferred = motionscope.load(path)
+    assert inferred.source.units.value == "asf"
+    with pytest.warns(motionscope.UnitsWarning) as caught:
+        given = motionscope.load(path, units="cm")
+    assert issubclass(motionscope.UnitsWarning, UserWarning) and len(caught) == 1
+    expected_cm = inferred.height_m / (0.0254 / 0.45) * 0.01
+    assert given.height_m == pytest.approx(expected_cm, rel=1e-9)
+    assert str(caught[0].message) == (
+        f"units 'cm' make the body {expected_cm:.3g} m tall, outside the plausible 1.0-2.4 m; "
+        f"inferred from the body instead: 'asf', which gives {inferred.height_m:.2f} m"
+    )
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        motionscope.load(path, units="asf")  # a plausible given unit: no warning
+
+
+def test_the_command_line_shows_the_units_warning_as_one_line(data_dir):
+    from tests.command import motionscope as command
+
+    result = command("info", data_dir / "bvh/cmu/01_01.bvh", "--units", "cm", "--json")
+    assert result.returncode == 0, result.stderr
+    assert result.stderr.splitlines() == [
+        (
+            "motionscope: warning: units 'cm' make the body 0.268 m tall, outside the plausible 1.0-2.4 m; "
+            "inferred from the body instead: 'asf', which gives 1.51 m"
+        )
+    ]
+
+
+# --- what fuzzing the reader found: each a one-line error naming the line, or a plain read ---
+
+FRAME_TIME = b"Frame Time: 0.03333333333333333"
+
+
+@pytest.mark.parametrize(
+    "edit, line, expected",
+    [
+        (lambda b: b.replace(b"CHANNELS 3", b"CHANNELS inf", 1), 9, "CHANNELS of joint 'A' is followed by 'inf': expected a channel count from 0 to 6"),
+        (lambda b: b.replace(b"CHANNELS 3", b"CHANNELS nan", 1), 9, "followed by 'nan': expected a channel count"),
+        (lambda b: b.replace(b"CHANNELS 3", b"CHANNELS 99999999999999999999", 1), 9, "expected a channel count from 0 to 6"),
+        (lambda b: b.replace(b"CHANNELS 3 Z", b"CHANNELS 3 Zrotation Zrotation Z", 1), 9, "lists a channel twice"),
+        (lambda b: b.replace(b"Frames: 4", b"Frames: 4\xff"), 31, "expected a whole number of frames, found '4\ufffd'"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: 0.0\xe93"), 32, "expected a frame time in seconds, found '0.0\ufffd3'"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: inf"), 32, "Frame Time inf s gives 0 fps: expected a finite frame rate from 0.01 to 10000 fps"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: 1e-320"), 32, "Frame Time 1e-320 s gives inf fps: expected a finite"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: 1e308"), 32, "Frame Time 1e308 s gives 1e-308 fps: expected"),
+        (lambda b: b.replace(FRAME_TIME, b"Frame Time: nan"), 32, "Frame Time must be positive"),
+        (lambda b: b.replace(b"OFFSET 0 0 0", b"OFFSET nan 0 0"), 4, "OFFSET is nan: expected a finite length of at most 1e\\+06"),
+        (lambda b: b.replace(b"OFFSET 0 0 0", b"OFFSET 0 -inf 0"), 4, "OFFSET is -inf: expected a finite length"),
+        (lambda b: b.replace(b"OFFSET 0 0 0", b"OFFSET 0 0 1e308"), 4, "OFFSET is 1e308: expected a finite length"),
+    ],
+    ids=["channels-inf", "channels-nan", "channels-huge", "channel-twice", "frames-not-utf8", "frame-time-not-utf8",
+         "frame-time-inf", "frame-time-denormal", "frame-time-huge", "frame-time-nan", "offset-nan", "offset-inf",
+         "offset-huge"],
+)
+def test_fuzzed_headers_name_the_line(tmp_path, edit, line, expected):
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "fuzzed.bvh"
+    path.write_bytes(edit(text.encode()))
+    with pytest.raises(MotionFormatError, match=expected) as error:
+        motionscope.load(path)
+    assert str(error.value).startswith(f"{path} line {line}:"), str(error.value)
+
+
+def with_root_x(folder, frame: int, x: str):
+    """chain_bvh's 4 frames with the root's Xposition in ``frame`` set to ``x``."""
+    text, _ = chain_bvh("ZXY", frames=4)
+    lines = text.splitlines()
+    lines[FIRST_ROW + frame] = f"{x} " + lines[FIRST_ROW + frame].split(" ", 1)[1]
+    path = folder / f"root_x_{x}.bvh"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_a_root_position_beyond_reach_is_named_by_frame_and_joint(tmp_path):
+    path = with_root_x(tmp_path, 2, "1e308")
+    with pytest.raises(MotionFormatError) as error:
+        motionscope.load(path)
+    assert re.fullmatch(
+        rf"{re.escape(str(path))} frame 2: joint 'Hips' is at \(1e\+308, [-0-9.e+]+, [-0-9.e+]+\) source units: "
+        r"expected a finite position within 1e\+08 source units of the origin",
+        str(error.value),
+    ), str(error.value)
+    assert error.value.frame == 2
+    path = with_root_x(tmp_path, 1, "5e7")  # 50,000 km as metres: finite, but no capture
+    with pytest.warns(motionscope.UnitsWarning), pytest.raises(
+        MotionFormatError, match=r"frame 1: joint 'Hips' is at \(5e\+07, .*\) m: expected a finite position within 100000 m"
+    ):
+        motionscope.load(path, units="m")
+
+
+def test_given_fps_outside_a_capture_rate_is_refused(tmp_path):
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "ok.bvh"
+    path.write_text(text)
+    for fps in (float("inf"), float("nan"), 0.0, 1e-9, 1e5):
+        with pytest.raises(motionscope.errors.OptionError, match="expected a finite frame rate from 0.01 to 10000 fps"):
+            motionscope.load(path, fps=fps)
+    assert motionscope.load(path, fps=10_000).fps == 10_000
+
+
+def test_no_numpy_warning_before_the_error_of_a_motion_without_rows(tmp_path):
+    import warnings
+
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "empty.bvh"
+    path.write_text(text.split("Frame Time")[0] + "Frame Time: 0.1\n")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(MotionFormatError, match="truncated: 'Frames: 4' but only 0 rows"):
+            motionscope.load(path)
+
+
+def test_an_echoed_token_is_cut_to_forty_characters(tmp_path):
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "long.bvh"
+    path.write_text(text.replace("Zrotation", "Z" * 10**6, 1))
+    with pytest.raises(MotionFormatError) as error:
+        motionscope.load(path)
+    assert f"unknown channel '{'Z' * 40}…' of joint 'Hips'" in str(error.value)
+    assert len(str(error.value)) < 300 + len(str(path))
+
+
+@pytest.mark.parametrize(
+    "dialect",
+    [lambda t: "\ufeff" + t, lambda t: t.replace("\n", "\r"),
+     lambda t: t.replace("MOTION", "motion").replace("Frames:", "frames:").replace("Frame Time", "FRAME TIME"),
+     lambda t: t.replace("HIERARCHY", "hierarchy").replace("OFFSET", "offset").replace("End Site", "end site")],
+    ids=["bom", "cr-only", "lowercase-motion", "lowercase-hierarchy"],
+)
+def test_what_other_tools_write_is_read_the_same(tmp_path, dialect):
+    text, values = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "dialect.bvh"
+    path.write_bytes(dialect(text).encode())
+    raw = read_bvh(path)
+    np.testing.assert_array_equal(raw.channel_values, values)
+    assert raw.skeleton.names == read_bvh(_plain(tmp_path, text)).skeleton.names
+
+
+def _plain(folder, text: str):
+    path = folder / "plain.bvh"
+    path.write_text(text)
+    return path
+
+
+def deep_bvh(depth: int, step: float) -> str:
+    """A root and ``depth`` nested joints, each ``step`` above its parent, one frame at rest."""
+    lines = ["HIERARCHY", "ROOT J0", "{", "OFFSET 0 0 0", "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"]
+    for joint in range(1, depth + 1):
+        lines += [f"JOINT J{joint}", "{", f"OFFSET 0 {step!r} 0", "CHANNELS 3 Zrotation Xrotation Yrotation"]
+    lines += ["End Site", "{", f"OFFSET 0 {step!r} 0", "}"] + ["}"] * (depth + 1)
+    lines += ["MOTION", "Frames: 1", "Frame Time: 0.01", " ".join(["0"] * (6 + 3 * depth))]
+    return "\n".join(lines) + "\n"
+
+
+def test_a_thousand_nested_joints_load_and_write_back(tmp_path):
+    """Depth is not limited by Python's stack: 1,000 joints each 1.7 mm above the last make a
+    1.7 m column, read as metres (cm would give 1.7 cm), Y up turned to Z up."""
+    depth, step = 1000, 0.0017
+    path = tmp_path / "deep.bvh"
+    path.write_text(deep_bvh(depth, step))
+    motion = motionscope.load(path)
+    assert motion.skeleton.n_joints == depth + 2 and motion.source.units.value == "m"
+    np.testing.assert_allclose(motion.positions[0, :, 2], np.arange(depth + 2) * step, rtol=1e-9, atol=1e-12)
+    raw = read_bvh(path)
+    out = tmp_path / "again.bvh"
+    write_bvh(out, raw.skeleton, raw.channel_values, raw.fps.value)
+    again = read_bvh(out)
+    np.testing.assert_array_equal(again.skeleton.parents, raw.skeleton.parents)
+    np.testing.assert_array_equal(again.skeleton.offsets, raw.skeleton.offsets)
+
+
+def test_a_channel_count_of_thousands_of_digits_is_refused(tmp_path):
+    """Found by fuzzing: int() refuses strings past 4,300 digits with a ValueError of its own."""
+    text, _ = chain_bvh("ZXY", frames=4)
+    path = tmp_path / "digits.bvh"
+    path.write_text(text.replace("CHANNELS 3", "CHANNELS " + "3" * 5000, 1))
+    with pytest.raises(MotionFormatError, match=r"line 9: CHANNELS of joint 'A' is followed by '3{40}…': expected a channel count from 0 to 6"):
+        motionscope.load(path)

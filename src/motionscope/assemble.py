@@ -7,18 +7,22 @@ from collections.abc import Mapping
 import numpy as np
 
 from motionscope.canonical import (
+    METRES_PER_UNIT,
     infer_units,
     infer_up_axis,
     parse_units,
     parse_up_axis,
     standing_height,
     to_z_up,
+    warn_if_implausible,
 )
 from motionscope.channels import global_poses
 from motionscope.errors import MotionFormatError, OptionError
 from motionscope.motion import Decided, Motion, SourceInfo
-from motionscope.raw import RawMotion
+from motionscope.raw import RawMotion, implausible_fps, shown
 from motionscope.roles import resolve_roles
+
+MAX_POSITION_M = 1e5  # 100 km from the origin: no capture volume is larger
 
 
 def assemble(
@@ -36,8 +40,19 @@ def assemble(
     inferred; the motion's ``source`` records which way each was decided.
     """
     skeleton = raw.skeleton
+    if fps is not None:
+        if implausible_fps(fps):
+            raise OptionError(f"fps {implausible_fps(fps)}")
+        rate = Decided(float(fps), "given")
+    else:
+        rate = raw.fps
+        if implausible_fps(rate.value):
+            raise MotionFormatError(raw.path, f"the frame rate is {implausible_fps(rate.value)}")
     _check_finite(raw)
-    source_positions, _ = global_poses(skeleton, raw.channel_values, with_orientations=False)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is named below, by joint and frame
+        source_positions, _ = global_poses(skeleton, raw.channel_values, with_orientations=False)
+    # within MAX_POSITION_M in any unit inference may choose, so inference itself cannot overflow
+    _check_positions(raw, source_positions, 1.0, MAX_POSITION_M / min(METRES_PER_UNIT.values()), "source units")
     resolved = resolve_roles(skeleton, roles, source=raw.path)
 
     if up is not None:
@@ -48,18 +63,13 @@ def assemble(
     if units is not None:
         name, metres_per_unit = parse_units(units)
         unit = Decided(name, "given")
+        warn_if_implausible(height, name, metres_per_unit)
     elif raw.units is not None and raw.metres_per_unit is not None:
         unit, metres_per_unit = raw.units, raw.metres_per_unit
     else:
         unit = infer_units(height)
         metres_per_unit = parse_units(unit.value)[1]
-    if fps is not None:
-        if not fps > 0:
-            raise OptionError(f"fps must be positive, got {fps}")
-        rate = Decided(float(fps), "given")
-    else:
-        rate = raw.fps
-
+    _check_positions(raw, source_positions, metres_per_unit, MAX_POSITION_M, "m")
     rotation = to_z_up(up_axis.value)
     positions = _turned(source_positions, rotation, metres_per_unit)
     return Motion(
@@ -90,8 +100,24 @@ def _check_finite(raw: RawMotion) -> None:
         channel = raw.skeleton.channels[joint][column - raw.skeleton.channel_starts[joint]]
         raise MotionFormatError(
             raw.path,
-            f"{channel} of joint '{raw.skeleton.names[joint]}' is {raw.channel_values[frame, column]}: "
+            f"{channel} of joint '{shown(raw.skeleton.names[joint])}' is {raw.channel_values[frame, column]}: "
             "expected a finite number",
+            frame=frame,
+        )
+
+
+def _check_positions(raw: RawMotion, positions: np.ndarray, scale: float, limit: float, unit: str) -> None:
+    """Refuse a joint position (``positions * scale``, in ``unit``) that is not finite or lies
+    more than ``limit`` from the origin on an axis, naming the first such frame and joint."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        far = ~(np.abs(positions) * scale <= limit)
+    if far.any():
+        frame, joint, _ = (int(i[0]) for i in np.nonzero(far))
+        value = "(" + ", ".join(f"{v:.4g}" for v in positions[frame, joint] * scale) + ")"
+        raise MotionFormatError(
+            raw.path,
+            f"joint '{shown(raw.skeleton.names[joint])}' is at {value} {unit}: "
+            f"expected a finite position within {limit:g} {unit} of the origin",
             frame=frame,
         )
 

@@ -25,6 +25,7 @@ from rich.table import Table
 
 from motionscope.errors import MotionscopeError, OptionError
 from motionscope.io import load, save
+from motionscope.io.asf_amc import SkeletonNeeded
 from motionscope.io.save import save_format
 from motionscope.io.table import write_table
 from motionscope.motion import Motion
@@ -65,6 +66,8 @@ def user_errors(command):
             except (typer.Exit, typer.Abort, typer.BadParameter):
                 raise
             except (MotionscopeError, OSError) as error:
+                if isinstance(error, SkeletonNeeded):  # name the option, not the Python argument
+                    error = error.on_command_line()
                 typer.echo(f"motionscope: error: {error}", err=True)
                 raise typer.Exit(2) from None
             except Exception as error:  # a fault of ours: one line, not a traceback
