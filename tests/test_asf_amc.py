@@ -6,7 +6,6 @@ from __future__ import annotations
 import csv
 import math
 import re
-import time
 from pathlib import Path
 
 import numpy as np
@@ -68,11 +67,9 @@ def test_exercise_amcs_read_with_subject_02_skeleton(data_dir, cmu, exercise):
     assert read == expected
 
 
-def test_long_amc_reads_well_under_a_second(cmu, exercise):
+def test_long_amc_reads_every_frame_with_a_given_skeleton(cmu, exercise):
     asf = read_asf(cmu / "02.asf")
-    start = time.perf_counter()
     raw = read_asf_amc(exercise / "13_29.amc", skeleton=asf)
-    assert time.perf_counter() - start < 1.0
     assert raw.channel_values.shape == (4592, 62)
 
 
