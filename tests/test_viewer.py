@@ -738,14 +738,14 @@ def test_the_script_order_comes_from_the_declarations():
     order = page.script_order([header("c.js", ("C",), ("A", "B")), header("b.js", ("B",), ("A",)),
                                header("a.js", ("A",), ())])
     assert [h.name for h in order] == ["a.js", "b.js", "c.js"]
-    with pytest.raises(ValueError, match="c.js uses D, which no script provides"):
+    with pytest.raises(page.ViewerAssetsError, match="c.js uses D, which no script provides"):
         page.script_order([header("c.js", ("C",), ("D",))])
-    with pytest.raises(ValueError, match="a.js and b.js both provide 'A'"):
+    with pytest.raises(page.ViewerAssetsError, match="a.js and b.js both provide 'A'"):
         page.script_order([header("a.js", ("A",), ()), header("b.js", ("A",), ())])
-    with pytest.raises(ValueError, match="a.js, b.js use each other's names in a cycle"):
+    with pytest.raises(page.ViewerAssetsError, match="a.js, b.js use each other's names in a cycle"):
         page.script_order([header("a.js", ("A",), ("B",)), header("b.js", ("B",), ("A",))])
     assert page.script_header("x.js", "// x\n// provides: A, B,\n//   C\n// uses:\n") == header("x.js", ("A", "B", "C"), ())
-    with pytest.raises(ValueError, match="x.js: expected one '// provides: ...' and one '// uses: ...' line"):
+    with pytest.raises(page.ViewerAssetsError, match="x.js: expected one '// provides: ...' and one '// uses: ...' line"):
         page.script_header("x.js", "// provides: A\n")
 
 

@@ -13,8 +13,15 @@ import re
 from importlib import resources
 from typing import NamedTuple
 
+from motionscope.errors import MotionscopeError
+
 ASSETS = resources.files("motionscope.viewer") / "assets"
 _HEADER = re.compile(r"^// (provides|uses):(.*(?:\n//   .*)*)", re.MULTILINE)  # "//   " continues a line
+
+
+class ViewerAssetsError(MotionscopeError):
+    """The viewer's own scripts do not fit together (a defect of the installed package, not of
+    the user's input): a header missing, a name no script or two scripts provide, a cycle."""
 
 
 class ScriptHeader(NamedTuple):
@@ -28,39 +35,39 @@ class ScriptHeader(NamedTuple):
 
 
 def script_header(name: str, text: str) -> ScriptHeader:
-    """The header of the script ``name``; ``ValueError`` unless it has exactly one ``provides``
+    """The header of the script ``name``; ``ViewerAssetsError`` unless it has exactly one ``provides``
     and one ``uses`` line."""
     found: dict[str, list[tuple[str, ...]]] = {"provides": [], "uses": []}
     for match in _HEADER.finditer(text):
         words = match.group(2).replace("\n//", " ").split(",")
         found[match.group(1)].append(tuple(word.strip() for word in words if word.strip()))
     if len(found["provides"]) != 1 or len(found["uses"]) != 1:
-        raise ValueError(f"viewer script {name}: expected one '// provides: ...' and one '// uses: ...' line")
+        raise ViewerAssetsError(f"viewer script {name}: expected one '// provides: ...' and one '// uses: ...' line")
     return ScriptHeader(name, found["provides"][0], found["uses"][0])
 
 
 def script_order(headers: list[ScriptHeader]) -> list[ScriptHeader]:
     """The scripts in an order where each comes after every script that provides a name it uses
-    (by name where there is a choice); ``ValueError`` for a name no script provides, a name two
+    (by name where there is a choice); ``ViewerAssetsError`` for a name no script provides, a name two
     provide, or scripts that use each other's names in a cycle."""
     provider: dict[str, str] = {}
     for header in headers:
         for provided in header.provides:
             if provided in provider:
-                raise ValueError(f"viewer scripts {provider[provided]} and {header.name} both provide '{provided}'")
+                raise ViewerAssetsError(f"viewer scripts {provider[provided]} and {header.name} both provide '{provided}'")
             provider[provided] = header.name
     needs = {}
     for header in headers:
         missing = [used for used in header.uses if used not in provider]
         if missing:
-            raise ValueError(f"viewer script {header.name} uses {', '.join(missing)}, which no script provides")
+            raise ViewerAssetsError(f"viewer script {header.name} uses {', '.join(missing)}, which no script provides")
         needs[header.name] = {provider[used] for used in header.uses} - {header.name}
     by_name = {header.name: header for header in headers}
     ordered: list[ScriptHeader] = []
     while needs:
         ready = sorted(name for name, before in needs.items() if not before)
         if not ready:
-            raise ValueError(f"viewer scripts {', '.join(sorted(needs))} use each other's names in a cycle")
+            raise ViewerAssetsError(f"viewer scripts {', '.join(sorted(needs))} use each other's names in a cycle")
         ordered.append(by_name[ready[0]])
         del needs[ready[0]]
         for before in needs.values():
