@@ -136,7 +136,7 @@ def test_a_delayed_left_arm_gives_its_lag_with_the_documented_sign(demo, demo_pl
     for delay in (4, -7):  # frames the left arm runs late (negative: early)
         late = np.clip(np.arange(motion.frames) - delay, 0, motion.frames - 1)
         plane = FrontalPlane(demo_plane.right, demo_plane.left[late], demo_plane.arm_length_m)
-        lag = timing_lag(plane, motion.fps, frames=first_stretch)
+        lag = timing_lag(plane, motion.fps, window=first_stretch)
         assert lag.seconds == pytest.approx(delay / motion.fps) and lag.reason is None
         assert lag.correlation > 0.99
     assert timing_lag(demo_plane, motion.fps) == (0.0, pytest.approx(0.91, abs=0.01), None)
@@ -152,8 +152,8 @@ def test_a_lag_beyond_the_search_bound_is_undetermined_not_the_bound(demo, demo_
     motion, truth = demo
     first_stretch = slice(truth.holds[0].start, truth.holds[2].stop)
     plane = delayed(demo_plane, 20)  # 0.67 s at 30 fps
-    assert timing_lag(plane, motion.fps, frames=first_stretch).seconds == pytest.approx(20 / motion.fps)
-    seconds, correlation, reason = timing_lag(plane, motion.fps, max_lag_s=0.3, frames=first_stretch)
+    assert timing_lag(plane, motion.fps, window=first_stretch).seconds == pytest.approx(20 / motion.fps)
+    seconds, correlation, reason = timing_lag(plane, motion.fps, max_lag_s=0.3, window=first_stretch)
     assert seconds is None and correlation < 0.99
     assert reason == "best shift +0.30 s is at the 0.3 s search bound"
 

@@ -358,7 +358,7 @@ def plot(
     window = parse_frames(frames)
     motion = load(path, **load_options)
     found = extract_keyframes(motion, method) if kind == "keyframes" else None
-    save_figure(draw(motion, kind, frames=window, keyframes=found), output)
+    save_figure(draw(motion, kind, window, keyframes=found), output)
     typer.echo(f"wrote {output}")
 
 

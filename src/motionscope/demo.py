@@ -350,7 +350,7 @@ def write_demo(directory: str | os.PathLike[str] = "motionscope-demo", fps: floa
     first_stretch = (truth.movements[0].start, truth.movements[1].stop)  # one raise and lowering
     windows = {"directions": first_stretch, "facing": first_stretch}
     figures = {
-        kind: save_figure(plot(motion, kind, frames=windows.get(kind), keyframes=found), directory / f"demo-{kind}.png")
+        kind: save_figure(plot(motion, kind, windows.get(kind), keyframes=found), directory / f"demo-{kind}.png")
         for kind in KINDS
     }
     viewer = write_viewer(motion, directory / "demo.html", found, name=bvh.name)

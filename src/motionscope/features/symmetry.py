@@ -133,16 +133,16 @@ def frontal_plane(
     return FrontalPlane(right=right, left=left, arm_length_m=arm_length(motion))
 
 
-def symmetry_index(plane: FrontalPlane, frames: slice = slice(None)) -> float:
+def symmetry_index(plane: FrontalPlane, window: slice = slice(None)) -> float:
     """In [0, 1], 1 = mirror-symmetric: ``1 - sum |a - m(b)| / sum (|a| + |b|)`` over
-    ``frames`` (``a = (y_R, z_R)``, ``m(b) = (-y_L, z_L)``); 1 if both hands sit on the back."""
-    reach = np.linalg.norm(plane.right_yz[frames], axis=1) + np.linalg.norm(plane.left_yz[frames], axis=1)
+    ``window`` (``a = (y_R, z_R)``, ``m(b) = (-y_L, z_L)``); 1 if both hands sit on the back."""
+    reach = np.linalg.norm(plane.right_yz[window], axis=1) + np.linalg.norm(plane.left_yz[window], axis=1)
     total = reach.sum()
-    return float(1.0 - plane.mirror_distance_m[frames].sum() / total) if total > 0 else 1.0
+    return float(1.0 - plane.mirror_distance_m[window].sum() / total) if total > 0 else 1.0
 
 
 class Lag(NamedTuple):
-    """The left hand's timing lag behind the right over a range of frames.
+    """The left hand's timing lag behind the right over a window of frames.
 
     Attributes:
         seconds: positive when the left lags the right; ``None`` when undetermined.
@@ -156,18 +156,18 @@ class Lag(NamedTuple):
     reason: str | None
 
 
-def timing_lag(plane: FrontalPlane, fps: float, max_lag_s: float = MAX_LAG_S, frames: slice = slice(None)) -> Lag:
-    """The lag of the left hand behind the right over ``frames``.
+def timing_lag(plane: FrontalPlane, fps: float, max_lag_s: float = MAX_LAG_S, window: slice = slice(None)) -> Lag:
+    """The lag of the left hand behind the right over ``window``.
 
     With ``r = (y_R, z_R)`` and the mirrored ``l = (-y_L, z_L)``, both less their means over
-    ``frames``: the shift ``k`` in whole frames whose correlation ``sum_n r(n) . l(n + k)``,
+    ``window``: the shift ``k`` in whole frames whose correlation ``sum_n r(n) . l(n + k)``,
     divided by the norms of ``r`` and ``l`` over the frames the two overlap, is largest, for
     ``|k|`` up to ``max_lag_s`` and half the frames. Undetermined (``seconds`` None, with the
     ``reason``) if either hand is still (``STILL_M``; a single frame is), if the best ``k`` is
     on that bound, or if its correlation is below ``MIN_LAG_CORRELATION``.
     """
-    right = plane.right_yz[frames]
-    left = plane.mirrored_left_yz[frames]
+    right = plane.right_yz[window]
+    left = plane.mirrored_left_yz[window]
     right, left = right - right.mean(axis=0), left - left.mean(axis=0)
     n = len(right)
     if min(np.linalg.norm(right), np.linalg.norm(left)) < np.sqrt(n) * STILL_M:
@@ -194,18 +194,18 @@ def timing_lag(plane: FrontalPlane, fps: float, max_lag_s: float = MAX_LAG_S, fr
     return Lag(seconds, correlation, None)
 
 
-def _measures(plane: FrontalPlane, fps: float, frames: slice) -> dict[str, float | str | None]:
-    """The summary numbers over ``frames``."""
-    lag = timing_lag(plane, fps, MAX_LAG_S, frames)
-    height = plane.height_difference_m[frames]
-    distance = plane.mirror_distance_m[frames]
+def _measures(plane: FrontalPlane, fps: float, window: slice) -> dict[str, float | str | None]:
+    """The summary numbers over ``window``."""
+    lag = timing_lag(plane, fps, MAX_LAG_S, window)
+    height = plane.height_difference_m[window]
+    distance = plane.mirror_distance_m[window]
     return {
         "mean_height_diff_m": float(height.mean()),
         "mean_abs_height_diff_m": float(np.abs(height).mean()),
         "mean_abs_height_diff_rel": float(np.abs(height).mean() / plane.arm_length_m),
         "mean_mirror_distance_m": float(distance.mean()),
         "mean_mirror_distance_rel": float(distance.mean() / plane.arm_length_m),
-        "symmetry_index": symmetry_index(plane, frames),
+        "symmetry_index": symmetry_index(plane, window),
         "lag_s": lag.seconds,
         "lag_correlation": lag.correlation,
         "lag_note": lag.reason,

@@ -1,6 +1,6 @@
 """Figures of a motion (Hirao & Saitoh, sec. 2), drawn with matplotlib and no GUI.
 
-``plot(motion, kind, frames)`` returns a ``matplotlib.figure.Figure`` for one of ``KINDS``;
+``plot(motion, kind, window)`` returns a ``matplotlib.figure.Figure`` for one of ``KINDS``;
 ``save_figure(fig, path)`` writes it as PNG, SVG or PDF, atomically.
 """
 

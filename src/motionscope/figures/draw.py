@@ -1,4 +1,4 @@
-"""``plot(motion, kind, frames)`` and ``save_figure(fig, path)``: the figures of Hirao & Saitoh, sec. 2.
+"""``plot(motion, kind, window)`` and ``save_figure(fig, path)``: the figures of Hirao & Saitoh, sec. 2.
 
 Every figure is a ``matplotlib.figure.Figure`` made without pyplot (no global state, no GUI):
 titled with the file's name, what it shows and its frames, axes labelled with units, a legend
@@ -39,10 +39,10 @@ _FIGURES = {  # kind -> (draw, what it shows, size in inches)
 }
 
 
-def frame_window(motion: Motion, frames: tuple[int | None, int | None] | None) -> range:
+def frame_window(motion: Motion, window: tuple[int | None, int | None] | None) -> range:
     """The frames ``(start, stop)`` (0-based, ``stop`` exclusive; None for the take's start or
     end) as a range; ``OptionError`` (a ``ValueError``) unless ``0 <= start < stop <= F``."""
-    start, stop = frames or (None, None)
+    start, stop = window or (None, None)
     start = 0 if start is None else start
     stop = motion.n_frames if stop is None else stop
     if not 0 <= start < stop <= motion.n_frames:
@@ -56,7 +56,7 @@ def frame_window(motion: Motion, frames: tuple[int | None, int | None] | None) -
 def plot(
     motion: Motion,
     kind: str,
-    frames: tuple[int | None, int | None] | None = None,
+    window: tuple[int | None, int | None] | None = None,
     *,
     keyframes: Keyframes | None = None,
 ) -> Figure:
@@ -70,7 +70,7 @@ def plot(
     """
     if kind not in _FIGURES:
         raise OptionError(f"unknown figure kind '{kind}': expected one of {', '.join(KINDS)}")
-    window = frame_window(motion, frames)
+    window = frame_window(motion, window)
     draw, what, size = _FIGURES[kind]
     fig = Figure(figsize=size, layout="constrained")
     if kind == "keyframes":

@@ -57,9 +57,9 @@ def spread(window: range, count: int) -> np.ndarray:
     return np.unique(np.linspace(window.start, window.stop - 1, count).round().astype(int))
 
 
-def dot_step(frames: int) -> int:
-    """The ``markevery`` that keeps a trajectory of ``frames`` points to ``MAX_DOTS`` dots."""
-    return max(1, -(-frames // MAX_DOTS))
+def dot_step(n_frames: int) -> int:
+    """The ``markevery`` that keeps a trajectory of ``n_frames`` points to ``MAX_DOTS`` dots."""
+    return max(1, -(-n_frames // MAX_DOTS))
 
 
 def frame_label(motion: Motion, frame: int) -> str:
