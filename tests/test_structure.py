@@ -182,3 +182,10 @@ def test_a_count_of_frames_is_called_n_frames(data_dir):
     assert motion.n_frames == motion.frames == len(motion.positions)
     as_json = extract_keyframes(motion, "robust").as_dict()
     assert as_json["n_frames"] == motion.n_frames and "frames" not in as_json
+
+
+def test_a_motion_and_its_skeleton_print_as_one_line_summary(data_dir):
+    motion = motionscope.load(data_dir / "bvh" / "cmu" / "01_01.bvh")
+    assert repr(motion) == "<Motion 01_01.bvh: 2752 frames at 120 fps (22.92 s), 38 joints, 1.51 m tall>"
+    ends = sum(name.endswith("_end") for name in motion.joint_names)
+    assert repr(motion.skeleton) == f"<Skeleton: 38 joints ({ends} end sites), 96 channels, root 'Hips'>"

@@ -6,6 +6,7 @@ Z up, metres; the skeleton keeps the source's units and axes (``motionscope.skel
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Generic, Literal, TypeVar
@@ -49,7 +50,7 @@ class SourceInfo:
     fps: Decided[float]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Motion:
     """A recording: a skeleton, its local channels per frame, and global poses.
 
@@ -117,6 +118,13 @@ class Motion:
     def duration_s(self) -> float:
         """Time from the first frame to the last, seconds."""
         return (self.n_frames - 1) / self.fps if self.n_frames else 0.0
+
+    def __repr__(self) -> str:
+        name = os.path.basename(self.source.path) if self.source.path else self.source.format
+        return (
+            f"<Motion {name}: {self.n_frames} frames at {self.fps:g} fps ({self.duration_s:.2f} s), "
+            f"{self.skeleton.n_joints} joints, {self.height_m:.2f} m tall>"
+        )
 
     @property
     def times(self) -> np.ndarray:

@@ -19,7 +19,7 @@ POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
 CHANNEL_NAMES = POSITION_CHANNELS + ROTATION_CHANNELS
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Skeleton:
     """A joint hierarchy with its rest offsets and the layout of its local channels.
 
@@ -72,6 +72,10 @@ class Skeleton:
         object.__setattr__(self, "offsets", offsets)
         object.__setattr__(self, "end_sites", end_sites)
         object.__setattr__(self, "channel_starts", starts)
+
+    def __repr__(self) -> str:
+        ends = int(self.end_sites.sum())
+        return f"<Skeleton: {self.n_joints} joints ({ends} end sites), {self.n_channels} channels, root {self.names[0]!r}>"
 
     @property
     def n_joints(self) -> int:
