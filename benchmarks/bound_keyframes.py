@@ -1,9 +1,10 @@
 """Keyframes, the best possible: the least reconstruction error any K keyframes can reach.
 
-The issue's goal for ``simplify`` is a median reconstruction error at most 0.6x uniform
-sampling's at K = 10 % of the frames. This computes the minimum of
-``evaluate.reconstruction_error``'s mean over choices of K = round(0.1 F) keyframes, the first
-and the last frame among them:
+The goal for ``simplify`` (issue 9): at K = 10 % of the frames, a reconstruction error at most
+``OPTIMUM_GOAL`` times the optimum's, as the median over the takes of the per-take ratio (and
+issue 4's former goal, 0.6x uniform sampling's, which no key set reaches). This computes the
+minimum of ``evaluate.reconstruction_error``'s mean over choices of K = round(0.1 F)
+keyframes, the first and the last frame among them:
 
 - exactly, over every choice, on the Bandai-2 ``*_normal_001`` takes of at most ``MAX_FRAMES``
   frames (9 of the 10), where the cost, which grows as F^3, is small;
@@ -15,7 +16,7 @@ and the last frame among them:
 It is exact because ``evaluate.reconstruct`` rebuilds a frame from the two keys around it
 alone (translations lerp, local rotations slerp, forward kinematics): the error of frames
 a+1..b depends only on keys a and b. ``segment_costs`` rebuilds, for every segment of at most
-``band`` frames (all of the same length at once), the frames a+1..b (b itself, a key, is
+``band`` frames (all of the same length at once, ``keyframes.segments``), the frames a+1..b (b itself, a key, is
 rebuilt exactly, to rounding) and sums their mean joint error; with frame 0's, each frame is
 counted once, so a key set's total cost over F is the mean over every frame and joint, the
 quantity ``reconstruction_error`` reports. A dynamic programme over the number of keys
@@ -41,88 +42,38 @@ from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
-from bench_keyframes import DATA, GOAL_RATE, GOAL_RATIO, commit, long_enough, reconstruction_takes
+from bench_keyframes import (
+    DATA,
+    GOAL_RATE,
+    GOAL_RATIO,
+    commit,
+    long_enough,
+    reconstruction_takes,
+)
 from bench_load import machine
 from results import RESULTS, write_section
-from scipy.spatial.transform import Rotation
 
 import motionscope
 from motionscope.keyframes.evaluate import (
-    _global_positions,
     reconstruct,
     reconstruction_error,
     uniform_frames,
 )
+from motionscope.keyframes.segments import (
+    KeyPoses,
+    frame_errors_cm,
+    length_errors,
+    rebuilt_from,
+)
 from motionscope.keyframes.simplify import simplify_keyframes
-from motionscope.kinematics import local_rotations, local_translations
 from motionscope.motion import Motion
 
 SECTION = "# Keyframes: the best possible"
 MAX_FRAMES = 250  # the cost of a take grows as F^3 (every segment, every frame in it)
 TOLERANCE_M = 1e-9
+OPTIMUM_GOAL = 1.05  # simplify's error over the optimum's, median over the takes
 BAND_SPACINGS = 4  # the banded optimum's longest gap, in uniform sampling's spacings F / K
 WORKERS = 2
-CHUNK_FRAMES = 20_000  # rebuilt frames at a time: (J, chunk, 3, 3) matrices of some 50 MB each
-
-
-@dataclass(frozen=True)
-class KeyPoses:
-    """Every frame of a take as a potential key: its ``(F, J, 3)`` local translations (metres)
-    and the local rotations of its ``rotated`` joints, ``(F, R, 3, 3)`` matrices."""
-
-    translations: np.ndarray
-    rotated: np.ndarray
-    matrices: np.ndarray
-
-    @classmethod
-    def of(cls, motion: Motion) -> KeyPoses:
-        skeleton = motion.skeleton
-        rotated = np.flatnonzero([bool(order) for order in skeleton.rotation_orders])
-        matrices = local_rotations(skeleton, motion.channel_values)[:, rotated]
-        translations = local_translations(skeleton, motion.channel_values) * motion.source.metres_per_unit
-        return cls(translations, rotated, matrices)
-
-    def turns(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-        """``(S, R, 3)`` rotation vectors of ``R_a^-1 R_b`` from keys ``starts`` to ``ends``."""
-        at, to = (Rotation.from_matrix(self.matrices[keys].reshape(-1, 3, 3)) for keys in (starts, ends))
-        return (at.inv() * to).as_rotvec().reshape(len(starts), len(self.rotated), 3)
-
-
-def rebuilt_from(
-    motion: Motion, poses: KeyPoses, starts: np.ndarray, ends: np.ndarray, offsets: np.ndarray
-) -> np.ndarray:
-    """``(S * n, J, 3)`` joint positions (metres) of frames ``starts + offsets`` rebuilt between
-    keys ``(S,)`` ``starts`` and ``ends``, segment by segment, ``(n,)`` offsets in each, as
-    ``evaluate.reconstruct`` does: local translations lerp, local rotations of the rotated
-    joints slerp (as scipy's ``Slerp``: ``R_a exp(t log(R_a^-1 R_b))``), forward kinematics."""
-    skeleton = motion.skeleton
-    fraction = (offsets / (ends - starts)[:, None]).ravel()  # (S * n,)
-    at, to = (np.repeat(poses.translations[keys], len(offsets), axis=0) for keys in (starts, ends))
-    translations = at + fraction[:, None, None] * (to - at)
-    turned = np.repeat(poses.turns(starts, ends), len(offsets), axis=0) * fraction[:, None, None]
-    partial = Rotation.from_rotvec(turned.reshape(-1, 3)).as_matrix().reshape(len(fraction), -1, 3, 3)
-    slerped = np.repeat(poses.matrices[starts], len(offsets), axis=0) @ partial
-    rotations = np.broadcast_to(np.eye(3), (skeleton.n_joints, len(fraction), 3, 3)).copy()
-    rotations[poses.rotated] = slerped.swapaxes(0, 1)
-    return _global_positions(skeleton, rotations, translations.swapaxes(0, 1), motion.to_canonical)
-
-
-def frame_errors_cm(motion: Motion, rebuilt: np.ndarray, frames: np.ndarray) -> np.ndarray:
-    """``(P,)`` each rebuilt frame's mean joint distance from the take, cm."""
-    return 100 * np.linalg.norm(rebuilt - motion.positions[frames], axis=-1).mean(axis=1)
-
-
-def length_costs(motion: Motion, poses: KeyPoses, length: int) -> np.ndarray:
-    """``(F - length,)`` the summed mean joint error (cm) of frames a+1..a+length rebuilt between
-    keys a and a+length, for every a, in chunks of at most ``CHUNK_FRAMES`` rebuilt frames."""
-    starts = np.arange(motion.frames - length)
-    costs = []
-    offsets = np.arange(1, length + 1)
-    for chunk in np.array_split(starts, -(-len(starts) * length // CHUNK_FRAMES)):
-        frames = (chunk[:, None] + offsets).ravel()
-        rebuilt = rebuilt_from(motion, poses, chunk, chunk + length, offsets)
-        costs.append(frame_errors_cm(motion, rebuilt, frames).reshape(-1, length).sum(axis=1))
-    return np.concatenate(costs)
 
 
 def segment_costs(motion: Motion, band: int) -> np.ndarray:
@@ -131,7 +82,8 @@ def segment_costs(motion: Motion, band: int) -> np.ndarray:
     poses = KeyPoses.of(motion)
     cost = np.full((motion.frames, band), np.inf)
     for length in range(1, band + 1):
-        cost[length:, length - 1] = length_costs(motion, poses, length)
+        starts = np.arange(motion.frames - length)
+        cost[length:, length - 1] = length_errors(motion, poses, starts, length, np.arange(1, length + 1))
     return cost
 
 
@@ -170,7 +122,8 @@ def rebuild_gap_m(motion: Motion, keys: np.ndarray) -> float:
 @dataclass(frozen=True)
 class Bound:
     """One take's optimum over key sets whose gaps are at most ``band`` frames (``frames - 1``:
-    every key set, the exact optimum), its ``longest_gap`` and uniform's and simplify's error."""
+    every key set, the exact optimum), its ``longest_gap`` and uniform's and simplify's error
+    (by default and with ``refine=True``; ``refined_s``: the refined one's seconds)."""
 
     take: str
     frames: int
@@ -180,6 +133,8 @@ class Bound:
     longest_gap: int
     uniform_cm: float
     simplify_cm: float
+    refined_cm: float
+    refined_s: float
     gap_m: float
     seconds: float
 
@@ -195,6 +150,15 @@ class Bound:
     @property
     def simplify_ratio(self) -> float:
         return self.simplify_cm / self.uniform_cm
+
+    @property
+    def to_optimal(self) -> float:
+        """Simplify's error over the optimum's."""
+        return self.simplify_cm / self.optimal_cm
+
+    @property
+    def refined_to_optimal(self) -> float:
+        return self.refined_cm / self.optimal_cm
 
 
 def key_count(n_frames: int) -> int:
@@ -225,10 +189,14 @@ def bound(motion: Motion, take: str, spacings: float | None = None) -> Bound:
     checked = reconstruction_error(motion, keys)["mean_cm"]
     if not np.isclose(optimal_cm, checked, rtol=1e-9, atol=1e-12):
         raise AssertionError(f"{take}: optimum {optimal_cm} cm, reconstruction_error of its keys {checked} cm")
+    refining = time.perf_counter()
+    refined = simplify_keyframes(motion, count=count, refine=True).frames
+    refined_s = time.perf_counter() - refining
     return Bound(
         take, motion.frames, count, band, optimal_cm, int(np.diff(keys).max()),
         reconstruction_error(motion, uniform)["mean_cm"],
         reconstruction_error(motion, simplify_keyframes(motion, count=count).frames)["mean_cm"],
+        reconstruction_error(motion, refined)["mean_cm"], refined_s,
         gap, time.perf_counter() - began,
     )
 
@@ -263,33 +231,55 @@ def verdict(bounds: list[Bound], optimum: str) -> str:
     within = sum(b.optimal_ratio <= GOAL_RATIO for b in bounds)
     answer = "reachable" if best <= GOAL_RATIO else "NOT reachable"
     return (
-        f"**Goal, a median error at most {GOAL_RATIO}x uniform sampling's at {GOAL_RATE:.0%}: {answer} on "
-        f"these takes by the {optimum}, {best:.2f}x** (ratio of medians); simplify reaches "
+        f"Issue 4's former goal, a median error at most {GOAL_RATIO}x uniform sampling's at {GOAL_RATE:.0%}: {answer} on "
+        f"these takes by the {optimum}, {best:.2f}x (ratio of medians); simplify reaches "
         f"{simplify:.2f}x. Per take the optimum is {median(b.optimal_ratio for b in bounds):.2f}x uniform's "
         f"(median ratio; simplify {median(b.simplify_ratio for b in bounds):.2f}); on {within} of "
         f"{len(bounds)} takes alone is it at or below {GOAL_RATIO}x."
     )
 
 
+def goal_verdict(bounds: list[Bound], optimum: str) -> str:
+    """The goal: simplify's error over the optimum's, median over the takes, default and refined."""
+    default, refined = median(b.to_optimal for b in bounds), median(b.refined_to_optimal for b in bounds)
+
+    def met(ratio: float) -> str:
+        return "met" if ratio <= OPTIMUM_GOAL else "NOT met"
+
+    return (
+        f"**Goal, simplify's error at most {OPTIMUM_GOAL}x the {optimum}'s at {GOAL_RATE:.0%} (median over "
+        f"the {len(bounds)} takes of the per-take ratio): default {default:.3f}x, {met(default)}; "
+        f"`refine=True` {refined:.3f}x, {met(refined)}.** Per take, refined: at most "
+        f"{max(b.refined_to_optimal for b in bounds):.3f}x, within {OPTIMUM_GOAL}x on "
+        f"{sum(b.refined_to_optimal <= OPTIMUM_GOAL for b in bounds)} of {len(bounds)}; default: at most "
+        f"{max(b.to_optimal for b in bounds):.3f}x, within on {sum(b.to_optimal <= OPTIMUM_GOAL for b in bounds)}. "
+        f"Refining took {sum(b.refined_s for b in bounds):.1f} s over the {sum(b.frames for b in bounds):,} "
+        f"frames (at most {max(b.refined_s for b in bounds):.2f} s a take)."
+    )
+
+
 def table(bounds: list[Bound], optimum: str) -> list[str]:
     optimal_median = median(b.optimal_cm for b in bounds)
     uniform_median = median(b.uniform_cm for b in bounds)
-    simplify_median = median(b.simplify_cm for b in bounds)
     rows = [
         f"| {b.take} | {b.frames} | {b.keys} | {b.band} | {b.longest_gap} | {b.optimal_cm:.3f} | {b.uniform_cm:.3f} "
-        f"| {b.simplify_cm:.3f} | {b.optimal_ratio:.2f} | {b.simplify_ratio:.2f} |"
+        f"| {b.simplify_cm:.3f} | {b.refined_cm:.3f} | {b.optimal_ratio:.2f} | {b.to_optimal:.3f} "
+        f"| {b.refined_to_optimal:.3f} |"
         for b in bounds
     ]
     return [
         (
             f"| take | frames | K | longest gap allowed | longest gap used | {optimum} mean cm | uniform mean cm "
-            f"| simplify mean cm | {optimum} / uniform | simplify / uniform |"
+            f"| simplify mean cm | refined mean cm | {optimum} / uniform | simplify / {optimum} "
+            f"| refined / {optimum} |"
         ),
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
         *rows,
         (
-            f"| **median** | | | | | {optimal_median:.3f} | {uniform_median:.3f} | {simplify_median:.3f} "
-            f"| {optimal_median / uniform_median:.2f} | {simplify_median / uniform_median:.2f} |"
+            f"| **median** | | | | | {optimal_median:.3f} | {uniform_median:.3f} "
+            f"| {median(b.simplify_cm for b in bounds):.3f} | {median(b.refined_cm for b in bounds):.3f} "
+            f"| {optimal_median / uniform_median:.2f} | {median(b.to_optimal for b in bounds):.3f} "
+            f"| {median(b.refined_to_optimal for b in bounds):.3f} |"
         ),
     ]
 
@@ -321,8 +311,8 @@ def banded_verdict(banded: list[Bound], exact: list[Bound], checks: list[Bound])
         else "not reached even by the banded optimum"
     )
     return (
-        f"**Goal, a median error at most {GOAL_RATIO}x uniform sampling's at {GOAL_RATE:.0%}, on the goal's "
-        f"own {len(banded)} takes: {answer}, {best:.2f}x** (ratio of medians); simplify reaches "
+        f"Issue 4's former goal, a median error at most {GOAL_RATIO}x uniform sampling's at {GOAL_RATE:.0%}, on "
+        f"its own {len(banded)} takes: {answer}, {best:.2f}x (ratio of medians); simplify reaches "
         f"{simplify:.2f}x. Per take the banded optimum is {median(b.optimal_ratio for b in banded):.2f}x "
         f"uniform's (median ratio; simplify {median(b.simplify_ratio for b in banded):.2f}); on "
         f"{sum(b.optimal_ratio <= GOAL_RATIO for b in banded)} of {len(banded)} takes alone is it at or "
@@ -335,7 +325,7 @@ def banded_verdict(banded: list[Bound], exact: list[Bound], checks: list[Bound])
         + (
             ""
             if best <= GOAL_RATIO
-            else f" To meet the goal, the median error would have to fall {1 - GOAL_RATIO / best:.0%} below "
+            else f" To meet it, the median error would have to fall {1 - GOAL_RATIO / best:.0%} below "
             f"the banded optimum's (simplify's, {1 - GOAL_RATIO / simplify:.0%} below its own)."
         )
     )
@@ -364,7 +354,8 @@ def report(exact: list[Bound], checks: list[Bound], banded: list[Bound], info: d
             "two keys depends on those two keys alone); checked per take: the segment rebuild is at most "
             f"{max(b.gap_m for b in every):.1e} m from `evaluate.reconstruct` (uniform keys), and "
             "`reconstruction_error` of the keys found gives the optimum's mean. Uniform: `uniform_frames`; "
-            "simplify: `simplify_keyframes(motion, count=K)`. Longest gap: the most frames from one key "
+            "simplify: `simplify_keyframes(motion, count=K)` (the default), refined: the same with "
+            "`refine=True`. Longest gap: the most frames from one key "
             "to the next."
         ),
         "",
@@ -377,8 +368,13 @@ def report(exact: list[Bound], checks: list[Bound], banded: list[Bound], info: d
         "",
         *table(exact, "optimal"),
         "",
-        "The median row's ratios are ratios of the medians, the goal's measure.",
+        (
+            "The median row: medians of each column (for the optimum over uniform, the ratio of the "
+            "medians, issue 4's measure; for simplify and refined over the optimum, the median of the "
+            "per-take ratios, the goal's measure). Refined: `simplify_keyframes(motion, count=K, refine=True)`."
+        ),
         "",
+        f"- {goal_verdict(exact, 'optimum')}",
         f"- {verdict(exact, 'best possible keyframes')}",
         f"- {banded_check(exact, checks)}",
         "",
@@ -395,6 +391,11 @@ def report(exact: list[Bound], checks: list[Bound], banded: list[Bound], info: d
         "",
         *table(banded, "banded optimal"),
         "",
+        (
+            f"- {goal_verdict(banded, 'banded optimum')} The banded optimum is an upper bound on the true one, "
+            "so against the true optimum these ratios can only be a little larger (by at most the gap measured "
+            "on the short takes, below)."
+        ),
         f"- {banded_verdict(banded, exact, checks)}",
     ]
 

@@ -36,37 +36,14 @@ at its farthest frame, again and again, until ``count`` keyframes are kept:
   overhead, the trunk and root turning), and keyframes following them rebuild the take no
   better than evenly spaced ones.
 
-Measured: the ratio of ``reconstruction_error``'s mean to that of uniform sampling with the
-same count, median over 23 takes (CMU 01_01, 02_01, 02_05, 02_08, 11_01, 13_29, 14_14; Bandai-1
-bow, bye, byebye, dance-short, guide, kick, punch, run, slash, walk; Bandai-2 raise-up-both,
-raise-up-left, wave-both, wave-left, walk-turn-left; the demo), robust candidates unless said:
+**Refined** (``refine=True``). Splitting from the top down, a key once placed stays, and the
+layers keep pauses' middles, where a key adds little, so these keys rebuild the take with
+clearly more error than the least any key set of that size reaches. ``refine=True`` drops the
+layers and the splitting: bottom-up merging, then each key moved to its best frame between its
+neighbours, by the reconstruction error itself (``merge.py``); slower. Its keys are all
+``shape``.
 
-    ======================================  =====  =====  =====
-    variant                                  5 %   10 %   20 %
-    ======================================  =====  =====  =====
-    positions, area order (the default)      0.97   0.91   0.92
-    positions, Xiao's order (distance only)  1.00   0.99   0.97
-    angles, area order                       1.05   1.04   1.01
-    angles, Xiao's order                     1.18   1.08   1.11
-    angles normalised per bone (by s.d.)     1.05   1.01   1.07
-    angles with the root trajectory (cm)     1.05   1.04   1.01
-    positions, no candidates                 0.81   0.84   0.89
-    positions, no candidates, perpendicular  1.00   0.97   0.97
-    ======================================  =====  =====  =====
-
-The same-time distance beat the perpendicular one on 19 of the 23 takes at 10 %. The upper
-layer costs accuracy: a static state sits in the middle of its pause, where a key adds little,
-and splits are confined to candidates while a segment has them (pass candidates with no frames
-to simplify without layers). On the demo, bone angles barely see the side bends and rebuild it
-4x worse than evenly spaced keys at 10 %, positions 0.83x. How far a choice of keyframes can
-go: ``benchmarks/bound_keyframes.py`` finds the best ones by dynamic programming: on the 47
-takes of the keyframe benchmark, 0.73x uniform's error comparing medians (this method 0.81x);
-exactly on nine short Bandai takes, 0.58x (this method 0.72x).
-
-Speed: a 10,000-frame, 38-joint take at 10 % takes 37 ms with the candidates given (56 ms
-finding them with ``robust_keyframes``); 29 and 64 ms at 5 and 20 %. A segment costs two
-matrix-vector products over its frames, so the work is about ``F D log(count)`` plus a
-constant per keyframe.
+How well each does, and how fast: ``docs/keyframes.md`` and ``benchmarks/RESULTS.md``.
 """
 
 from __future__ import annotations
@@ -80,8 +57,10 @@ import numpy as np
 from motionscope.errors import OptionError
 from motionscope.features.angles import bone_angles
 from motionscope.keyframes.candidates import bone_parameters
+from motionscope.keyframes.merge import LerpErrors, merge_keys, move_keys, removal_costs
 from motionscope.keyframes.result import Keyframes
 from motionscope.keyframes.robust import robust_keyframes
+from motionscope.keyframes.segments import SegmentErrors
 from motionscope.motion import Motion
 
 DEFAULT_RATE = 0.1
@@ -98,6 +77,7 @@ def simplify_keyframes(
     candidates: Keyframes | None = None,
     features: Features = "positions",
     bones: Mapping[str, tuple[str, str]] | None = None,
+    refine: bool = False,
 ) -> Keyframes:
     """Keyframes following the take's curve (see the module docstring).
 
@@ -111,6 +91,8 @@ def simplify_keyframes(
         features: the curve's space, ``"positions"`` (cm) or ``"angles"`` (degrees).
         bones: the bones of the default candidates and of ``features="angles"``; default
             ``DEFAULT_BONES``.
+        refine: find the keys nearer the least reconstruction error instead, without layers
+            (see the module docstring; slower). Not with ``candidates`` nor ``features="angles"``.
 
     Returns:
         ``Keyframes`` with ``method="simplify"`` and exactly ``count`` frames, the first and the
@@ -124,12 +106,16 @@ def simplify_keyframes(
 
     Raises:
         OptionError: both ``rate`` and ``count``, either out of range, an unknown ``features``,
-            or candidates of a take of another length.
+            candidates of a take of another length, or ``refine`` with candidates or angles.
     """
     if features not in ("positions", "angles"):
         raise OptionError(f"features must be positions or angles, got {features!r}")
     n_frames = motion.frames
     target = _target_count(n_frames, rate, count)
+    if refine:
+        if candidates is not None or features != "positions":
+            raise OptionError("refine finds keys by the reconstruction error: no candidates, features positions")
+        return _refined(motion, rate, target)
     if candidates is None:
         candidates = robust_keyframes(motion, bones=bones)
     if candidates.n_frames != n_frames:
@@ -160,12 +146,40 @@ def simplify_keyframes(
             "features": features,
             "bones": bone_parameters(bones),
             "delta": delta,
+            "refine": False,
             "candidates": {
                 "method": candidates.method,
                 "count": len(candidates.frames),
                 "kept": int(np.count_nonzero(is_candidate[frames])),
                 "parameters": candidates.parameters,
             },
+        },
+    )
+
+
+def _refined(motion: Motion, rate: float | None, count: int) -> Keyframes:
+    """``simplify_keyframes(..., refine=True)``: merge and move by ``LerpErrors``, then move by
+    the reconstruction error (``SegmentErrors``)."""
+    n_frames = motion.frames
+    estimate = LerpErrors(100 * motion.positions)
+    keys, estimated_passes = move_keys(estimate, merge_keys(estimate, n_frames, count))
+    errors = SegmentErrors(motion)
+    keys, exact_passes = move_keys(errors, keys)
+    scores = np.zeros(len(keys))
+    scores[1:-1] = removal_costs(errors, keys) / n_frames
+    return Keyframes(
+        method="simplify",
+        fps=motion.fps,
+        n_frames=n_frames,
+        frames=keys,
+        kinds=("shape",) * len(keys),
+        scores=scores,
+        parameters={
+            "rate": rate,
+            "count": len(keys),
+            "features": "positions",
+            "refine": True,
+            "passes": {"estimate": estimated_passes, "error": exact_passes},
         },
     )
 
