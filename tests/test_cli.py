@@ -213,7 +213,7 @@ def test_keyframes_command(data_dir, tmp_path, method):
     out = tmp_path / "keys.csv"
     assert run("keyframes", path, "--method", method, "-o", out).exit_code == 0
     rows = out.read_text().splitlines()
-    assert rows[0] == "frame,time_s,kind,score" and len(rows) == 1 + len(found["keyframes"])
+    assert rows[0] == "frame,time_s,kind,score,score_unit" and len(rows) == 1 + len(found["keyframes"])
     figure = tmp_path / "keys.png"
     assert run("plot", path, "--kind", "keyframes", "--method", method, "-o", figure).exit_code == 0
     assert figure.stat().st_size > 10_000

@@ -282,3 +282,75 @@ def test_degenerate_takes(demos, name):
     assert short.parameters["smoothing"]["method"] == "none"
     assert not len(short.frames)
     check(short, moving)
+
+
+# --- notes, units and the command's summary -----------------------------------------------
+
+BYEBYE = "bvh/bandai-1/dataset-1_byebye_angry_001.bvh"  # 55 frames, the right hand never still
+HDM05 = "asf_amc/hdm05"
+
+
+def hdm05(data_dir, take: str):
+    """An HDM05 clip with its performer's skeleton (``HDM_bd.asf`` for ``HDM_bd_...``)."""
+    folder = data_dir / HDM05
+    return motionscope.load(folder / f"{take}.amc", skeleton=folder / f"{take[:6]}.asf")
+
+
+def test_paper_says_why_it_found_nothing(data_dir):
+    motion = motionscope.load(data_dir / BYEBYE)
+    found = paper_keyframes(motion)
+    assert not len(found.frames) and len(found.notes) == 1
+    note = found.notes[0]
+    assert note.startswith("no static state: the right-hand refinement rejected each of the 49 candidate frames")
+    assert "refine=False keeps them" in note and "no action state either" in note
+    unrefined = paper_keyframes(motion, refine=False)  # the candidates exist: 49 of 55 frames, one pause
+    assert len(unrefined.static) == 1 and unrefined.notes[0].startswith("one pause only")
+    clip = hdm05(data_dir, "HDM_dg_jogLeftCircle4StepsRstart_008_120")  # 203 frames, jogging
+    for method in (paper_keyframes, robust_keyframes):
+        found = method(clip)
+        assert not len(found.frames) and found.notes[0].startswith("no static state: ")
+    assert "the motion level never fell below still = 0.1" in robust_keyframes(clip).notes[0]
+
+
+def test_notes_on_one_pause_and_an_unsmoothed_take(demos):
+    motion, truth = demos[30]
+    assert paper_keyframes(motion).notes == () == robust_keyframes(motion).notes
+    hold = truth.holds[0]
+    first_hold = dataclasses.replace(
+        motion, positions=motion.positions[: hold.stop], channel_values=motion.channel_values[: hold.stop]
+    )
+    assert robust_keyframes(first_hold).notes == ("one pause only, so no action state (an action state lies between two pauses)",)
+    peak = truth.movements[0].peak
+    moving = dataclasses.replace(
+        motion, positions=motion.positions[peak - 5 : peak + 5], channel_values=motion.channel_values[peak - 5 : peak + 5]
+    )
+    notes = robust_keyframes(moving).notes
+    assert notes[0] == "the take's 10 frames are too few for the butterworth filter, so the bone angles were not smoothed"
+    assert notes[1].startswith("no static state: ")
+
+
+def test_score_units(demos):
+    motion, _ = demos[30]
+    for method, action_unit in ((paper_keyframes, "deg/s^2"), (robust_keyframes, "deg")):
+        found = method(motion)
+        assert found.score_units == tuple({"static": "s", "action": action_unit}[kind] for kind in found.kinds)
+
+
+def test_keyframes_command_says_why_and_counts_in_words(data_dir, tmp_path):
+    from tests.test_cli import run
+
+    result = run("keyframes", data_dir / BYEBYE, "--method", "paper")
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    assert lines[0] == "0 keyframes (0 static, 0 action) in 55 frames; one segment, the whole take (fewer than 2 static states)"
+    assert lines[1] == "note: " + paper_keyframes(motionscope.load(data_dir / BYEBYE)).notes[0]
+    found = json.loads(run("keyframes", data_dir / BYEBYE, "--method", "paper", "--json").stdout)
+    assert found["notes"] == [lines[1].removeprefix("note: ")] and found["score_units"] == []
+    folder = data_dir / HDM05
+    clip = folder / "HDM_bd_depositFloorR_002_120.amc"  # robust: 2 static states, 1 action
+    out = tmp_path / "keys.csv"
+    summary = run("keyframes", clip, "--skeleton", folder / "HDM_bd.asf", "-o", out).stdout
+    assert summary.splitlines()[-1] == "3 keyframes (2 static, 1 action) in 370 frames; 1 segment between static states"
+    rows = [row.split(",") for row in out.read_text().splitlines()]
+    assert rows[0] == ["frame", "time_s", "kind", "score", "score_unit"]
+    assert [(kind, unit) for _, _, kind, _, unit in rows[1:]] == [("static", "s"), ("action", "deg"), ("static", "s")]

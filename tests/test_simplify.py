@@ -1,9 +1,11 @@
 """Xiao et al.'s layered curve simplification: the count it keeps, the layers, delta, and how
-well its keyframes rebuild real takes against evenly spaced ones."""
+well its keyframes rebuild real takes against evenly spaced ones; and ``refine=True``, keys by
+bottom-up merging and moving, against the best key set found by brute force."""
 
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import numpy as np
 import pytest
@@ -12,7 +14,9 @@ import motionscope
 from motionscope.demo import routine
 from motionscope.errors import OptionError
 from motionscope.keyframes.evaluate import reconstruction_error, uniform_frames
+from motionscope.keyframes.merge import LerpErrors, merge_keys, move_keys
 from motionscope.keyframes.result import Keyframes
+from motionscope.keyframes.segments import SegmentErrors
 from motionscope.keyframes.simplify import simplify_keyframes
 
 REAL_TAKES = (
@@ -186,8 +190,112 @@ def test_beats_uniform_sampling_on_real_takes(real_ratios):
     assert real_ratios.max() <= 1.1
 
 
-@pytest.mark.xfail(strict=True, reason="the issue's goal is not met: median 0.83 here, 0.81x over "
-                   "47 takes, where the best keyframes found by dynamic programming reach only "
-                   "0.73x (benchmarks/bound_keyframes.py)")
-def test_issue_goal_on_real_takes(real_ratios):
-    assert np.median(real_ratios) <= 0.6
+# ---------------------------------------------------------------- refine=True
+
+RAISE = "bvh/bandai-2/dataset-2_raise-up-both-hands_normal_001.bvh"
+
+
+def window(motion, start: int, frames: int):
+    """Frames ``start .. start + frames - 1`` of ``motion`` as a take of their own."""
+    part = slice(start, start + frames)
+    return dataclasses.replace(motion, channel_values=motion.channel_values[part], positions=motion.positions[part])
+
+
+def brute_force_optimum(motion, count: int) -> float:
+    """The least ``reconstruction_error`` mean over every choice of ``count`` keys (the first
+    and last frame among them), trying each one."""
+    last = motion.frames - 1
+    return min(
+        reconstruction_error(motion, (0, *inner, last))["mean_cm"]
+        for inner in itertools.combinations(range(1, last), count - 2)
+    )
+
+
+@pytest.fixture(scope="module")
+def raise_take(data_dir):
+    return motionscope.load(data_dir / RAISE)
+
+
+def test_refined_keys_reach_the_brute_force_optimum_on_tiny_takes(raise_take):
+    """Two 24-frame windows of a real raise, 4 keys (231 key sets each): on one the refined keys
+    are the best set, on the other 2.2 % above it (moving one key at a time is a local search)."""
+    ratios = []
+    for start in (10, 0):
+        tiny = window(raise_take, start, 24)
+        refined = simplify_keyframes(tiny, count=4, refine=True)
+        ratios.append(reconstruction_error(tiny, refined.frames)["mean_cm"] / brute_force_optimum(tiny, 4))
+    assert ratios[0] == pytest.approx(1.0, abs=1e-12)
+    assert 1.0 <= ratios[1] <= 1.05
+
+
+def test_refining_never_raises_the_error(data_dir):
+    """On real takes at 10 %: moving keys by the error itself never raises it, from merged,
+    uniform or the default's keys, and the refined keys rebuild better than the default's."""
+    for path in ("bvh/bandai-1/dataset-1_bow_normal_001.bvh", "asf_amc/cmu/02_01.amc", RAISE):
+        motion = motionscope.load(data_dir / path)
+        count = round(0.1 * motion.frames)
+        errors = SegmentErrors(motion)
+        default = simplify_keyframes(motion, count=count).frames
+        starts = (merge_keys(LerpErrors(100 * motion.positions), motion.frames, count), uniform_frames(motion.frames, count), default)
+        for keys in starts:
+            moved, _ = move_keys(errors, keys)
+            assert len(moved) == count and moved[0] == 0 and moved[-1] == motion.frames - 1
+            before, after = (reconstruction_error(motion, k)["mean_cm"] for k in (keys, moved))
+            assert after <= before * (1 + 1e-12), path
+        refined = reconstruction_error(motion, simplify_keyframes(motion, count=count, refine=True).frames)["mean_cm"]
+        assert refined < reconstruction_error(motion, default)["mean_cm"], path
+
+
+def test_moved_keys_cannot_move_alone_to_a_better_frame(raise_take):
+    """After moving, no key, between its neighbours, has a frame that rebuilds the take better
+    (checked by ``reconstruction_error`` for every alternative)."""
+    motion = window(raise_take, 0, 40)
+    keys = simplify_keyframes(motion, count=6, refine=True).frames
+    error = reconstruction_error(motion, keys)["mean_cm"]
+    for rank in range(1, len(keys) - 1):
+        for frame in range(keys[rank - 1] + 1, keys[rank + 1]):
+            other = keys.copy()
+            other[rank] = frame
+            assert reconstruction_error(motion, other)["mean_cm"] >= error * (1 - 1e-12), (rank, frame)
+
+
+def test_segment_errors_add_up_to_the_reconstruction_error(raise_take):
+    """The stretches' errors between consecutive keys, over the frames, are
+    ``reconstruction_error``'s mean (keys rebuild themselves exactly)."""
+    rng = np.random.default_rng(5)
+    errors = SegmentErrors(raise_take)
+    last = raise_take.frames - 1
+    for keys in (uniform_frames(raise_take.frames, 6), np.sort(np.r_[0, rng.choice(np.arange(1, last), 7, replace=False), last])):
+        total = errors(keys[:-1], keys[1:]).sum() / raise_take.frames
+        assert total == pytest.approx(reconstruction_error(raise_take, keys)["mean_cm"], rel=1e-9)
+
+
+def test_lerp_errors_is_the_per_joint_estimate():
+    """``sum_j sqrt(m S_j) / J`` from prefix sums against the same sum taken frame by frame."""
+    rng = np.random.default_rng(0)
+    positions = np.cumsum(rng.normal(0, 1, (60, 5, 3)), axis=0) + 500.0  # far from 0: rounding shows
+    estimate = LerpErrors(positions)
+    starts, ends = np.array([0, 3, 10, 20, 7]), np.array([1, 9, 50, 22, 59])
+    for a, b, found in zip(starts, ends, estimate(starts, ends)):
+        inner = np.arange(a + 1, b)
+        line = positions[a] + ((inner - a) / (b - a))[:, None, None] * (positions[b] - positions[a])
+        squared = ((positions[inner] - line) ** 2).sum(axis=(0, 2))  # (J,)
+        assert found == pytest.approx(np.sqrt(len(inner) * squared).mean(), rel=1e-7, abs=1e-9)
+
+
+def test_refined_result(raise_take):
+    """Every key a shape frame, scored by how much the take's mean error grows without it."""
+    found = simplify_keyframes(raise_take, rate=0.1, refine=True)
+    assert len(found.frames) == round(0.1 * raise_take.frames) and set(found.kinds) == {"shape"}
+    assert found.parameters["refine"] is True and found.parameters["features"] == "positions"
+    assert set(found.score_units) == {"cm"} and found.scores[0] == found.scores[-1] == 0
+    error = reconstruction_error(raise_take, found.frames)["mean_cm"]
+    for rank in range(1, len(found.frames) - 1):
+        without = reconstruction_error(raise_take, np.delete(found.frames, rank))["mean_cm"]
+        assert found.scores[rank] == pytest.approx(without - error, rel=1e-9)
+    for options in ({"features": "angles"}, {"candidates": found}):
+        with pytest.raises(OptionError, match="refine"):
+            simplify_keyframes(raise_take, refine=True, **options)
+    for n_frames, count, expected in ((1, 1, [0]), (2, 2, [0, 1]), (3, 2, [0, 2]), (3, 3, [0, 1, 2])):
+        short = window(raise_take, 0, n_frames)
+        assert simplify_keyframes(short, count=count, refine=True).frames.tolist() == expected

@@ -235,6 +235,9 @@ def keyframes(
     method: Annotated[str, typer.Option("--method", help="paper, robust (ours) or simplify (Xiao et al.)")] = "robust",
     rate: Annotated[float | None, typer.Option("--rate", help="simplify: share of frames to keep (default 0.1)")] = None,
     count: Annotated[int | None, typer.Option("--count", help="simplify: number of keyframes to keep")] = None,
+    refine: Annotated[
+        bool, typer.Option("--refine", help="simplify: keys nearer the least reconstruction error (slower)")
+    ] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print the keyframes as JSON.")] = False,
     output: Annotated[Path | None, typer.Option("-o", "--output", help="Write OUT.json or OUT.csv")] = None,
     load_options: dict | None = None,
@@ -245,24 +248,38 @@ def keyframes(
     """
     from motionscope.keyframes import extract_keyframes
 
-    found = extract_keyframes(load(path, **load_options), method, rate=rate, count=count)
+    found = extract_keyframes(load(path, **load_options), method, rate=rate, count=count, refine=refine)
     if output is not None:
         found.write(output)
         typer.echo(f"wrote {output}", err=as_json)
     if as_json:
         typer.echo(json.dumps(found.as_dict(), indent=2))
         return
-    if output is None:
+    if output is None and len(found.frames):
         table = Table(title=f"{found.method} keyframes of {path.name}", title_justify="left")
-        for column in ("frame", "time (s)", "kind", "score"):
+        for column in ("frame", "time (s)", "kind", "score", "unit"):
             table.add_column(column, justify="right")
-        for frame, time, kind, score in zip(found.frames, found.times, found.kinds, found.scores):
-            table.add_row(str(frame), f"{time:.3f}", kind, f"{score:.3g}")
+        for frame, time, kind, score, unit in zip(
+            found.frames, found.times, found.kinds, found.scores, found.score_units
+        ):
+            table.add_row(str(frame), f"{time:.3f}", kind, f"{score:.3g}", unit)
         Console().print(table)
-    typer.echo(
-        f"{len(found.frames)} keyframes ({len(found.static)} static, {len(found.action)} action) "
-        f"in {found.n_frames} frames; {len(found.segments())} segments between static states"
+    segments = (
+        f"{_counted(len(found.segments()), 'segment')} between static states"
+        if len(found.static) >= 2
+        else "one segment, the whole take (fewer than 2 static states)"
     )
+    typer.echo(
+        f"{_counted(len(found.frames), 'keyframe')} ({len(found.static)} static, {len(found.action)} action) "
+        f"in {_counted(found.n_frames, 'frame')}; {segments}"
+    )
+    for note in found.notes:
+        typer.echo(f"note: {note}")
+
+
+def _counted(number: int, noun: str) -> str:
+    """``1 segment``, ``2 segments``."""
+    return f"{number} {noun}{'' if number == 1 else 's'}"
 
 
 @app.command()

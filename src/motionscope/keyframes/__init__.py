@@ -14,14 +14,21 @@ METHODS = ("paper", "robust", "simplify")
 
 
 def extract_keyframes(
-    motion: Motion, method: str = "robust", *, rate: float | None = None, count: int | None = None
+    motion: Motion,
+    method: str = "robust",
+    *,
+    rate: float | None = None,
+    count: int | None = None,
+    refine: bool = False,
 ) -> Keyframes:
     """Keyframes of ``motion`` by ``method``; ``rate`` (share of frames) or ``count`` set how
-    many ``simplify`` keeps (default 10 %); the other methods decide for themselves."""
+    many ``simplify`` keeps (default 10 %), and ``refine`` finds them nearer the least
+    reconstruction error (slower; ``simplify_keyframes``); the other methods decide for
+    themselves."""
     if method not in METHODS:
         raise OptionError(f"keyframe method '{method}': expected one of {', '.join(METHODS)}")
-    if method != "simplify" and (rate is not None or count is not None):
-        raise OptionError(f"--rate and --count go with method simplify, not {method}")
+    if method != "simplify" and (rate is not None or count is not None or refine):
+        raise OptionError(f"--rate, --count and --refine go with method simplify, not {method}")
     if method == "paper":
         from motionscope.keyframes.paper import paper_keyframes
 
@@ -32,7 +39,7 @@ def extract_keyframes(
         return robust_keyframes(motion)
     from motionscope.keyframes.simplify import simplify_keyframes
 
-    return simplify_keyframes(motion, rate=rate, count=count)
+    return simplify_keyframes(motion, rate=rate, count=count, refine=refine)
 
 
 __all__ = ["METHODS", "Keyframes", "extract_keyframes"]

@@ -138,15 +138,28 @@ def smoothing_parameters(smoothing: Smoothing) -> dict[str, object]:
     return asdict(smoothing)
 
 
+def state_notes(static: PauseStates, no_pause: str) -> tuple[str, ...]:
+    """Why a take has no static state (``no_pause``, the method's reason) or no action state
+    (an action state lies between two pauses), for ``Keyframes.notes``."""
+    between = "an action state lies between two pauses"
+    if not len(static.first):
+        return (f"no static state: {no_pause}; so no action state either ({between})",)
+    if len(static.first) == 1:
+        return (f"one pause only, so no action state ({between})",)
+    return ()
+
+
 def keyframes(
     method: str,
     motion: Motion,
     static: PauseStates,
     action: tuple[np.ndarray, np.ndarray],
     parameters: dict[str, object],
+    no_pause: str,
 ) -> Keyframes:
     """The ``Keyframes`` of ``motion`` from its pauses' static states and the ``(frames,
-    scores)`` of its action states (which lie strictly between static ones, so none coincide)."""
+    scores)`` of its action states (which lie strictly between static ones, so none coincide);
+    ``no_pause`` says why there would be no pause (``state_notes``)."""
     frames = static.frames
     return Keyframes(
         method=method,
@@ -156,4 +169,5 @@ def keyframes(
         kinds=("static",) * len(frames) + ("action",) * len(action[0]),
         scores=np.concatenate((static.scores, action[1])),
         parameters=parameters,
+        notes=state_notes(static, no_pause),
     )

@@ -96,7 +96,9 @@ def paper_keyframes(
         scores: the bone-angle acceleration (deg/s^2). ``parameters`` holds every argument
         (the smoothing as applied) and the thresholds they resolved to on this take. A take
         without motion (one frame, or perfectly still) is one pause: one static state at its
-        middle and no action state.
+        middle and no action state. ``notes`` say why a take has no static state (no bone
+        velocity near zero or changing sign, or the refinement rejected every candidate) or no
+        action state (fewer than two pauses).
 
     Raises:
         RoleError: a role the bones, the centre vector or the right wrist need is missing.
@@ -127,4 +129,20 @@ def paper_keyframes(
         "zero_velocity_deg_s": zero_deg_s,
         "hand_moving_m_s": moving_m_s,
     }
-    return keyframes("paper", motion, static, action, parameters)
+    return keyframes("paper", motion, static, action, parameters, _no_pause(candidates.any(axis=1), parameters))
+
+
+def _no_pause(candidate: np.ndarray, parameters: dict) -> str:
+    """Why the paper's rules found no pause, given the ``(F,)`` candidate frames before the
+    refinement (see ``candidates.state_notes``)."""
+    if not candidate.any():
+        return (
+            f"no bone's angle velocity came within {parameters['zero_velocity_deg_s']:.3g} deg/s of zero "
+            f"(zero_velocity {parameters['zero_velocity']} of the take's scale) or changed sign"
+        )
+    return (
+        f"the right-hand refinement rejected each of the {int(candidate.sum())} candidate frames (a bone's "
+        f"angle velocity near zero or changing sign): the right wrist moved faster than "
+        f"{parameters['hand_moving_m_s']:.3g} m/s (hand_moving {parameters['hand_moving']} of its scale) "
+        "on every one; refine=False keeps them"
+    )

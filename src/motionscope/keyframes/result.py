@@ -17,6 +17,10 @@ Kind = Literal["static", "action", "shape"]
 motion between two static states; ``shape``: added by curve simplification to follow the
 motion's curves (method ``simplify``: joint positions by default, or bone angles)."""
 
+ACTION_SCORE_UNITS = {"paper": "deg/s^2", "robust": "deg"}
+"""The unit of an action state's score, by the method that found it: the paper's bone-angle
+acceleration, our distance in bone angles from the nearer static posture."""
+
 
 @dataclass(frozen=True, eq=False)
 class Keyframes:
@@ -29,8 +33,10 @@ class Keyframes:
         frames: ``(K,)`` int, sorted, unique, 0-based.
         kinds: ``K`` kinds, one per frame (see ``Kind``).
         scores: ``(K,)`` float, how strongly each frame is what its kind says (method-specific,
-            larger is stronger; documented by each method).
+            larger is stronger; documented by each method; units in ``score_units``).
         parameters: every parameter the method used, thresholds included, JSON-ready.
+        notes: why the result is as it is where that is not plain from it, in words (why a
+            take has no static or no action state); empty when there is nothing to say.
     """
 
     method: str
@@ -40,6 +46,7 @@ class Keyframes:
     kinds: tuple[str, ...]
     scores: np.ndarray
     parameters: dict[str, Any] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         frames = np.asarray(self.frames, dtype=np.intp)
@@ -66,6 +73,21 @@ class Keyframes:
         return self.of_kind("action")
 
     @property
+    def score_units(self) -> tuple[str, ...]:
+        """``K`` units, one per score: ``s`` for a static state (its pause's length);
+        ``deg/s^2`` (paper) or ``deg`` (robust) for an action state; for a ``shape`` frame,
+        ``relative`` (its distance from the chord over the take's range, layered ``simplify``)
+        or ``cm`` (refined ``simplify``: the growth of the take's mean reconstruction error
+        without it); ``""`` where the method is not one of ours."""
+        candidates = self.parameters.get("candidates") or {}
+        finder = candidates.get("method", "") if self.method == "simplify" else self.method
+        shape = ("cm" if self.parameters.get("refine") else "relative") if self.method == "simplify" else ""
+        units = {"static": "s", "action": ACTION_SCORE_UNITS.get(finder, ""), "shape": shape}
+        if finder not in ACTION_SCORE_UNITS:
+            units["static"] = ""
+        return tuple(units.get(kind, "") for kind in self.kinds)
+
+    @property
     def times(self) -> np.ndarray:
         """``(K,)`` seconds of each keyframe."""
         return self.frames / self.fps
@@ -81,7 +103,8 @@ class Keyframes:
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready: ``method``, ``fps``, ``frames`` (the take's), ``static``, ``action``,
-        ``keyframes`` (all, sorted), ``kinds``, ``scores``, ``segments``, ``parameters``."""
+        ``keyframes`` (all, sorted), ``kinds``, ``scores``, ``score_units``, ``segments``,
+        ``parameters``, ``notes``."""
         return {
             "method": self.method,
             "fps": self.fps,
@@ -91,12 +114,14 @@ class Keyframes:
             "keyframes": self.frames.tolist(),
             "kinds": list(self.kinds),
             "scores": self.scores.tolist(),
+            "score_units": list(self.score_units),
             "segments": [{"start": a, "end": b} for a, b in self.segments()],
             "parameters": self.parameters,
+            "notes": list(self.notes),
         }
 
     def write(self, path: str | os.PathLike[str]) -> None:
-        """``.json`` (``as_dict``) or ``.csv`` (``frame,time_s,kind,score``), atomically."""
+        """``.json`` (``as_dict``) or ``.csv`` (``frame,time_s,kind,score,score_unit``), atomically."""
         suffix = os.fspath(path).lower().rsplit(".", 1)[-1]
         if suffix not in ("json", "csv"):
             raise OptionError(f"{path}: expected keyframes ending in .json or .csv")
@@ -104,6 +129,6 @@ class Keyframes:
             if suffix == "json":
                 json.dump(self.as_dict(), out, indent=2)
                 return
-            out.write("frame,time_s,kind,score\n")
-            for frame, time, kind, score in zip(self.frames, self.times, self.kinds, self.scores):
-                out.write(f"{frame},{time:.6f},{kind},{score:.9g}\n")
+            out.write("frame,time_s,kind,score,score_unit\n")
+            for frame, time, kind, score, unit in zip(self.frames, self.times, self.kinds, self.scores, self.score_units):
+                out.write(f"{frame},{time:.6f},{kind},{score:.9g},{unit}\n")

@@ -40,6 +40,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 
 import numpy as np
@@ -133,7 +134,8 @@ def robust_keyframes(
         smoothing as applied) and the scales they resolved to on this take. A take without
         motion (one frame, or perfectly still) is one pause: one static state at its middle
         and no action state; a take that never slows down has no static state and so no
-        action state either.
+        action state either. ``notes`` say why a take has no static or no action state, and
+        when it is too short to smooth.
 
     Raises:
         RoleError: a role the bones, the centre vector or the wrists need is missing.
@@ -174,4 +176,15 @@ def robust_keyframes(
         "pose_scale_deg_s": pose_scale,
         "hand_scale_m_s": hand_scale,
     }
-    return keyframes("robust", motion, static, action, parameters)
+    no_pause = (
+        f"the motion level never fell below still = {still} of the take's scale ({pose_scale:.3g} deg/s of "
+        f"pose speed, {hand_scale:.3g} m/s of hand speed), nor dipped to a turn"
+    )
+    found = keyframes("robust", motion, static, action, parameters, no_pause)
+    if rates.smoothing.method != smoothing.method:
+        unsmoothed = (
+            f"the take's {motion.frames} frames are too few for the {smoothing.method} filter, so the bone "
+            "angles were not smoothed"
+        )
+        found = dataclasses.replace(found, notes=(unsmoothed, *found.notes))
+    return found

@@ -154,6 +154,7 @@ def simplify_keyframes(
                 "parameters": candidates.parameters,
             },
         },
+        notes=tuple(f"candidates ({candidates.method}): {note}" for note in candidates.notes),
     )
 
 
