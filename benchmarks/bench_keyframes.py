@@ -62,7 +62,9 @@ EVENT_TOLERANCE_S = 0.1  # measure 1
 TOP_TOLERANCE_S = 0.2  # measure 2
 TOP_PROMINENCE_M = 0.1  # a wrist-height peak counts as a top if it rises this far above its valleys
 KEEP_RATES = (0.05, 0.10, 0.20)  # measure 3
-GOAL_RATE, GOAL_RATIO = 0.10, 0.6  # the issue: at 10 %, simplify's median error <= 0.6x uniform's
+GOAL_RATE, GOAL_RATIO = 0.10, 0.6  # issue 4's former goal: at 10 %, simplify's median error <= 0.6x uniform's
+REFINED = f"simplify {GOAL_RATE:.0%}, refined"  # simplify_keyframes(..., refine=True), at the goal's rate only
+REFINED_RUNS = 1  # refine takes seconds on the 10,000-frame take
 BOUNDARY_TOLERANCE_S = 0.5  # measure 4
 LABEL_STEP_FRAMES = 12  # one exercise label per 12 AMC frames
 TIMING_FRAMES = 10_000
@@ -374,7 +376,8 @@ def simplify_at(rate: float) -> str:
 
 def reconstruction(every: int) -> tuple[list[TakeErrors], list[str]]:
     """Each take of ``reconstruction_takes`` (every ``every``-th) rebuilt from simplify's
-    keyframes at each rate and from paper's and robust's own; the names of the takes left out."""
+    keyframes at each rate (and refined at ``GOAL_RATE``) and from paper's and robust's own;
+    the names of the takes left out."""
     takes, skipped = [], []
     for collection, entries in reconstruction_takes().items():
         for path, options in entries[::every]:
@@ -386,6 +389,8 @@ def reconstruction(every: int) -> tuple[list[TakeErrors], list[str]]:
             for rate in KEEP_RATES:
                 found = extract_keyframes(motion, "simplify", rate=rate)
                 errors.by_selection[simplify_at(rate)] = rebuilt(motion, found.frames)
+            refined = extract_keyframes(motion, "simplify", rate=GOAL_RATE, refine=True)
+            errors.by_selection[REFINED] = rebuilt(motion, refined.frames)
             for name in ("paper", "robust"):
                 errors.by_selection[name] = rebuilt(motion, METHOD_RUNS[name](motion).frames)
             takes.append(errors)
@@ -429,7 +434,7 @@ def collection_row(takes: list[TakeErrors], collection: str) -> list[str]:
 
 
 def report_reconstruction(takes: list[TakeErrors], skipped: list[str], every: int) -> list[str]:
-    selections = [simplify_at(rate) for rate in KEEP_RATES] + ["paper", "robust"]
+    selections = [simplify_at(rate) for rate in KEEP_RATES] + [REFINED, "paper", "robust"]
     header = [
         "keyframes", "K (median share)", "mean cm", "uniform mean cm", "ratio of medians",
         "median ratio per take", "better than uniform", "max cm", "uniform max cm",
@@ -447,14 +452,18 @@ def report_reconstruction(takes: list[TakeErrors], skipped: list[str], every: in
         "the others (`evaluate.reconstruct`: root position lerp, joint rotations slerp, forward "
         "kinematics), and measure every joint's (end sites included) distance from the take, cm: "
         "mean and max per take, then the median over the takes. Uniform: `uniform_frames` with the "
-        "same K on the same take. `simplify` keeps K = the rate; `paper` and `robust` choose their "
-        "own K (static and action states). Ratio below 1: fewer centimetres than uniform sampling.",
+        "same K on the same take. `simplify` keeps K = the rate (refined: `refine=True`); `paper` and "
+        "`robust` choose their own K (static and action states). Ratio below 1: fewer centimetres than "
+        "uniform sampling.",
         "",
         *markdown_table(header, [error_row(takes, selection) for selection in selections]),
         "",
-        f"- **Goal, simplify at {GOAL_RATE:.0%} with a median error at most {GOAL_RATIO}x uniform "
-        f"sampling's: {'met' if ratio <= GOAL_RATIO else 'NOT met'}: {ratio:.2f}x** "
-        f"(median per-take ratio {per_take:.2f}).",
+        f"- The goal (issue 9), simplify's error at {GOAL_RATE:.0%} at most 1.05x the optimum's, is measured "
+        "against the optimum in `# Keyframes: the best possible` (`bound_keyframes.py`). Issue 4's former "
+        f"goal, a median error at most {GOAL_RATIO}x uniform sampling's, which no choice of keys reaches "
+        f"there: {ratio:.2f}x by default (median per-take ratio {per_take:.2f}), "
+        f"{ratio_of_medians(takes, REFINED):.2f}x refined (median per-take ratio "
+        f"{median_of(takes, REFINED, to_uniform):.2f}).",
         "- pybvh 0.9.0 has no keyframe selection to compare: its only simplification is "
         "`pybvh.signal.ramer_douglas_peucker(curve, eps)`, a generic polyline tool that returns the "
         "kept points for a distance tolerance, not frames for a count.",
@@ -479,24 +488,27 @@ def speed(runs: int) -> dict[str, float]:
         write_cmu_bvh(path, TIMING_FRAMES)
         times = {"motionscope.load": median_time(lambda _: motionscope.load(path), runs)}
         motion = motionscope.load(path)
-    return times | {f"keyframes, {name}": median_time(lambda _, run=run: run(motion), runs) for name, run in METHOD_RUNS.items()}
+    times |= {f"keyframes, {name}": median_time(lambda _, run=run: run(motion), runs) for name, run in METHOD_RUNS.items()}
+    refined = median_time(lambda _: extract_keyframes(motion, "simplify", refine=True), REFINED_RUNS)
+    return times | {"keyframes, simplify refined": refined}
 
 
 def report_speed(times: dict[str, float], runs: int) -> list[str]:
     load = times["motionscope.load"]
-    slowest = max(seconds for name, seconds in times.items() if name != "motionscope.load")
+    slowest = max(seconds for name, seconds in times.items() if name.removeprefix("keyframes, ") in METHODS)
     return [
         "## 5. Speed",
         "",
         f"The {TIMING_FRAMES:,}-frame, 31-joint CMU-style BVH of `bench_load.py` (`write_cmu_bvh`); "
         f"medians of {runs} runs after a warm-up, in one process, before the other measures; each "
         "method on the loaded motion with its defaults (`simplify`: 10 %, finding its robust "
-        "candidates too).",
+        f"candidates too); `simplify refined`: `refine=True`, {REFINED_RUNS} run after a warm-up.",
         "",
         *markdown_table(["step", "seconds", "/ load"], [[n, f"{s:.3f}", f"{s / load:.2f}"] for n, s in times.items()]),
         "",
-        f"- **Goal, keyframes by each method in less time than loading: "
-        f"{'met' if slowest < load else 'NOT met'}** (slowest {slowest / load:.2f} x load).",
+        f"- **Goal, keyframes by each method with its defaults in less time than loading: "
+        f"{'met' if slowest < load else 'NOT met'}** (slowest {slowest / load:.2f} x load). `refine=True` is "
+        f"the slower setting: {times['keyframes, simplify refined'] / load:.0f} x load.",
         "",
     ]
 
