@@ -482,7 +482,8 @@ def report_reconstruction(takes: list[TakeErrors], skipped: list[str], every: in
 
 
 def speed(runs: int) -> dict[str, float]:
-    """Median seconds of loading the 10,000-frame file and of each method on it."""
+    """Median seconds of loading the 10,000-frame file and of each method on it, and the
+    machine's load average (1 minute) after them: other processes slow every step."""
     with tempfile.TemporaryDirectory(prefix="bench_keyframes_") as folder:
         path = Path(folder) / "cmu_style.bvh"
         write_cmu_bvh(path, TIMING_FRAMES)
@@ -490,10 +491,12 @@ def speed(runs: int) -> dict[str, float]:
         motion = motionscope.load(path)
     times |= {f"keyframes, {name}": median_time(lambda _, run=run: run(motion), runs) for name, run in METHOD_RUNS.items()}
     refined = median_time(lambda _: extract_keyframes(motion, "simplify", refine=True), REFINED_RUNS)
-    return times | {"keyframes, simplify refined": refined}
+    return times | {"keyframes, simplify refined": refined, "load average": os.getloadavg()[0]}
 
 
-def report_speed(times: dict[str, float], runs: int) -> list[str]:
+def report_speed(measured: dict[str, float], runs: int) -> list[str]:
+    times = dict(measured)
+    load_average = times.pop("load average")
     load = times["motionscope.load"]
     slowest = max(seconds for name, seconds in times.items() if name.removeprefix("keyframes, ") in METHODS)
     return [
@@ -502,7 +505,9 @@ def report_speed(times: dict[str, float], runs: int) -> list[str]:
         f"The {TIMING_FRAMES:,}-frame, 31-joint CMU-style BVH of `bench_load.py` (`write_cmu_bvh`); "
         f"medians of {runs} runs after a warm-up, in one process, before the other measures; each "
         "method on the loaded motion with its defaults (`simplify`: 10 %, finding its robust "
-        f"candidates too); `simplify refined`: `refine=True`, {REFINED_RUNS} run after a warm-up.",
+        f"candidates too); `simplify refined`: `refine=True`, {REFINED_RUNS} run after a warm-up. The "
+        f"machine's load average after the timing: {load_average:.1f} on {os.cpu_count()} cores (other "
+        "processes running: every time is longer by about as much, and the ratios vary).",
         "",
         *markdown_table(["step", "seconds", "/ load"], [[n, f"{s:.3f}", f"{s / load:.2f}"] for n, s in times.items()]),
         "",
