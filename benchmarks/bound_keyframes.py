@@ -80,9 +80,9 @@ def segment_costs(motion: Motion, band: int) -> np.ndarray:
     """``(F, band)`` cost[b, L - 1]: the summed mean joint error (cm) of frames b-L+1..b rebuilt
     between keys b-L and b, for segments of L = 1..band frames; infinite where b < L."""
     poses = KeyPoses.of(motion)
-    cost = np.full((motion.frames, band), np.inf)
+    cost = np.full((motion.n_frames, band), np.inf)
     for length in range(1, band + 1):
-        starts = np.arange(motion.frames - length)
+        starts = np.arange(motion.n_frames - length)
         cost[length:, length - 1] = length_errors(motion, poses, starts, length, np.arange(1, length + 1))
     return cost
 
@@ -177,15 +177,15 @@ def bound(motion: Motion, take: str, spacings: float | None = None) -> Bound:
     """The optimum at ``GOAL_RATE`` on one take with gaps of at most ``band_of(F, spacings)``
     frames, beside uniform sampling and ``simplify``."""
     began = time.perf_counter()
-    count, band = key_count(motion.frames), band_of(motion.frames, spacings)
-    uniform = uniform_frames(motion.frames, count)
+    count, band = key_count(motion.n_frames), band_of(motion.n_frames, spacings)
+    uniform = uniform_frames(motion.n_frames, count)
     gap = rebuild_gap_m(motion, uniform)
     if gap > TOLERANCE_M:
         raise AssertionError(f"{take}: segment rebuild {gap:.1e} m from evaluate.reconstruct")
     first = np.zeros(1, dtype=np.intp)
     first_error = frame_errors_cm(motion, rebuilt_from(motion, KeyPoses.of(motion), first, first + 1, first), first)[0]
     total, keys = optimal_keys(segment_costs(motion, band), first_error, count)
-    optimal_cm = total / motion.frames
+    optimal_cm = total / motion.n_frames
     checked = reconstruction_error(motion, keys)["mean_cm"]
     if not np.isclose(optimal_cm, checked, rtol=1e-9, atol=1e-12):
         raise AssertionError(f"{take}: optimum {optimal_cm} cm, reconstruction_error of its keys {checked} cm")
@@ -193,7 +193,7 @@ def bound(motion: Motion, take: str, spacings: float | None = None) -> Bound:
     refined = simplify_keyframes(motion, count=count, refine=True).frames
     refined_s = time.perf_counter() - refining
     return Bound(
-        take, motion.frames, count, band, optimal_cm, int(np.diff(keys).max()),
+        take, motion.n_frames, count, band, optimal_cm, int(np.diff(keys).max()),
         reconstruction_error(motion, uniform)["mean_cm"],
         reconstruction_error(motion, simplify_keyframes(motion, count=count).frames)["mean_cm"],
         reconstruction_error(motion, refined)["mean_cm"], refined_s,
@@ -204,7 +204,7 @@ def bound(motion: Motion, take: str, spacings: float | None = None) -> Bound:
 def short_takes() -> list[tuple[str, Motion]]:
     """The Bandai-2 ``*_normal_001`` takes of at most ``MAX_FRAMES`` frames, by name."""
     takes = [(path.stem, motionscope.load(path)) for path in sorted((DATA / "bvh/bandai-2").glob("*_normal_001.bvh"))]
-    return [(take, motion) for take, motion in takes if motion.frames <= MAX_FRAMES]
+    return [(take, motion) for take, motion in takes if motion.n_frames <= MAX_FRAMES]
 
 
 def median(values) -> float:

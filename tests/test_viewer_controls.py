@@ -95,8 +95,67 @@ def test_touch_orbits_with_one_finger_and_pinch_zooms_with_two(browser, demo_pag
         assert not viewer.problems
 
 
-def test_a_loop_keeps_playback_inside_it_and_l_loops_the_segment(page_for, demo_page):
-    viewer = page_for(demo_page)
+FAKE_CLOCK = """(() => {
+    // The page's clock, driven by the test: performance.now() and requestAnimationFrame only
+    // move when window.fakeClock.advance(ms) is called.
+    let now = 1000, queue = [], next = 0;
+    performance.now = () => now;
+    window.requestAnimationFrame = (callback) => { queue.push([++next, callback]); return next; };
+    window.cancelAnimationFrame = (id) => { queue = queue.filter(([queued]) => queued !== id); };
+    window.fakeClock = {
+        advance(ms) { now += ms; const due = queue; queue = []; for (const [, callback] of due) callback(now); },
+        get waiting() { return queue.length; },
+    };
+})();"""
+
+
+@pytest.fixture
+def clocked_page(browser, demo_page):
+    """The demo's viewer with a clock the test moves (``FAKE_CLOCK``)."""
+    context = browser.new_context(viewport={"width": 1280, "height": 720})
+    context.add_init_script(FAKE_CLOCK)
+    viewer = ViewerPage(context.new_page())
+    viewer.goto(demo_page)
+    yield viewer
+    context.close()
+
+
+def ticks(viewer, count: int, ms: float) -> list[int]:
+    """The frame after each of ``count`` animation frames ``ms`` apart."""
+    return viewer.evaluate("""([count, ms]) => {
+        const frames = [];
+        for (let i = 0; i < count; i++) { window.fakeClock.advance(ms); frames.push(window.motionscope.frame); }
+        return frames;
+    }""", [count, ms])
+
+
+@pytest.mark.parametrize("speed", [0.25, 0.5, 1, 1.5, 2])
+def test_playback_advances_the_frames_the_clock_and_speed_give(clocked_page, speed):
+    viewer = clocked_page
+    viewer.page.select_option("#speed", str(speed))
+    fps = viewer.evaluate("() => window.motionscope.fps")
+    viewer.evaluate("() => { window.motionscope.seek(10); window.motionscope.play(); }")
+    seen = ticks(viewer, 60, 1000 / 60)  # one second of 60 Hz animation frames
+    # frame = start + floor(elapsed s * fps * speed), whatever the tick rate: no drift, no skip.
+    assert seen == [10 + int(np.floor((k + 1) / 60 * fps * speed + 1e-9)) for k in range(60)]
+    late = ticks(viewer, 1, 500)  # a stalled tab: playback catches up, it does not slow down
+    assert late == [10 + int(np.floor(1.5 * fps * speed + 1e-9))]
+    viewer.evaluate("() => window.motionscope.pause()")
+    assert ticks(viewer, 5, 100) == late * 5 and viewer.evaluate("() => window.fakeClock.waiting") == 0
+    assert not viewer.problems
+
+
+def test_playback_stops_at_the_last_frame(clocked_page):
+    viewer = clocked_page
+    last = viewer.evaluate("() => window.motionscope.frames") - 1
+    viewer.evaluate(f"() => {{ window.motionscope.seek({last - 3}); window.motionscope.play(); }}")
+    assert ticks(viewer, 4, 1000 / 30) == [last - 2, last - 1, last, last]
+    assert viewer.evaluate("() => window.motionscope.playing") is False
+    assert not viewer.problems
+
+
+def test_a_loop_keeps_playback_inside_it_and_l_loops_the_segment(clocked_page):
+    viewer = clocked_page
     statics = [k["frame"] for k in viewer.evaluate("() => window.motionscope.keyframes") if k["kind"] == "static"]
     viewer.evaluate(f"() => window.motionscope.seek({statics[1] + 3})")
     viewer.page.keyboard.press("l")
@@ -104,41 +163,10 @@ def test_a_loop_keeps_playback_inside_it_and_l_loops_the_segment(page_for, demo_
     viewer.page.keyboard.press("Escape")
     assert viewer.evaluate("() => window.motionscope.loop") is None
     start = statics[1]
-    seen = viewer.evaluate(f"""async () => {{
-        const ms = window.motionscope;
-        ms.loop = [{start}, {start + 8}];
-        ms.play();
-        const frames = [];
-        const until = performance.now() + 1500;
-        while (performance.now() < until) {{
-            frames.push(ms.frame);
-            await new Promise((done) => requestAnimationFrame(done));
-        }}
-        ms.pause();
-        return frames;
-    }}""")
-    assert min(seen) >= start and max(seen) <= start + 8
-    assert any(b < a for a, b in pairwise(seen)), "playback never wrapped to the loop's start"
-    assert not viewer.problems
-
-
-@pytest.mark.parametrize("speed", [0.25, 2])
-def test_playback_runs_at_the_chosen_speed(page_for, demo_page, speed):
-    viewer = page_for(demo_page)
-    viewer.page.select_option("#speed", str(speed))
-    rate = viewer.evaluate("""async () => {
-        const ms = window.motionscope;
-        ms.seek(0);
-        ms.play();
-        await new Promise((done) => setTimeout(done, 150));
-        const f0 = ms.frame, t0 = performance.now();
-        await new Promise((done) => setTimeout(done, 1200));
-        const f1 = ms.frame, t1 = performance.now();
-        ms.pause();
-        return (f1 - f0) / ((t1 - t0) / 1000) / ms.fps;
-    }""")
-    # Frames follow the clock, so the rate is the speed within a frame or two over 1.2 s.
-    assert rate == pytest.approx(speed, abs=2.5 / (1.2 * 30))
+    viewer.evaluate(f"() => {{ window.motionscope.loop = [{start}, {start + 8}]; window.motionscope.seek({start}); window.motionscope.play(); }}")
+    fps = viewer.evaluate("() => window.motionscope.fps")
+    seen = ticks(viewer, 30, 1000 / fps)  # a frame a tick: 30 frames through a 9-frame loop
+    assert seen == [start + (k + 1) % 9 for k in range(30)]  # the overshoot kept: no stutter
     assert not viewer.problems
 
 
@@ -318,3 +346,102 @@ def test_a_name_holding_the_template_s_markers_stays_a_name(tmp_path, name):
     data = re.search(r'id="motionscope-data">(.*?)</script>', page, re.S).group(1)
     assert json.loads(data)["name"] == name
     assert page.count("<style>") == 1 and page.count('id="motionscope-data"') == 1
+
+
+TEXT_RECORDER = """(() => {
+    // Every text drawn on a canvas, with where its box lies in the canvas's own pixels.
+    window.drawnTexts = [];
+    const fillText = CanvasRenderingContext2D.prototype.fillText;
+    CanvasRenderingContext2D.prototype.fillText = function (text, x, y, ...rest) {
+        const width = this.measureText(text).width, align = this.textAlign;
+        const left = align === "right" || align === "end" ? x - width : align === "center" ? x - width / 2 : x;
+        const t = this.getTransform();
+        window.drawnTexts.push({ canvas: this.canvas.id, text: String(text), left: t.a * left + t.e,
+            right: t.a * (left + width) + t.e, canvasWidth: this.canvas.width });
+        return fillText.call(this, text, x, y, ...rest);
+    };
+})();"""
+
+
+@pytest.mark.parametrize("viewport", [(1280, 720), (768, 1024)])
+@pytest.mark.parametrize("take", ["demo", "hdm05"])
+def test_every_label_drawn_on_a_panel_lies_inside_it(browser, demo_page, data_dir, tmp_path, viewport, take):
+    if take == "hdm05":
+        folder = data_dir / "asf_amc/hdm05"
+        motion = motionscope.load(folder / "HDM_bd_depositFloorR_001_120.amc", skeleton=folder / "HDM_bd.asf")
+        path = write_viewer(motion, tmp_path / "hdm05.html")
+    else:
+        path = demo_page
+    context = browser.new_context(viewport={"width": viewport[0], "height": viewport[1]})
+    try:
+        context.add_init_script(TEXT_RECORDER)
+        viewer = ViewerPage(context.new_page())
+        viewer.goto(path)
+        frames = viewer.evaluate("() => window.motionscope.frames")
+        texts = []
+        for frame in (0, frames // 3, frames // 2, frames - 1):  # hands level, apart, either higher
+            texts += viewer.evaluate(f"() => {{ window.drawnTexts = []; window.motionscope.seek({frame}); return window.drawnTexts; }}")
+        assert any(t["text"] == "Δz" for t in texts)
+        outside = [t for t in texts if t["canvas"] and (t["left"] < 0 or t["right"] > t["canvasWidth"] + 0.5)]
+        assert not outside, outside[:5]
+        assert not viewer.problems
+    finally:
+        context.close()
+
+
+FIGURE_LUMINANCE = """() => {
+    // The figure canvas composited over its panel's colour: (width, height, luminance 0..255 per pixel).
+    const canvas = document.getElementById("figure"), { width, height } = canvas;
+    const data = canvas.getContext("2d").getImageData(0, 0, width, height).data;
+    const css = getComputedStyle(document.documentElement);
+    const rgb = (name) => {
+        const probe = document.createElement("div");
+        probe.style.color = css.getPropertyValue(name); document.body.append(probe);
+        const value = getComputedStyle(probe).color.match(/[\\d.]+/g).map(Number); probe.remove();
+        return value;
+    };
+    const panel = rgb("--panel"), bone = rgb("--bone");
+    const lum = ([r, g, b]) => 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    const out = new Array(width * height);
+    for (let i = 0; i < width * height; i++) {
+        const a = data[4 * i + 3] / 255;
+        out[i] = lum([0, 1, 2].map((c) => a * data[4 * i + c] + (1 - a) * panel[c]));
+    }
+    return { width, height, pixels: out, panel: lum(panel), bone: lum(bone) };
+}"""
+
+
+@pytest.mark.parametrize("scheme", ["light", "dark"])
+def test_the_floor_shadow_is_faint_and_soft_not_a_second_figure(browser, data_dir, tmp_path, scheme):
+    folder = data_dir / "asf_amc/hdm05"  # where the crisp shadow read as a second figure
+    motion = motionscope.load(folder / "HDM_bd_depositFloorR_001_120.amc", skeleton=folder / "HDM_bd.asf")
+    path = write_viewer(motion, tmp_path / "hdm05.html")
+    images = {}
+    for shadow in (True, False):
+        context = browser.new_context(viewport={"width": 1280, "height": 720}, color_scheme=scheme)
+        try:
+            if not shadow:  # the same page with the shadow's colour made transparent
+                context.add_init_script("""new MutationObserver((_, observer) => {
+                    if (!document.documentElement) return;
+                    document.documentElement.style.setProperty("--shadow", "transparent");
+                    observer.disconnect();
+                }).observe(document, { childList: true });""")
+            viewer = ViewerPage(context.new_page())
+            viewer.goto(path)
+            viewer.evaluate("() => window.motionscope.seek(200)")
+            images[shadow] = viewer.evaluate(FIGURE_LUMINANCE)
+            assert not viewer.problems
+        finally:
+            context.close()
+    shape = (images[True]["height"], images[True]["width"])
+    lit, dark = (np.asarray(images[s]["pixels"]).reshape(shape) for s in (False, True))
+    darkening = lit - dark  # what the shadow adds
+    contrast = abs(images[True]["panel"] - images[True]["bone"])  # the bones against the panel
+    assert darkening.max() > 0.02 * contrast, "no shadow drawn"
+    assert darkening.max() < 0.25 * contrast, darkening.max() / contrast  # faint beside the bones
+    # Soft: no hard edge, no line to read as a bone, between neighbouring pixels where nothing
+    # else (a bone, an arrow, the grid) is drawn.
+    bare = np.abs(lit - images[True]["panel"]) < 1
+    pairs = bare[:, 1:] & bare[:, :-1]
+    steps = np.abs(np.diff(darkening, axis=1))[pairs].max()
+    assert steps < 0.05 * contrast, steps / contrast

@@ -10,8 +10,15 @@ References cited in the modules:
   simplification.
 """
 
-from motionscope.errors import MotionFileNotFoundError, MotionFormatError, RoleError
-from motionscope.io.load import load
+from motionscope.errors import (
+    MotionFileNotFoundError,
+    MotionFormatError,
+    MotionscopeError,
+    MotionscopeWarning,
+    OptionError,
+    RoleError,
+)
+from motionscope.io import load, save
 from motionscope.motion import Decided, Motion, SourceInfo
 from motionscope.skeleton import Skeleton
 
@@ -20,9 +27,13 @@ __all__ = [
     "Motion",
     "MotionFileNotFoundError",
     "MotionFormatError",
+    "MotionscopeError",
+    "MotionscopeWarning",
+    "OptionError",
     "RoleError",
     "Skeleton",
     "SourceInfo",
     "load",
+    "save",
 ]
 __version__ = "0.1.0"

@@ -6,8 +6,9 @@ wherever there is more than one series. The paper's colours are kept (right hand
 green, body front blue); every other colour is colour-blind-safe.
 
 Speed: features are computed once over the whole take and only the window is drawn; a long
-window gets at most ``MAX_DOTS`` dots per trajectory (``style.py``), so a 10,000-frame take
-plots in a few seconds.
+window gets at most ``MAX_DOTS`` dots per trajectory (``style.py``), and trajectories fade in
+with time (``FADE_PIECES``), so a long take draws as few dots as a short one and its latest
+movement stands out.
 """
 
 from __future__ import annotations
@@ -43,11 +44,11 @@ def frame_window(motion: Motion, frames: tuple[int | None, int | None] | None) -
     end) as a range; ``OptionError`` (a ``ValueError``) unless ``0 <= start < stop <= F``."""
     start, stop = frames or (None, None)
     start = 0 if start is None else start
-    stop = motion.frames if stop is None else stop
-    if not 0 <= start < stop <= motion.frames:
+    stop = motion.n_frames if stop is None else stop
+    if not 0 <= start < stop <= motion.n_frames:
         raise OptionError(
             f"frames {start}:{stop} is empty or outside the take: expected A:B with "
-            f"0 <= A < B <= {motion.frames} (0-based, B exclusive; the take has frames 0 to {motion.frames - 1})"
+            f"0 <= A < B <= {motion.n_frames} (0-based, B exclusive; the take has frames 0 to {motion.n_frames - 1})"
         )
     return range(start, stop)
 

@@ -53,9 +53,9 @@ class Keyframes:
         order = np.argsort(frames, kind="stable")
         frames = frames[order]
         if len(frames) != len(self.kinds) or len(frames) != len(self.scores):
-            raise ValueError("frames, kinds and scores differ in length")
+            raise OptionError("frames, kinds and scores differ in length")
         if len(np.unique(frames)) != len(frames) or (len(frames) and (frames[0] < 0 or frames[-1] >= self.n_frames)):
-            raise ValueError(f"keyframes must be unique frames within 0..{self.n_frames - 1}")
+            raise OptionError(f"keyframes must be unique frames within 0..{self.n_frames - 1}")
         object.__setattr__(self, "frames", frames)
         object.__setattr__(self, "kinds", tuple(self.kinds[i] for i in order))
         object.__setattr__(self, "scores", np.asarray(self.scores, dtype=np.float64)[order])
@@ -102,13 +102,13 @@ class Keyframes:
         return [(int(a), int(b)) for a, b in zip(static[:-1], static[1:])]
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: ``method``, ``fps``, ``frames`` (the take's), ``static``, ``action``,
-        ``keyframes`` (all, sorted), ``kinds``, ``scores``, ``score_units``, ``segments``,
-        ``parameters``, ``notes``."""
+        """JSON-ready: ``method``, ``fps``, ``n_frames`` (the take's number of frames),
+        ``static``, ``action``, ``keyframes`` (all, sorted), ``kinds``, ``scores``,
+        ``score_units``, ``segments``, ``parameters``, ``notes``."""
         return {
             "method": self.method,
             "fps": self.fps,
-            "frames": self.n_frames,
+            "n_frames": self.n_frames,
             "static": self.static.tolist(),
             "action": self.action.tolist(),
             "keyframes": self.frames.tolist(),

@@ -55,7 +55,7 @@ from typing import Literal
 import numpy as np
 
 from motionscope.errors import OptionError
-from motionscope.features.angles import bone_angles
+from motionscope.features.angles import bone_angles, fill_gaps
 from motionscope.keyframes.candidates import bone_parameters
 from motionscope.keyframes.merge import LerpErrors, merge_keys, move_keys, removal_costs
 from motionscope.keyframes.result import Keyframes
@@ -110,7 +110,7 @@ def simplify_keyframes(
     """
     if features not in ("positions", "angles"):
         raise OptionError(f"features must be positions or angles, got {features!r}")
-    n_frames = motion.frames
+    n_frames = motion.n_frames
     target = _target_count(n_frames, rate, count)
     if refine:
         if candidates is not None or features != "positions":
@@ -123,7 +123,7 @@ def simplify_keyframes(
     if features == "positions":
         curve = 100 * motion.positions.reshape(n_frames, -1)
     else:
-        curve = bone_angles(motion, bones)[1]
+        curve = fill_gaps(bone_angles(motion, bones)[1])
     is_candidate = np.zeros(n_frames, dtype=bool)
     is_candidate[candidates.frames] = True
     added, distances, delta = _simplify(curve, is_candidate, target)
@@ -161,7 +161,7 @@ def simplify_keyframes(
 def _refined(motion: Motion, rate: float | None, count: int) -> Keyframes:
     """``simplify_keyframes(..., refine=True)``: merge and move by ``LerpErrors``, then move by
     the reconstruction error (``SegmentErrors``)."""
-    n_frames = motion.frames
+    n_frames = motion.n_frames
     estimate = LerpErrors(100 * motion.positions)
     keys, estimated_passes = move_keys(estimate, merge_keys(estimate, n_frames, count))
     errors = SegmentErrors(motion)

@@ -1,5 +1,7 @@
 // The current frame and playback: play and pause, speed (0.25x to 2x) and a loop between two
 // frames. Every change calls `render()` at once, so a seek is drawn before it returns.
+// provides: SPEEDS, Player
+// uses:
 
 const SPEEDS = [0.25, 0.5, 1, 1.5, 2];
 
@@ -64,7 +66,8 @@ class Player {
     if (!this.playing) return;
     const [start, end] = this.loop || [0, this.take.frames - 1];
     const elapsed = Math.max(0, now - this.clock.time) / 1000;  // rAF's time may precede the clock's
-    let frame = this.clock.frame + Math.floor(elapsed * this.take.fps * this.speed);
+    // A frame's time reached exactly (1/60 s ticks at 30 fps) must not fall short by rounding.
+    let frame = this.clock.frame + Math.floor(elapsed * this.take.fps * this.speed + 1e-6);
     if (frame > end) {
       if (this.loop) {
         frame = start + ((frame - start) % (end - start + 1));  // keep the overshoot: no stutter
