@@ -31,6 +31,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -483,13 +484,23 @@ def report_reconstruction(takes: list[TakeErrors], skipped: list[str], every: in
 
 def speed(runs: int) -> dict[str, float]:
     """Median seconds of loading the 10,000-frame file and of each method on it, and the
-    machine's load average (1 minute) after them: other processes slow every step."""
+    machine's load average (1 minute) after them: other processes slow every step. The load
+    and the methods take turns, run by run (after one warm-up of each), so that a busy spell
+    of the machine slows them alike and their ratios hold."""
     with tempfile.TemporaryDirectory(prefix="bench_keyframes_") as folder:
         path = Path(folder) / "cmu_style.bvh"
         write_cmu_bvh(path, TIMING_FRAMES)
-        times = {"motionscope.load": median_time(lambda _: motionscope.load(path), runs)}
         motion = motionscope.load(path)
-    times |= {f"keyframes, {name}": median_time(lambda _, run=run: run(motion), runs) for name, run in METHOD_RUNS.items()}
+        steps: dict[str, Callable[[], object]] = {"motionscope.load": lambda: motionscope.load(path)}
+        steps |= {f"keyframes, {name}": (lambda run=run: run(motion)) for name, run in METHOD_RUNS.items()}
+        seconds: dict[str, list[float]] = {name: [] for name in steps}
+        for run in range(runs + 1):  # the first, a warm-up
+            for name, step in steps.items():
+                began = time.perf_counter()
+                step()
+                if run:
+                    seconds[name].append(time.perf_counter() - began)
+    times = {name: float(np.median(values)) for name, values in seconds.items()}
     refined = median_time(lambda _: extract_keyframes(motion, "simplify", refine=True), REFINED_RUNS)
     return times | {"keyframes, simplify refined": refined, "load average": os.getloadavg()[0]}
 
@@ -503,7 +514,8 @@ def report_speed(measured: dict[str, float], runs: int) -> list[str]:
         "## 5. Speed",
         "",
         f"The {TIMING_FRAMES:,}-frame, 31-joint CMU-style BVH of `bench_load.py` (`write_cmu_bvh`); "
-        f"medians of {runs} runs after a warm-up, in one process, before the other measures; each "
+        f"medians of {runs} runs after a warm-up, the load and the methods taking turns, in one process, "
+        "before the other measures; each "
         "method on the loaded motion with its defaults (`simplify`: 10 %, finding its robust "
         f"candidates too); `simplify refined`: `refine=True`, {REFINED_RUNS} run after a warm-up. The "
         f"machine's load average after the timing: {load_average:.1f} on {os.cpu_count()} cores (other "
