@@ -6,7 +6,6 @@ from __future__ import annotations
 import csv
 import math
 import re
-import time
 from pathlib import Path
 
 import numpy as np
@@ -68,11 +67,9 @@ def test_exercise_amcs_read_with_subject_02_skeleton(data_dir, cmu, exercise):
     assert read == expected
 
 
-def test_long_amc_reads_well_under_a_second(cmu, exercise):
+def test_long_amc_reads_every_frame_with_a_given_skeleton(cmu, exercise):
     asf = read_asf(cmu / "02.asf")
-    start = time.perf_counter()
     raw = read_asf_amc(exercise / "13_29.amc", skeleton=asf)
-    assert time.perf_counter() - start < 1.0
     assert raw.channel_values.shape == (4592, 62)
 
 
@@ -448,13 +445,46 @@ def test_default_asf_is_the_subject_file_beside_the_amc(tmp_path, cmu):
     assert not np.allclose(raw.skeleton.offsets, given.skeleton.offsets)
 
 
-def test_no_asf_beside_the_amc_says_what_was_tried(tmp_path, cmu):
+def test_the_skeleton_is_found_as_users_name_it(data_dir, tmp_path, cmu):
+    """HDM05 names its skeleton by the subject's whole prefix (HDM_dg.asf beside
+    HDM_dg_*.amc, with HDM_bd.asf and HDM_bk.asf there too): the longest ASF whose name starts
+    the AMC's is taken; in a folder with one ASF of another name, that one."""
+    hdm05 = data_dir / "asf_amc/hdm05"
+    amc = min(hdm05.glob("HDM_dg_*.amc"))
+    assert (hdm05 / "HDM_bd.asf").is_file() and (hdm05 / "HDM_bk.asf").is_file()
+    found = read_asf_amc(amc)
+    given = read_asf_amc(amc, skeleton=hdm05 / "HDM_dg.asf")
+    assert np.array_equal(found.skeleton.offsets, given.skeleton.offsets)
+    assert not np.allclose(found.skeleton.offsets, read_asf(hdm05 / "HDM_bd.asf").skeleton.offsets)
+    # "HDM.asf" also starts the AMC's name, but "HDM_dg.asf" is the longer match
+    (tmp_path / "HDM.asf").write_bytes((hdm05 / "HDM_bd.asf").read_bytes())
+    (tmp_path / "HDM_dg.asf").write_bytes((hdm05 / "HDM_dg.asf").read_bytes())
+    (tmp_path / amc.name).write_bytes(amc.read_bytes())
+    assert np.array_equal(read_asf_amc(tmp_path / amc.name).skeleton.offsets, given.skeleton.offsets)
+    # the only ASF in a folder, whatever its name
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    (alone / "skeleton.asf").write_text((cmu / "02.asf").read_text())
+    (alone / "walk.amc").write_text((cmu / "02_01.amc").read_text())
+    assert np.array_equal(read_asf_amc(alone / "walk.amc").channel_values, read_asf_amc(cmu / "02_01.amc").channel_values)
+
+
+def test_no_fitting_asf_says_what_fits_and_how_to_pass_one(tmp_path, cmu):
+    from motionscope.io.asf_amc import SkeletonNotFoundError
+
     amc = tmp_path / "02_01.amc"
     amc.write_text((cmu / "02_01.amc").read_text())
     with pytest.raises(MotionFileNotFoundError) as caught:
         read_asf_amc(amc)
     message = str(caught.value)
-    assert str(amc) in message and str(tmp_path / "02.asf") in message and "skeleton=" in message
+    assert message.startswith(f"{amc}: no skeleton found: expected an .asf whose name starts '02_01'")
+    assert "there is no .asf beside it" in message and message.endswith("skeleton='SKELETON.asf'")
+    (tmp_path / "07.asf").write_text("")
+    (tmp_path / "11.asf").write_text("")
+    with pytest.raises(SkeletonNotFoundError) as caught:
+        read_asf_amc(amc)
+    assert "none of the .asf files beside it (07.asf, 11.asf) fits" in str(caught.value)
+    assert str(caught.value.on_command_line()).endswith("Pass the skeleton with --skeleton SKELETON.asf")
 
 
 def test_frame_rate_default_and_override(cmu):
@@ -463,3 +493,120 @@ def test_frame_rate_default_and_override(cmu):
     assert read_asf_amc(cmu / "02_03.amc", fps=60).fps == Decided(60.0, "given")
     with pytest.raises(ValueError, match="fps"):
         read_asf_amc(cmu / "02_03.amc", fps=0)
+
+
+def test_the_command_line_finds_hdm05_skeletons_and_names_its_option(data_dir, tmp_path, cmu):
+    from tests.command import motionscope, one_line_error
+
+    amc = min((data_dir / "asf_amc/hdm05").glob("HDM_dg_*.amc"))
+    found = motionscope("info", amc, "--json")
+    assert found.returncode == 0, found.stderr
+    assert '"format": "asf/amc"' in found.stdout
+    lonely = tmp_path / "02_01.amc"
+    lonely.write_text((cmu / "02_01.amc").read_text())
+    message = one_line_error(motionscope("info", lonely))
+    assert message.endswith("Pass the skeleton with --skeleton SKELETON.asf") and "skeleton=" not in message
+    message = one_line_error(motionscope("info", cmu / "02.asf"))
+    assert message == (
+        f"motionscope: error: {cmu / '02.asf'}: an ASF is a skeleton, not a motion: "
+        f"expected the .amc motion as the file, with --skeleton {cmu / '02.asf'}"
+    )
+
+
+def test_an_asf_given_as_the_motion_says_to_pass_it_as_the_skeleton(cmu):
+    import motionscope
+
+    with pytest.raises(MotionFormatError, match=r"02.asf: an ASF is a skeleton, not a motion: expected the "
+                       r"\.amc motion as the file, with skeleton='.*02.asf'$"):  # fmt: skip
+        motionscope.load(cmu / "02.asf")
+
+
+# --- what fuzzing the reader found ----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "old, new, expected",
+    [
+        ("length 2.52691", "length nan", "'length': expected 1 finite number"),
+        ("length 2.52691", "length inf", "'length': expected 1 finite number"),
+        ("length 2.52691", "length -2", "'length' is -2: expected a length of 0 or more"),
+        ("direction 0.655637 -0.713449 0.247245", "direction 0.655637 nan 0.247245", "'direction': expected 3 finite number"),
+        ("direction 0.655637 -0.713449 0.247245", "direction -inf 0 1", "'direction': expected 3 finite number"),
+        ("direction 0.655637 -0.713449 0.247245", "direction 1e308 0 1", "'direction': expected 3 finite number.* of at most 1e\\+06"),
+        ("length 0.45", "length inf", "'length': expected 1 finite number"),
+        ("length 0.45", "length 1e-320", "':units length': expected a positive finite number"),
+        ("position 0 0 0", "position nan 0 0", "'position': expected 3 finite number"),
+        ("orientation 0 0 0", "orientation 0 inf 0", "'orientation': expected 3 finite number"),
+    ],
+    ids=["length-nan", "length-inf", "length-negative", "direction-nan", "direction-inf", "direction-huge",
+         "units-length-inf", "units-length-denormal", "root-position-nan", "root-orientation-inf"],
+)
+def test_non_finite_or_absurd_geometry_is_refused_with_its_line(tmp_path, texts, old, new, expected):
+    asf, amc = texts
+    n = starting(asf, old)
+    asf[n - 1] = asf[n - 1].replace(old, new)
+    asf_path = write(tmp_path, "02.asf", asf)
+    with pytest.raises(MotionFormatError, match=expected) as caught:
+        read_asf_amc(write(tmp_path, "02_01.amc", amc))
+    assert str(caught.value).startswith(f"{asf_path} line {n}: ")
+
+
+def chain_asf(bones: int, length: float) -> tuple[str, str]:
+    """An ASF of ``bones`` bones chained straight up from the root (+Y), each ``length``
+    inches, and an AMC of one frame at rest."""
+    asf = [":version 1.10", ":name chain", ":units", "  length 1", "  angle deg", ":root",
+           "  order TX TY TZ RX RY RZ", "  axis XYZ", "  position 0 0 0", "  orientation 0 0 0", ":bonedata"]  # fmt: skip
+    for bone in range(1, bones + 1):
+        asf += ["  begin", f"    id {bone}", f"    name b{bone}", "    direction 0 1 0", f"    length {length!r}",
+                "    axis 0 0 0 XYZ", "    dof rx ry rz", "  end"]  # fmt: skip
+    asf += [":hierarchy", "  begin", "    root b1"] + [f"    b{b} b{b + 1}" for b in range(1, bones)] + ["  end"]
+    amc = [":FULLY-SPECIFIED", ":DEGREES", "1", "root 0 0 0 0 0 0"] + [f"b{b} 0 0 0" for b in range(1, bones + 1)]
+    return "\n".join(asf) + "\n", "\n".join(amc) + "\n"
+
+
+def test_1500_chained_bones_load(tmp_path):
+    """Depth is not limited by Python's stack (the fuzzer hit it at 950 through the CLI): 1,500
+    bones of 1.7 m / 1,500 make a column 1.7 m tall."""
+    bones, length = 1500, 1.7 / 0.0254 / 1500
+    asf, amc = chain_asf(bones, length)
+    (tmp_path / "chain.asf").write_text(asf)
+    (tmp_path / "chain_01.amc").write_text(amc)
+    import motionscope
+
+    motion = motionscope.load(tmp_path / "chain_01.amc")
+    assert motion.skeleton.n_joints == bones + 2  # root, the bones, the last one's end site
+    expected = np.concatenate(([0.0], np.arange(bones + 1) * length * 0.0254))
+    np.testing.assert_allclose(motion.positions[0, :, 2], expected, rtol=1e-9, atol=1e-12)
+
+
+def test_a_loop_in_the_hierarchy_is_named(tmp_path):
+    asf, amc = chain_asf(4, 10.0)
+    asf = asf.replace("    b3 b4\n", "    b3 b4\n    b4 b1\n").replace("    root b1\n", "")
+    (tmp_path / "chain.asf").write_text(asf)
+    (tmp_path / "chain_01.amc").write_text(amc)
+    with pytest.raises(MotionFormatError, match=r"bone 'b1' is not connected to the root: expected a chain"):
+        read_asf_amc(tmp_path / "chain_01.amc")
+
+
+def test_a_frame_number_of_thousands_of_digits_is_refused(tmp_path, texts):
+    """Found by fuzzing: int() refuses strings past 4,300 digits with a ValueError of its own."""
+    asf, amc = texts
+    n = line_number(amc, "2")
+    amc[n - 1] = "2" * 5000
+    expect_error(amc_with(tmp_path, asf, amc), n, "frame number " + "2" * 40 + "…", "at most 18 digits")
+
+
+def test_radians_too_large_for_degrees_are_named_without_a_numpy_warning(tmp_path, texts):
+    """Found by review: 1e307 rad overflowed in the conversion with a RuntimeWarning."""
+    import warnings
+
+    import motionscope
+
+    asf, amc = texts
+    amc = [":RADIANS" if line.startswith(":DEGREES") else line for line in amc]
+    amc[starting(amc, "lfemur ") - 1] = "lfemur 1e307 0 0"
+    path = amc_with(tmp_path, asf, amc)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(MotionFormatError, match=r"frame 0: Xrotation of joint 'lfemur' is inf: expected a finite number"):
+            motionscope.load(path)

@@ -10,6 +10,7 @@ References cited in the modules:
   simplification.
 """
 
+from motionscope.canonical import UnitsWarning
 from motionscope.errors import (
     MotionFileNotFoundError,
     MotionFormatError,
@@ -33,6 +34,8 @@ __all__ = [
     "RoleError",
     "Skeleton",
     "SourceInfo",
+    "UnitsWarning",
+    "UnitsWarning",
     "load",
     "save",
 ]
