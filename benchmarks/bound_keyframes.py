@@ -339,7 +339,7 @@ def report(exact: list[Bound], checks: list[Bound], banded: list[Bound], info: d
         "",
         (
             f"`python benchmarks/bound_keyframes.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit "
-            f"{commit()}; {seconds:.0f} s in all ({WORKERS} processes)."
+            f"{info['commit']}; {seconds:.0f} s in all ({WORKERS} processes)."
         ),
         (
             f"motionscope {importlib.metadata.version('motionscope')}; Python {info['python']}, numpy "
@@ -405,6 +405,7 @@ def main() -> None:
     parser.add_argument("--write-results", action="store_true", help=f"write the section into {RESULTS.name}")
     args = parser.parse_args()
     began = time.perf_counter()
+    info = machine() | {"commit": commit()}  # the commit measured, taken before the run (which is long)
     exact, checks = [], []
     for take, motion in short_takes():
         exact.append(bound(motion, take))
@@ -417,7 +418,7 @@ def main() -> None:
             banded.append(result)
             print(f"{result.take}: {result.seconds:.1f} s banded", file=sys.stderr, flush=True)
     banded.reverse()
-    text = "\n".join(report(exact, checks, banded, machine(), time.perf_counter() - began))
+    text = "\n".join(report(exact, checks, banded, info, time.perf_counter() - began))
     print(text)
     if args.write_results:
         write_section(text)
