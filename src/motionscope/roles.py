@@ -167,7 +167,8 @@ def resolve_roles(
         if joint_name not in skeleton.names:
             close = difflib.get_close_matches(joint_name, skeleton.names, n=3)
             hint = f"; similar: {', '.join(close)}" if close else ""
-            raise RoleError(role, f"role '{role}' names joint '{joint_name}', which {source or 'the skeleton'} lacks{hint}")
+            lacking = source or "the skeleton"
+            raise RoleError(role, f"role '{role}' names joint '{joint_name}', which {lacking} lacks{hint}")
         assigned[role] = skeleton.names.index(joint_name)
 
     rest = _rest_positions(skeleton)

@@ -34,7 +34,7 @@ class Skeleton:
             the file).
         rotation_orders: per joint, the axes of its rotation channels in the order they are
             composed, ``R = R_a @ R_b @ R_c`` for ``"abc"`` (intrinsic). Defaults to the order
-            in which the rotation channels are listed, which is BVH's rule.
+            in which the rotation channels are listed (BVH's rule) when left empty.
         axes: ``(J, 3, 3)`` constant joint frames ``C`` (ASF's ``axis``), so that a joint's
             local rotation is ``C @ R @ C.T``; ``None`` means identity for every joint.
     """
@@ -44,7 +44,7 @@ class Skeleton:
     offsets: np.ndarray
     channels: tuple[tuple[str, ...], ...]
     end_sites: np.ndarray
-    rotation_orders: tuple[str, ...] | None = None
+    rotation_orders: tuple[str, ...] = ()
     axes: np.ndarray | None = None
     channel_starts: np.ndarray = field(init=False, repr=False)
 
@@ -59,7 +59,7 @@ class Skeleton:
             raise MotionFormatError(None, "a skeleton needs at least one joint")
         if parents[0] != -1 or np.any(parents[1:] < 0) or np.any(parents >= np.arange(n)):
             raise MotionFormatError(None, "joints must be ordered parents first, with one root at index 0")
-        if self.rotation_orders is None:
+        if not self.rotation_orders:
             orders = tuple(
                 "".join(c[0] for c in chans if c in ROTATION_CHANNELS) for chans in self.channels
             )
@@ -75,7 +75,8 @@ class Skeleton:
 
     def __repr__(self) -> str:
         ends = int(self.end_sites.sum())
-        return f"<Skeleton: {self.n_joints} joints ({ends} end sites), {self.n_channels} channels, root {self.names[0]!r}>"
+        channels = f"{self.n_channels} channels, root {self.names[0]!r}"
+        return f"<Skeleton: {self.n_joints} joints ({ends} end sites), {channels}>"
 
     @property
     def n_joints(self) -> int:

@@ -122,7 +122,9 @@ def scripted(name: str, fps: float, phases: list[Phase], arm: Literal["left", "r
     script = np.concatenate(rows)
     hanging = np.tile(ARMS_DOWN, (len(script), 1))
     left, right = {"both": (script, script), "left": (script, hanging), "right": (hanging, script)}[arm]
-    truth = {kind: np.array([middle(k, a, b) for k, a, b in spans if k == kind], dtype=int) for kind in ("hold", "move")}
+    truth = {
+        kind: np.array([middle(k, a, b) for k, a, b in spans if k == kind], dtype=int) for kind in ("hold", "move")
+    }
     circling = next(((a, b) for k, a, b in spans if k == "circle"), None)
     motion = standing_body(fps, left, mirrored(right))
     return Synthetic(name, motion, truth["hold"], truth["move"], tuple(spans), circling)

@@ -63,7 +63,7 @@ def move_rigidly(motion: Motion, yaw: np.ndarray | float, shift: np.ndarray) -> 
     values = np.array(motion.channel_values, dtype=np.float64)
     order = skeleton.rotation_orders[0].upper()
     axes = np.eye(3) if skeleton.axes is None else skeleton.axes[0]
-    columns = [skeleton.channel_column(0, f"{axis}rotation") for axis in order]
+    columns = np.array([skeleton.channel_column(0, f"{axis}rotation") for axis in order], dtype=np.intp)
     local = Rotation.from_euler(order, values[:, columns], degrees=True).as_matrix()
     turned = axes.T @ turn_source @ axes @ local
     with warnings.catch_warnings():
@@ -71,7 +71,7 @@ def move_rigidly(motion: Motion, yaw: np.ndarray | float, shift: np.ndarray) -> 
         warnings.filterwarnings("ignore", "Gimbal lock detected", UserWarning)
         values[:, columns] = Rotation.from_matrix(turned).as_euler(order, degrees=True)
 
-    position_columns = [skeleton.channel_column(0, name) for name in POSITION_CHANNELS]
+    position_columns = np.array([skeleton.channel_column(0, name) for name in POSITION_CHANNELS], dtype=np.intp)
     root = values[:, position_columns]
     values[:, position_columns] = np.einsum("fab,fb->fa", turn_source, root) + shift @ to_canonical / scale
 

@@ -11,8 +11,8 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from motionscope.features.angles import bone_angle_rates
-from motionscope.motion import Motion
 from motionscope.figures.style import OKABE_ITO, single_point
+from motionscope.motion import Motion
 
 DASHES = {"right": "-", "left": "--"}
 

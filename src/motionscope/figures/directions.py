@@ -14,11 +14,23 @@ from typing import NamedTuple
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import ConstrainedLayoutEngine
 
 from motionscope.features.directions import angular_speed, body_front, hand_direction
-from motionscope.motion import Motion
 from motionscope.figures import stick
-from motionscope.figures.style import BOX_ZOOM, FRONT, LEFT, RIGHT, dot_step, end_handles, faded_trace, frame_label, mark_ends, spread
+from motionscope.figures.style import (
+    BOX_ZOOM,
+    FRONT,
+    LEFT,
+    RIGHT,
+    dot_step,
+    end_handles,
+    faded_trace,
+    frame_label,
+    mark_ends,
+    spread,
+)
+from motionscope.motion import Motion
 
 POSES = 4
 ELEVATION, AZIMUTH_OFFSET = 15.0, -40.0  # degrees; the camera's offset from the body's heading
@@ -54,7 +66,9 @@ def draw(fig: Figure, motion: Motion, window: range) -> None:
     extents = [np.concatenate([pose.reshape(-1, 3), tip]) for pose, tip in zip(poses, tips)]
     size = max(np.ptp(points, axis=0).max() for points in extents)
 
-    fig.get_layout_engine().set(rect=(0.02, 0, 0.98, 1))  # room for the 3-D axes' labels
+    layout = fig.get_layout_engine()
+    assert isinstance(layout, ConstrainedLayoutEngine)  # plot() makes every figure constrained
+    layout.set(rect=(0.02, 0, 0.98, 1))  # room for the 3-D axes' labels
     grid = fig.add_gridspec(2, 4)
     for k, (frame, segments, points) in enumerate(zip(shown, poses, extents)):
         ax = fig.add_subplot(grid[k // 2, k % 2], projection="3d", **view)

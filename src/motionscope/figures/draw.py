@@ -14,23 +14,25 @@ movement stands out.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
 
 from matplotlib.figure import Figure
 
 from motionscope.errors import OptionError
-from motionscope.io.atomic import atomic_output
-from motionscope.motion import Motion
-from motionscope.keyframes import Keyframes, extract_keyframes
 from motionscope.figures import angles, directions, facing, frontal
 from motionscope.figures import keyframes as keyframe_figure
 from motionscope.figures.style import span_label
+from motionscope.io.atomic import atomic_output
+from motionscope.keyframes import Keyframes, extract_keyframes
+from motionscope.motion import Motion
 
 KINDS = ("directions", "facing", "frontal", "angles", "keyframes")
 FORMATS = ("png", "svg", "pdf")
 PNG_DPI = 150
 
-_FIGURES = {  # kind -> (draw, what it shows, size in inches)
+_FIGURES: dict[str, tuple[Callable[..., None], str, tuple[float, float]]] = {
+    # kind -> (draw, what it shows, size in inches)
     "directions": (directions.draw, "hand directions and body front on the direction sphere", (13, 7)),
     "facing": (facing.draw, "facing normalization seen from above", (12, 6)),
     "frontal": (frontal.draw, "frontal-plane trajectories of both hands", (13, 6)),
@@ -70,15 +72,15 @@ def plot(
     """
     if kind not in _FIGURES:
         raise OptionError(f"unknown figure kind '{kind}': expected one of {', '.join(KINDS)}")
-    window = frame_window(motion, window)
+    shown = frame_window(motion, window)
     draw, what, size = _FIGURES[kind]
     fig = Figure(figsize=size, layout="constrained")
     if kind == "keyframes":
-        draw(fig, motion, window, keyframes or extract_keyframes(motion))
+        draw(fig, motion, shown, keyframes or extract_keyframes(motion))
     else:
-        draw(fig, motion, window)
+        draw(fig, motion, shown)
     name = Path(motion.source.path).name if motion.source.path else "demo"
-    fig.suptitle(f"{name}: {what}\n{span_label(motion, window)}")
+    fig.suptitle(f"{name}: {what}\n{span_label(motion, shown)}")
     return fig
 
 

@@ -14,9 +14,9 @@ from matplotlib.figure import Figure
 
 from motionscope.features.directions import body_front
 from motionscope.features.facing import face_front
-from motionscope.motion import Motion
 from motionscope.figures import stick
 from motionscope.figures.style import FRONT, LEFT, RIGHT, frame_label, spread
+from motionscope.motion import Motion
 
 POSES = 5
 

@@ -14,8 +14,8 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from motionscope.features.symmetry import frontal_plane
-from motionscope.motion import Motion
 from motionscope.figures.style import LEFT, OKABE_ITO, RIGHT, end_handles, faded_trace, mark_ends, single_point
+from motionscope.motion import Motion
 
 HEIGHT_TOLERANCE = 0.10
 """Heights that differ by more than this fraction of the arm length are marked."""

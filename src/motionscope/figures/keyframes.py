@@ -17,11 +17,11 @@ from matplotlib.figure import Figure
 
 from motionscope.features.angles import pose_rates
 from motionscope.features.facing import face_front
+from motionscope.figures.angles import line_styles
+from motionscope.figures.style import BONES, OKABE_ITO, spread
 from motionscope.keyframes import Keyframes
 from motionscope.motion import Motion
-from motionscope.figures.angles import line_styles
 from motionscope.stick import bones
-from motionscope.figures.style import BONES, OKABE_ITO, spread
 
 STRIP_POSES = 12
 STRIP_WIDTH_ROWS = 5.0

@@ -22,7 +22,7 @@ def draw_3d(ax: Axes3D, segments: np.ndarray) -> None:
 
 def draw_top(ax: Axes, segments: np.ndarray, colour, label: str) -> None:
     """One pose's bones ``(B, 2, 3)`` seen from above (X-Y)."""
-    ax.add_collection(LineCollection(segments[..., :2], colors=colour, linewidths=1.5, label=label))
+    ax.add_collection(LineCollection(list(segments[..., :2]), colors=colour, linewidths=1.5, label=label))
 
 
 def equal_box(ax: Axes3D, points: np.ndarray, size: float) -> None:

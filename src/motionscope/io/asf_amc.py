@@ -181,7 +181,8 @@ def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:
             elif key == "length":
                 bone.length = float(numbers(tokens, 1, line)[0])
                 if bone.length < 0:
-                    raise MotionFormatError(path, f"'length' is {bone.length:g}: expected a length of 0 or more", line=line)
+                    message = f"'length' is {bone.length:g}: expected a length of 0 or more"
+                    raise MotionFormatError(path, message, line=line)
             elif key == "axis":
                 bone.axis_angles = numbers(tokens, 3, line)
                 bone.axis_order = _axis_order(path, tokens[4:5], line)
@@ -305,7 +306,9 @@ class SkeletonNeeded(MotionFormatError):
     given as the motion. The message spells the way to pass it for Python (``skeleton=``);
     ``on_command_line()`` gives the same error spelled for the CLI (``--skeleton``)."""
 
-    def __init__(self, path: str | os.PathLike[str], template: str, asf: str = "SKELETON.asf", *, cli: bool = False) -> None:
+    def __init__(
+        self, path: str | os.PathLike[str], template: str, asf: str = "SKELETON.asf", *, cli: bool = False
+    ) -> None:
         self.given, self.template, self.asf = path, template, asf
         option = f"--skeleton {asf}" if cli else f"skeleton='{asf}'"
         super().__init__(path, template.format(option=option))
