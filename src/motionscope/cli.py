@@ -7,6 +7,7 @@ and exit status 2.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import inspect
 import json
@@ -19,6 +20,7 @@ from rich.console import Console
 from rich.table import Table
 
 from motionscope.errors import MotionFormatError, OptionError, RoleError
+from motionscope.io.atomic import protected_inputs
 from motionscope.io.bvh import write_bvh
 from motionscope.io.load import load
 from motionscope.io.table import position_table, write_table
@@ -80,11 +82,24 @@ def reads_motion(command):
     @functools.wraps(command)
     def run(*args, **kwargs):
         options = {name: kwargs.pop(name, None) for name in LOAD_OPTIONS}
-        return command(*args, load_options=options, **kwargs)
+        with protected_inputs(input_files(kwargs["path"] if "path" in kwargs else args[0], options)):
+            return command(*args, load_options=options, **kwargs)
 
     run.__signature__ = inspect.Signature(shown + added, return_annotation=None)
     run.__annotations__ = {p.name: p.annotation for p in shown + added}
     return run
+
+
+def input_files(path: Path, load_options: dict) -> list[Path]:
+    """The files a command reads, which no output may replace: the motion, its skeleton (an
+    AMC's ``.asf``, given or the one ``load`` finds) and the roles file."""
+    files = [Path(path)] + [Path(load_options[name]) for name in ("skeleton", "roles") if load_options.get(name)]
+    if Path(path).suffix.lower() == ".amc" and not load_options.get("skeleton"):
+        from motionscope.io.asf_amc import default_asf
+
+        with contextlib.suppress(MotionFormatError):  # no skeleton: load says so
+            files.append(default_asf(path))
+    return files
 
 
 @app.command()
