@@ -10,7 +10,6 @@ from __future__ import annotations
 import contextlib
 import functools
 import inspect
-import json
 import typing
 from pathlib import Path
 from typing import Annotated
@@ -22,6 +21,7 @@ from rich.table import Table
 from motionscope.errors import MotionFormatError, OptionError, RoleError
 from motionscope.io.atomic import protected_inputs
 from motionscope.io.bvh import write_bvh
+from motionscope.io.jsontext import json_text
 from motionscope.io.load import load
 from motionscope.io.table import position_table, write_table
 from motionscope.motion import Motion
@@ -116,7 +116,7 @@ def info(
     """
     facts = motion_info(load(path, **load_options))
     if as_json:
-        typer.echo(json.dumps(facts, indent=2))
+        typer.echo(json_text(facts, indent=2))
         return
     print_info(facts, Console())
 
@@ -206,7 +206,7 @@ def symmetry(
     motion = load(path, **load_options)
     summary = symmetry_summary(motion, segments=_segments(motion, segments, method), facing=facing)
     if as_json:
-        typer.echo(json.dumps(summary, indent=2))
+        typer.echo(json_text(summary, indent=2))
         return
     table = Table(title=f"symmetry of {path.name}", title_justify="left", show_header=False, box=None)
     table.add_column(style="bold")
@@ -265,7 +265,7 @@ def keyframes(
         found.write(output)
         typer.echo(f"wrote {output}", err=as_json)
     if as_json:
-        typer.echo(json.dumps(found.as_dict(), indent=2))
+        typer.echo(json_text(found.as_dict(), indent=2))
         return
     if output is None:
         table = Table(title=f"{found.method} keyframes of {path.name}", title_justify="left")

@@ -2,6 +2,10 @@
 
 ``position_table`` gives the global joint positions: ``frame``, ``time_s``, then
 ``<joint>_x``, ``<joint>_y``, ``<joint>_z`` in metres (canonical frame) for every joint.
+
+CSV is written as spreadsheets read it safely: a header with a comma, a quote or a line break
+is quoted (RFC 4180), and a text field that a spreadsheet would run as a formula gets a leading
+``'`` (``spreadsheet_safe``); numbers are never changed.
 """
 
 from __future__ import annotations
@@ -29,14 +33,32 @@ def frame_and_time(motion: Motion) -> np.ndarray:
     return np.column_stack([np.arange(motion.frames, dtype=np.float64), motion.times])
 
 
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+"""A text cell starting with one of these is read as a formula by spreadsheets (OWASP, "CSV
+Injection")."""
+
+
+def spreadsheet_safe(text: str) -> str:
+    """``text`` with a leading ``'`` if a spreadsheet would read it as a formula; for text
+    fields only (a negative number starts with ``-`` and must stay a number)."""
+    return "'" + text if text.startswith(FORMULA_STARTS) else text
+
+
+def csv_text(text: str) -> str:
+    """A text field as one CSV cell: ``spreadsheet_safe``, then quoted (inner ``"`` doubled)
+    if it holds a comma, a quote or a line break (RFC 4180)."""
+    text = spreadsheet_safe(text)
+    return '"' + text.replace('"', '""') + '"' if any(c in text for c in ',"\n\r') else text
+
+
 def write_table(path: str | os.PathLike[str], names: list[str], table: np.ndarray) -> None:
     """Write ``table`` ``(F, N)`` with column ``names`` (the first, ``frame``, as integers) to
     ``.csv`` (values to 7 decimals) or ``.parquet`` (full float64), atomically."""
     suffix = Path(path).suffix.lower()
     if suffix == ".csv":
-        header = ",".join(f'"{n}"' if ("," in n or '"' in n) else n for n in names)
         with atomic_output(path) as out:
-            np.savetxt(out, table, fmt=["%d"] + ["%.7f"] * (len(names) - 1), delimiter=",", header=header, comments="")
+            out.write(",".join(map(csv_text, names)) + "\n")
+            np.savetxt(out, table, fmt=["%d"] + ["%.7f"] * (len(names) - 1), delimiter=",")
     elif suffix == ".parquet":
         try:
             import pyarrow as pa

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -11,6 +10,8 @@ import numpy as np
 
 from motionscope.errors import OptionError
 from motionscope.io.atomic import atomic_output
+from motionscope.io.jsontext import json_text
+from motionscope.io.table import csv_text
 
 Kind = Literal["static", "action", "shape"]
 """``static``: a pause dividing movements (Hirao & Saitoh, sec. 3); ``action``: the posture of largest
@@ -102,8 +103,8 @@ class Keyframes:
             raise OptionError(f"{path}: expected keyframes ending in .json or .csv")
         with atomic_output(path) as out:
             if suffix == "json":
-                json.dump(self.as_dict(), out, indent=2)
+                out.write(json_text(self.as_dict(), indent=2))
                 return
             out.write("frame,time_s,kind,score\n")
             for frame, time, kind, score in zip(self.frames, self.times, self.kinds, self.scores):
-                out.write(f"{frame},{time:.6f},{kind},{score:.9g}\n")
+                out.write(f"{frame},{time:.6f},{csv_text(kind)},{score:.9g}\n")

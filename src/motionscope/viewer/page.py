@@ -4,9 +4,10 @@ payload inlined, so it opens from disk with no network and no server."""
 from __future__ import annotations
 
 import html
-import json
 import re
 from importlib import resources
+
+from motionscope.io.jsontext import json_text
 
 ASSETS = resources.files("motionscope.viewer") / "assets"
 SCRIPTS = (
@@ -30,7 +31,7 @@ def _asset(name: str) -> str:
 def _script_safe_json(payload: dict) -> str:
     """JSON that cannot end its ``<script>`` element or open a comment: ``<``, ``>`` and ``&``
     are written as escapes (every file-derived string stays data)."""
-    text = json.dumps(payload, ensure_ascii=True, allow_nan=False, separators=(",", ":"))
+    text = json_text(payload, ensure_ascii=True, separators=(",", ":"))
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 

@@ -17,6 +17,7 @@ from motionscope.features.angles import bone_angle_rates, pose_speed
 from motionscope.features.directions import body_front, hand_direction
 from motionscope.features.facing import facing_heading
 from motionscope.features.symmetry import frontal_plane, symmetry_summary
+from motionscope.io.jsontext import finite_or_none
 from motionscope.keyframes import Keyframes
 from motionscope.keyframes.robust import POSE_SMOOTHING
 from motionscope.motion import Motion
@@ -58,15 +59,6 @@ def packed_positions(points: np.ndarray) -> dict:
 def packed_units(vectors: np.ndarray) -> dict:
     """``(..., 3)`` unit vectors as int16 steps of 1/32767."""
     return packed(vectors, "int16", 1.0 / INT16_MAX)
-
-
-def _finite(summary: dict) -> dict:
-    """The symmetry summary with NaN as None (JSON has no NaN)."""
-    return {
-        key: (None if isinstance(value, float) and not np.isfinite(value) else value)
-        for key, value in summary.items()
-        if key != "segments"
-    }
 
 
 def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None) -> dict:
@@ -112,5 +104,5 @@ def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None
             "frames": keyframes.frames.tolist(),
             "kinds": list(keyframes.kinds),
         },
-        "symmetry": _finite(symmetry_summary(motion)),
+        "symmetry": finite_or_none({k: v for k, v in symmetry_summary(motion).items() if k != "segments"}),
     }
