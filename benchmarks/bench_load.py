@@ -308,8 +308,6 @@ def measure(library: str, path: str, runs: int, positions_out: str) -> dict:
         times["positions"].append(positions_s)
         times["total"].append(total_s)
 
-    if library == "motionscope":
-        times["total_numpy_rows"] = numpy_rows_load_times(path, runs)
     return {
         "version": importlib.metadata.version(library),
         "median_s": {step: statistics.median(values) for step, values in times.items()},
@@ -320,21 +318,59 @@ def measure(library: str, path: str, runs: int, positions_out: str) -> dict:
     }
 
 
-def numpy_rows_load_times(path: str, runs: int) -> list[float]:
-    """motionscope's load as it runs without pyarrow: rows read by numpy's loadtxt."""
+WIDE_JOINTS = 50_000
+WIDE_FRAMES = 2
+
+
+def write_wide_bvh(path: Path, joints: int = WIDE_JOINTS, frames: int = WIDE_FRAMES, seed: int = SEED) -> None:
+    """A root with ``joints`` children of 3 rotation channels each: few rows, very many columns."""
+    rng = np.random.default_rng(seed)
+    lines = ["HIERARCHY", "ROOT Hips", "{", "\tOFFSET 0 0 0", f"\tCHANNELS 6 {ROOT_CHANNELS}"]
+    for joint in range(joints):
+        lines += [f"\tJOINT J{joint}", "\t{", "\t\tOFFSET 1 0 0", f"\t\tCHANNELS 3 {JOINT_CHANNELS}", "\t}"]
+    lines += ["}", "MOTION", f"Frames: {frames}", f"Frame Time: {1 / FPS:.7f}"]
+    values = rng.uniform(-180, 180, size=(frames, 6 + 3 * joints))
+    lines += [" ".join(f"{v:.4f}" for v in row) for row in values]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def measure_wide(path: str) -> dict:
+    """In a fresh process: the peak memory of reading the MOTION rows of a wide file (the row
+    reader alone, by tracemalloc, which sees numpy's buffers) and of the whole ``read_bvh``
+    (``ru_maxrss`` growth)."""
+    import tracemalloc
+
     from motionscope.io import bvh
 
-    with_arrow = bvh._read_rows_arrow
-    bvh._read_rows_arrow = lambda body, n_channels: None
-    try:
-        return [timed(motionscope_load, path)[1] for _ in range(runs)]
-    finally:
-        bvh._read_rows_arrow = with_arrow
+    data = Path(path).read_bytes()
+    frames, _, start = bvh._parse_motion_header(Path(path), data, bvh._MOTION_LINE.search(data).end(), 1)
+    body = data[start:]
+    n_channels = 6 + 3 * WIDE_JOINTS
+    del data
+    gc.collect()
+    tracemalloc.start()
+    rows, rows_s = timed(bvh._read_rows, body, frames, n_channels)
+    rows_peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert rows is not None and rows.shape == (frames, n_channels)
+    del rows, body
+    gc.collect()
+    before = peak_rss_mib()
+    _, read_s = timed(bvh.read_bvh, path)
+    return {
+        "file_mib": Path(path).stat().st_size / 2**20,
+        "rows_peak_mib": rows_peak / 2**20,
+        "rows_s": rows_s,
+        "read_rss_growth_mib": peak_rss_mib() - before,
+        "read_s": read_s,
+    }
 
 
 def run_in_subprocess(library: str, path: Path, runs: int, positions_out: Path) -> dict:
     command = [sys.executable, __file__, "--measure", library, "--bvh", str(path),
                "--runs", str(runs), "--positions-out", str(positions_out)]
+    if library == "wide":
+        command = [sys.executable, __file__, "--measure-wide", str(path)]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"{library} failed:\n{done.stderr}")
@@ -389,7 +425,7 @@ def machine() -> dict:
     }
 
 
-def report(results: dict[str, dict], differences: dict[str, tuple], args, info: dict) -> str:
+def report(results: dict[str, dict], differences: dict[str, tuple], wide: dict, args, info: dict) -> str:
     base = results["motionscope"]["median_s"]
     rows = []
     for library, result in results.items():
@@ -425,10 +461,14 @@ def report(results: dict[str, dict], differences: dict[str, tuple], args, info: 
         "",
         f"- **Goal, at least 3x faster than pybvh for parse + positions: "
         f"{'met' if ratio >= 3 else 'NOT met'}: pybvh takes {ratio:.2f} times motionscope's time.**",
-        f"- motionscope reads the rows with pyarrow {info['pyarrow']} where it is installed (as "
-        "here, with the `bench` extra); without it, numpy's loadtxt reads them and load takes "
-        f"{base['total_numpy_rows']:.3f} s: pybvh takes "
-        f"{results[REFERENCE]['median_s']['total'] / base['total_numpy_rows']:.2f} times that.",
+        f"- Measured on the default install (`pip install .` with only the `bench` extra's "
+        f"pybvh and bvhio added, pyarrow {info['pyarrow']} a dependency): motionscope reads the "
+        "rows with one count of the values per line and numpy's C parser, with no threads.",
+        f"- A wide file ({WIDE_JOINTS:,} joints, {WIDE_FRAMES} frames, {wide['file_mib']:.1f} MiB): "
+        f"reading its rows peaks at {wide['rows_peak_mib']:.0f} MiB (tracemalloc, "
+        f"{wide['rows_peak_mib'] / wide['file_mib']:.1f}x the file) in {wide['rows_s']:.3f} s; the whole "
+        f"`read_bvh` (hierarchy included) grows the process by {wide['read_rss_growth_mib']:.0f} MiB "
+        f"(`ru_maxrss`) in {wide['read_s']:.2f} s.",
         "- Spread of parse + positions over the runs (min to max): " + ", ".join(
             f"{library} {result['total_range_s'][0]:.3f} to {result['total_range_s'][1]:.3f} s"
             for library, result in results.items()
@@ -468,7 +508,11 @@ def main() -> None:
     parser.add_argument("--measure", choices=LIBRARIES, help=argparse.SUPPRESS)
     parser.add_argument("--bvh", help=argparse.SUPPRESS)
     parser.add_argument("--positions-out", help=argparse.SUPPRESS)
+    parser.add_argument("--measure-wide", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.measure_wide:
+        print(json.dumps(measure_wide(args.measure_wide)))
+        return
     if args.measure:
         print(json.dumps(measure(args.measure, args.bvh, args.runs, args.positions_out)))
         return
@@ -481,11 +525,14 @@ def main() -> None:
         for library in LIBRARIES:
             print(f"timing {library} ...", file=sys.stderr, flush=True)
             results[library] = run_in_subprocess(library, bvh, args.runs, folder / f"{library}.npz")
+        print("the wide file ...", file=sys.stderr, flush=True)
+        write_wide_bvh(folder / "wide.bvh")
+        wide = run_in_subprocess("wide", folder / "wide.bvh", 1, folder / "wide.npz")
         differences = {
             library: max_difference(folder / f"{REFERENCE}.npz", folder / f"{library}.npz")
             for library in LIBRARIES if library != REFERENCE
         }
-    text = report(results, differences, args, machine())
+    text = report(results, differences, wide, args, machine())
     print(text)
     if args.write_results:
         write_section(text)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
 import pytest
 
@@ -183,16 +185,56 @@ def test_a_failed_write_leaves_the_old_file_whole(tmp_path, data_dir):
     assert list(tmp_path.iterdir()) == [out]
 
 
-def test_both_row_readers_agree_on_every_real_file(data_dir, monkeypatch):
-    """pyarrow's reader (when installed) and numpy's give identical values everywhere."""
-    pytest.importorskip("pyarrow")
+def test_rows_equal_numpy_loadtxt_on_every_real_file(data_dir):
+    """The vectorised row reader gives exactly what numpy's loadtxt (another parser) reads."""
     from motionscope.io import bvh
 
-    files = all_bvh(data_dir)
-    with_arrow = [read_bvh(path).channel_values for path in files]
-    monkeypatch.setattr(bvh, "_read_rows_arrow", lambda body, n: None)
-    for path, values in zip(files, with_arrow):
-        np.testing.assert_array_equal(read_bvh(path).channel_values, values, err_msg=path.name)
+    for path in all_bvh(data_dir):
+        data = path.read_bytes()
+        _, _, start = bvh._parse_motion_header(path, data, bvh._MOTION_LINE.search(data).end(), 1)
+        expected = np.loadtxt(io.BytesIO(data[start:]), dtype=np.float64, comments=None, ndmin=2)
+        np.testing.assert_array_equal(read_bvh(path).channel_values, expected, err_msg=path.name)
+
+
+def wide_bvh(joints: int, frames: int, seed: int = 0) -> tuple[str, np.ndarray]:
+    """A root with ``joints`` children of 3 rotation channels each, values known."""
+    rng = np.random.default_rng(seed)
+    lines = ["HIERARCHY", "ROOT Hips", "{", "OFFSET 0 0 0", "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"]
+    for joint in range(joints):
+        lines += [f"JOINT J{joint}", "{", "OFFSET 1 0 0", "CHANNELS 3 Zrotation Xrotation Yrotation", "}"]
+    values = np.round(rng.uniform(-180, 180, size=(frames, 6 + 3 * joints)), 4)
+    lines += ["}", "MOTION", f"Frames: {frames}", "Frame Time: 0.0333333"]
+    lines += [" ".join(map(repr, row)) for row in values.tolist()]
+    return "\n".join(lines) + "\n", values
+
+
+def test_a_wide_file_reads_its_values(tmp_path):
+    text, values = wide_bvh(joints=5_000, frames=8)
+    (tmp_path / "wide.bvh").write_text(text)
+    read = read_bvh(tmp_path / "wide.bvh").channel_values
+    assert read.shape == (8, 15_006)
+    np.testing.assert_array_equal(read, values)
+
+
+def test_rows_ended_by_a_lone_cr_or_no_final_newline_read_the_same(tmp_path):
+    text, values = chain_bvh("ZXY", frames=5)
+    head, rows = text.split("Frame Time: ")
+    time_line, *rows = rows.splitlines()
+    for name, block in (("cr", "\r".join(rows) + "\r"), ("unended", "\n".join(rows))):
+        (tmp_path / f"{name}.bvh").write_text(head + "Frame Time: " + time_line + "\n" + block, newline="")
+        np.testing.assert_array_equal(read_bvh(tmp_path / f"{name}.bvh").channel_values, values, err_msg=name)
+
+
+def test_a_row_short_by_one_and_the_next_long_by_one_is_named(tmp_path):
+    """The totals agree, so only a count per line finds it."""
+    text, _ = chain_bvh("ZXY", frames=5)
+    head, rows = text.split("Frame Time: ")
+    time_line, *rows = rows.splitlines()
+    first, second = rows[1].split(), rows[2].split()
+    rows[1], rows[2] = " ".join(first[:-1]), " ".join([first[-1], *second])
+    (tmp_path / "shifted.bvh").write_text(head + "Frame Time: " + time_line + "\n" + "\n".join(rows) + "\n")
+    with pytest.raises(MotionFormatError, match=f"expected {len(first)} values"):
+        read_bvh(tmp_path / "shifted.bvh")
 
 
 @pytest.mark.parametrize(

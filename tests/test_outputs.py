@@ -5,9 +5,14 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import re
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
+import pytest
 from typer.testing import CliRunner
 
 from motionscope import cli
@@ -20,6 +25,7 @@ from motionscope.viewer.page import viewer_html
 from .bvh_text import chain_bvh
 
 runner = CliRunner()
+SRC = Path(__file__).resolve().parents[1] / "src"
 
 
 def strict_json(text: str):
@@ -124,3 +130,31 @@ def test_viewer_payload_with_non_finite_values_is_json():
     inlined = re.search(r'<script[^>]*id="motionscope-data"[^>]*>(.*?)</script>', page, re.DOTALL)
     assert inlined is not None
     assert strict_json(inlined.group(1))["summary"] == {"lag_s": None, "values": [1.0, None]}
+
+
+# ---------------------------------------------------------------- no native threads left at exit
+
+THREADS_AFTER_LOAD = """
+import os, sys
+from motionscope.cli import app
+from motionscope.features.symmetry import symmetry_summary
+from motionscope.io.load import load
+before = sorted(os.listdir("/proc/self/task"))
+symmetry_summary(load(sys.argv[1]))
+after = sorted(os.listdir("/proc/self/task"))
+print(len(before), len(after))
+"""
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="counts threads in /proc")
+def test_loading_a_take_starts_no_thread(tmp_path):
+    """A native thread pool alive at interpreter exit can abort the process after its output
+    (``terminate called without an active exception``): reading a take starts none."""
+    from motionscope.demo import write_demo
+
+    take = write_demo(tmp_path)
+    done = subprocess.run([sys.executable, "-c", THREADS_AFTER_LOAD, str(take)], capture_output=True, text=True,
+                          env={**os.environ, "PYTHONPATH": str(SRC)}, check=False, timeout=120)
+    assert done.returncode == 0, done.stderr
+    before, after = map(int, done.stdout.split())
+    assert after == before

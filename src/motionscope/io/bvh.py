@@ -1,13 +1,12 @@
 """BVH: read the hierarchy and the MOTION block, and write them back.
 
 The hierarchy is small and parsed token by token; the MOTION block is parsed in one vectorised
-pass (a row count and a per-row value count over the raw bytes, then one numeric conversion),
-never a Python loop per frame.
+pass (a per-line value count over the raw bytes, then one numeric conversion), never a Python
+loop per frame.
 """
 
 from __future__ import annotations
 
-import io
 import os
 import re
 from pathlib import Path
@@ -196,67 +195,49 @@ def _parse_motion_header(path: Path, data: bytes, start: int, motion_line: int) 
 
 
 def _parse_frames(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> np.ndarray:
-    """The ``(frames, n_channels)`` rows, read by a C parser in one pass.
+    """The ``(frames, n_channels)`` rows, read in one vectorised pass (``_read_rows``).
 
-    Only when that fails or gives another shape is the block searched for the first bad row.
+    Only when that fails is the block searched for the first bad row, to say which.
     """
-    values = _read_rows_arrow(body, n_channels)
+    values = _read_rows(body, frames, n_channels)
     if values is None:
-        try:
-            values = np.loadtxt(io.BytesIO(body), dtype=np.float64, comments=None, ndmin=2)
-        except ValueError:
-            values = None
-    if values is None or values.shape != (frames, n_channels):
         _raise_bad_rows(path, body, first_line, frames, n_channels)
     return values
 
 
-def _read_rows_arrow(body: bytes, n_channels: int) -> np.ndarray | None:
-    """Rows by pyarrow's multithreaded CSV reader, where it is installed and the rows are
-    single-space separated; None otherwise (or on any doubt), so numpy reads them instead.
+def _read_rows(body: bytes, frames: int, n_channels: int) -> np.ndarray | None:
+    """The rows as a ``(frames, n_channels)`` float64 view of a channel-major ``(C, F)`` array
+    (the layout forward kinematics works in), or None if any row does not hold exactly
+    ``n_channels`` numbers or the rows are not ``frames``.
 
-    Returns a view ``(F, C)`` of a channel-major ``(C, F)`` array, the layout forward
-    kinematics works in.
+    One count of the values on each line over the raw bytes, then numpy's C parser over the
+    whole block: no Python loop per frame, no threads (a native thread pool alive at
+    interpreter exit can abort the process), and memory a small multiple of the file's size
+    however many columns it has.
     """
+    if not body.endswith(b"\n"):
+        body += b"\n"
+    per_line = _values_per_line(np.frombuffer(body, dtype=np.uint8))
+    rows = per_line[per_line > 0]
+    if len(rows) != frames or (rows != n_channels).any():
+        return None
     try:
-        import pyarrow as pa
-        import pyarrow.csv as csv
-    except ImportError:
+        values = np.fromstring(body, dtype=np.float64, sep=" ")  # text mode: any whitespace separates
+    except ValueError:
+        return None  # a value that is not a number
+    if values.size != frames * n_channels:
         return None
-    first = re.compile(rb"\S").search(body)
-    if first is None:
-        return None
-    start = first.start()
-    end = body.find(b"\n", start)
-    first_line = body[start : end if end >= 0 else len(body)].rstrip(b"\r")
-    if b"\t" in body or first_line[:1].isspace() or not first_line:
-        return None
-    trailing = first_line.endswith(b" ")
-    names = [f"c{i}" for i in range(n_channels + trailing)]
-    try:
-        table = csv.read_csv(
-            pa.py_buffer(body)[start:],
-            read_options=csv.ReadOptions(column_names=names, block_size=_block_size(len(body))),
-            parse_options=csv.ParseOptions(delimiter=" ", quote_char=False),
-            convert_options=csv.ConvertOptions(
-                column_types={name: pa.float64() for name in names[:n_channels]},
-                include_columns=names[:n_channels],
-                null_values=[],
-            ),
-        )
-    except (pa.ArrowInvalid, ValueError):
-        return None
-    if any(column.null_count for column in table.columns):
-        return None
-    by_channel = np.empty((n_channels, table.num_rows))
-    for channel, column in enumerate(table.columns):
-        by_channel[channel] = column.to_numpy()
-    return by_channel.T
+    return np.asfortranarray(values.reshape(frames, n_channels))
 
 
-def _block_size(length: int) -> int:
-    """Bytes per block for pyarrow's reader: one block per core, at least 1 MiB."""
-    return max(1 << 20, length // (os.cpu_count() or 1) + 1)
+def _values_per_line(raw: np.ndarray) -> np.ndarray:
+    """``(lines,)`` how many whitespace-separated values each line of ``raw`` holds; lines end
+    with LF, CR LF or a lone CR, and ``raw`` ends with a line end."""
+    space = raw <= 32
+    value_ends = np.flatnonzero(~space[:-1] & space[1:])
+    line_end = raw == 10
+    line_end[:-1] |= (raw[:-1] == 13) & (raw[1:] != 10)
+    return np.diff(np.searchsorted(value_ends, np.flatnonzero(line_end)), prepend=0)
 
 
 def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> None:

@@ -60,11 +60,9 @@ def write_table(path: str | os.PathLike[str], names: list[str], table: np.ndarra
             out.write(",".join(map(csv_text, names)) + "\n")
             np.savetxt(out, table, fmt=["%d"] + ["%.7f"] * (len(names) - 1), delimiter=",")
     elif suffix == ".parquet":
-        try:
-            import pyarrow as pa
-            import pyarrow.parquet as pq
-        except ImportError:
-            raise OptionError("Parquet needs pyarrow: pip install 'motionscope[parquet]'") from None
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
         arrays = [pa.array(table[:, 0].astype(np.int64))] + [pa.array(table[:, i]) for i in range(1, len(names))]
         with atomic_output(path, "wb") as out:
             pq.write_table(pa.Table.from_arrays(arrays, names=names), out)
