@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import re
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -240,7 +241,7 @@ def _values_per_line(raw: np.ndarray) -> np.ndarray:
     return np.diff(np.searchsorted(value_ends, np.flatnonzero(line_end)), prepend=0)
 
 
-def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> None:
+def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> NoReturn:
     """Name the first row that is missing, extra, of the wrong length or not numeric."""
     raw = np.frombuffer(body, dtype=np.uint8)
     space = _WHITESPACE[raw]
@@ -271,7 +272,7 @@ def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_cha
     _raise_non_numeric(path, body.decode("ascii", errors="replace"), first_line)
 
 
-def _raise_non_numeric(path: Path, text: str, first_line: int) -> None:
+def _raise_non_numeric(path: Path, text: str, first_line: int) -> NoReturn:
     """Find the first value that is not a number (only on the error path)."""
     for offset, line in enumerate(text.splitlines()):
         for column, token in enumerate(line.split(), start=1):
