@@ -463,7 +463,9 @@ def report(results: dict[str, dict], differences: dict[str, tuple], wide: dict, 
         f"{'met' if ratio >= 3 else 'NOT met'}: pybvh takes {ratio:.2f} times motionscope's time.**",
         f"- Measured on the default install (`pip install .` with only the `bench` extra's "
         f"pybvh and bvhio added, pyarrow {info['pyarrow']} a dependency): motionscope reads the "
-        "rows with one count of the values per line and numpy's C parser, with no threads.",
+        "rows with numpy's C parser (`loadtxt`), with no threads: pyarrow's multithreaded CSV "
+        "reader was faster but left its thread pool alive at interpreter exit, which aborted 3 of "
+        "300 runs under load (scripts/stress_exit.py), and took 756 MiB for the wide file below.",
         f"- A wide file ({WIDE_JOINTS:,} joints, {WIDE_FRAMES} frames, {wide['file_mib']:.1f} MiB): "
         f"reading its rows peaks at {wide['rows_peak_mib']:.0f} MiB (tracemalloc, "
         f"{wide['rows_peak_mib'] / wide['file_mib']:.1f}x the file) in {wide['rows_s']:.3f} s; the whole "

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import io
-
 import numpy as np
 import pytest
 
@@ -185,15 +183,15 @@ def test_a_failed_write_leaves_the_old_file_whole(tmp_path, data_dir):
     assert list(tmp_path.iterdir()) == [out]
 
 
-def test_rows_equal_numpy_loadtxt_on_every_real_file(data_dir):
-    """The vectorised row reader gives exactly what numpy's loadtxt (another parser) reads."""
+def test_rows_equal_python_float_on_every_real_file(data_dir):
+    """The row reader gives exactly what Python's float() makes of every value, line by line."""
     from motionscope.io import bvh
 
     for path in all_bvh(data_dir):
         data = path.read_bytes()
         _, _, start = bvh._parse_motion_header(path, data, bvh._MOTION_LINE.search(data).end(), 1)
-        expected = np.loadtxt(io.BytesIO(data[start:]), dtype=np.float64, comments=None, ndmin=2)
-        np.testing.assert_array_equal(read_bvh(path).channel_values, expected, err_msg=path.name)
+        rows = [[float(value) for value in line.split()] for line in data[start:].splitlines() if line.strip()]
+        np.testing.assert_array_equal(read_bvh(path).channel_values, np.array(rows), err_msg=path.name)
 
 
 def wide_bvh(joints: int, frames: int, seed: int = 0) -> tuple[str, np.ndarray]:

@@ -1,14 +1,15 @@
 """BVH: read the hierarchy and the MOTION block, and write them back.
 
 The hierarchy is small and parsed token by token; the MOTION block is parsed in one vectorised
-pass (a per-line value count over the raw bytes, then one numeric conversion), never a Python
-loop per frame.
+pass by numpy's C parser, never a Python loop per frame.
 """
 
 from __future__ import annotations
 
+import io
 import os
 import re
+import warnings
 from pathlib import Path
 from typing import NoReturn
 
@@ -24,6 +25,7 @@ from motionscope.skeleton import CHANNEL_NAMES, POSITION_CHANNELS, Skeleton
 
 _HEADER_LINE = re.compile(rb"^[ \t]*(Frames|Frame[ \t]+Time)[ \t]*:[ \t]*(\S*)[ \t]*\r?$", re.I | re.M)
 _MOTION_LINE = re.compile(rb"^[ \t]*MOTION[ \t]*\r?$", re.M)
+_LONE_CR = re.compile(rb"\r(?!\n)")
 _WHITESPACE = np.zeros(256, dtype=bool)
 _WHITESPACE[[9, 10, 11, 12, 13, 32]] = True
 
@@ -200,6 +202,8 @@ def _parse_frames(path: Path, body: bytes, first_line: int, frames: int, n_chann
 
     Only when that fails is the block searched for the first bad row, to say which.
     """
+    if _LONE_CR.search(body):  # old Mac line ends: rows ended by CR alone
+        body = _LONE_CR.sub(b"\n", body)
     values = _read_rows(body, frames, n_channels)
     if values is None:
         _raise_bad_rows(path, body, first_line, frames, n_channels)
@@ -211,34 +215,20 @@ def _read_rows(body: bytes, frames: int, n_channels: int) -> np.ndarray | None:
     (the layout forward kinematics works in), or None if any row does not hold exactly
     ``n_channels`` numbers or the rows are not ``frames``.
 
-    One count of the values on each line over the raw bytes, then numpy's C parser over the
-    whole block: no Python loop per frame, no threads (a native thread pool alive at
-    interpreter exit can abort the process), and memory a small multiple of the file's size
-    however many columns it has.
+    numpy's C parser reads the whole block in one pass (any whitespace between values, LF, CR
+    LF or CR line ends, blank lines skipped): no Python loop per frame, no threads (a native
+    thread pool alive at interpreter exit can abort the process after its output), and memory
+    a small multiple of the file's size however many columns it has.
     """
-    if not body.endswith(b"\n"):
-        body += b"\n"
-    per_line = _values_per_line(np.frombuffer(body, dtype=np.uint8))
-    rows = per_line[per_line > 0]
-    if len(rows) != frames or (rows != n_channels).any():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "input contained no data": the caller says what is wrong
+        try:
+            values = np.loadtxt(io.BytesIO(body), dtype=np.float64, comments=None, ndmin=2)
+        except ValueError:
+            return None  # a row of another length, or a value that is not a number
+    if values.shape != (frames, n_channels):
         return None
-    try:
-        values = np.fromstring(body, dtype=np.float64, sep=" ")  # text mode: any whitespace separates
-    except ValueError:
-        return None  # a value that is not a number
-    if values.size != frames * n_channels:
-        return None
-    return np.asfortranarray(values.reshape(frames, n_channels))
-
-
-def _values_per_line(raw: np.ndarray) -> np.ndarray:
-    """``(lines,)`` how many whitespace-separated values each line of ``raw`` holds; lines end
-    with LF, CR LF or a lone CR, and ``raw`` ends with a line end."""
-    space = raw <= 32
-    value_ends = np.flatnonzero(~space[:-1] & space[1:])
-    line_end = raw == 10
-    line_end[:-1] |= (raw[:-1] == 13) & (raw[1:] != 10)
-    return np.diff(np.searchsorted(value_ends, np.flatnonzero(line_end)), prepend=0)
+    return np.asfortranarray(values)
 
 
 def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> NoReturn:
