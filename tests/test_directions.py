@@ -49,7 +49,9 @@ Frame Time: {1 / fps!r}
 """
     path = tmp_path / "arm.bvh"
     path.write_text(text)
-    return motionscope.load(path, up="+Y", units="cm"), np.radians(angles)
+    with pytest.warns(motionscope.UnitsWarning):  # an arm alone is no plausible body, and is told so
+        motion = motionscope.load(path, up="+Y", units="cm")
+    return motion, np.radians(angles)
 
 
 def test_hand_direction_of_a_known_rotation(tmp_path):

@@ -10,14 +10,16 @@ with ``MOTIONSCOPE_DEBUG=1``.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import inspect
-import json
 import os
 import typing
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Annotated
+from types import MappingProxyType
+from typing import Annotated, Any, Literal, cast
 
 import typer
 from rich.console import Console
@@ -25,7 +27,9 @@ from rich.table import Table
 
 from motionscope.errors import MotionscopeError, OptionError
 from motionscope.io import load, save
-from motionscope.io.asf_amc import SkeletonNeeded
+from motionscope.io.asf_amc import SkeletonNeeded, default_asf
+from motionscope.io.atomic import protected_inputs
+from motionscope.io.jsontext import json_text
 from motionscope.io.save import save_format
 from motionscope.io.table import write_table
 from motionscope.motion import Motion
@@ -88,6 +92,9 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
     typer.echo(f"motionscope: warning: {message}", err=True)
 
 
+NO_LOAD_OPTIONS: Mapping[str, Any] = MappingProxyType({})
+"""What a command's ``load_options`` default to; ``reads_motion`` always passes them."""
+
 LOAD_OPTIONS = {"skeleton": SkeletonOption, "roles": RolesOption, "up": UpOption, "units": UnitsOption, "fps": FpsOption}
 
 
@@ -108,11 +115,22 @@ def reads_motion(command):
     @functools.wraps(command)
     def run(*args, **kwargs):
         options = {name: kwargs.pop(name, None) for name in LOAD_OPTIONS}
-        return command(*args, load_options=options, **kwargs)
+        with protected_inputs(input_files(kwargs["path"] if "path" in kwargs else args[0], options)):
+            return command(*args, load_options=options, **kwargs)
 
     run.__signature__ = inspect.Signature(shown + added, return_annotation=None)
     run.__annotations__ = {p.name: p.annotation for p in shown + added}
     return run
+
+
+def input_files(path: Path, load_options: dict) -> list[Path]:
+    """The files a command reads, which no output may replace: the motion, its skeleton (an
+    AMC's ``.asf``, given or the one ``load`` finds) and the roles file."""
+    files = [Path(path)] + [Path(load_options[name]) for name in ("skeleton", "roles") if load_options.get(name)]
+    if Path(path).suffix.lower() == ".amc" and not load_options.get("skeleton"):
+        with contextlib.suppress(MotionscopeError):  # no skeleton: load says so
+            files.append(default_asf(path))
+    return files
 
 
 @app.command()
@@ -121,7 +139,7 @@ def reads_motion(command):
 def info(
     path: MotionPath,
     as_json: Annotated[bool, typer.Option("--json", help="Print the facts as JSON.")] = False,
-    load_options: dict | None = None,
+    load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """Facts about a motion: frames, fps, joints, body roles, up axis, units, height.
 
@@ -129,7 +147,7 @@ def info(
     """
     facts = motion_info(load(path, **load_options))
     if as_json:
-        typer.echo(json.dumps(facts, indent=2))
+        typer.echo(json_text(facts, indent=2))
         return
     print_info(facts, Console())
 
@@ -163,7 +181,7 @@ def print_info(facts: dict, console: Console) -> None:
 def export(
     path: MotionPath,
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.csv, OUT.parquet or OUT.bvh")],
-    load_options: dict | None = None,
+    load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """Global joint positions (metres, Z up) per frame as CSV or Parquet, or the motion as BVH."""
     save_format(output)  # a wrong suffix is refused before the take is read
@@ -176,7 +194,7 @@ def export(
 def features(
     path: MotionPath,
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.csv or OUT.parquet")],
-    load_options: dict | None = None,
+    load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """Every feature per frame as a table (columns: docs/features.md).
 
@@ -202,7 +220,7 @@ def symmetry(
         typer.Option("--segments", help="'keyframes' (between static states) or frame ranges A:B,C:D."),
     ] = None,
     method: Annotated[str, typer.Option("--method", help="keyframe method for --segments keyframes.")] = "robust",
-    load_options: dict | None = None,
+    load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """How left/right symmetric the arms move, in the frontal plane (docs/symmetry.md)."""
     from motionscope.features.symmetry import symmetry_summary
@@ -210,9 +228,10 @@ def symmetry(
     if facing not in ("per_frame", "global"):
         raise OptionError(f"--facing {facing}: expected per_frame or global")
     motion = load(path, **load_options)
-    summary = symmetry_summary(motion, segments=_segments(motion, segments, method), facing=facing)
+    frame = cast(Literal["per_frame", "global"], facing)
+    summary = symmetry_summary(motion, segments=_segments(motion, segments, method), facing=frame)
     if as_json:
-        typer.echo(json.dumps(summary, indent=2))
+        typer.echo(json_text(summary, indent=2))
         return
     table = Table(title=f"symmetry of {path.name}", title_justify="left", show_header=False, box=None)
     table.add_column(style="bold")
@@ -253,7 +272,7 @@ def _segments(motion: Motion, text: str | None, method: str) -> list[tuple[int, 
         from motionscope.keyframes import extract_keyframes
 
         return extract_keyframes(motion, method).segments()
-    ranges = [parse_frames(part, "--segments") for part in text.split(",")]
+    ranges = [parse_frames(part, "--segments") or (None, None) for part in text.split(",")]
     return [(start or 0, motion.n_frames if stop is None else stop) for start, stop in ranges]
 
 
@@ -270,7 +289,7 @@ def keyframes(
     ] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print the keyframes as JSON.")] = False,
     output: Annotated[Path | None, typer.Option("-o", "--output", help="Write OUT.json or OUT.csv")] = None,
-    load_options: dict | None = None,
+    load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """Keyframes: pauses (static), largest motion between them (action), and more.
 
@@ -283,7 +302,7 @@ def keyframes(
         found.write(output)
         typer.echo(f"wrote {output}", err=as_json)
     if as_json:
-        typer.echo(json.dumps(found.as_dict(), indent=2))
+        typer.echo(json_text(found.as_dict(), indent=2))
         return
     if output is None and len(found.frames):
         table = Table(title=f"{found.method} keyframes of {path.name}", title_justify="left")
@@ -320,7 +339,7 @@ def view(
     output: Annotated[Path | None, typer.Option("-o", "--output", help="The HTML file (default: PATH with .html).")] = None,
     method: Annotated[str, typer.Option("--method", help="Keyframes to mark: paper, robust or simplify.")] = "robust",
     open_page: Annotated[bool, typer.Option("--open", help="Open it in the default browser.")] = False,
-    load_options: dict | None = None,
+    load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """The interactive viewer: one HTML file that works offline in any browser."""
     from motionscope.keyframes import extract_keyframes
@@ -365,12 +384,12 @@ def plot(
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.png, OUT.svg or OUT.pdf")],
     frames: Annotated[str | None, typer.Option("--frames", help="START:STOP frame window")] = None,
     method: Annotated[str, typer.Option("--method", help="keyframe method of --kind keyframes")] = "robust",
-    load_options: dict | None = None,
+    load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """Draw a figure of the motion (the paper's Figs. 1-5, and bone angles)."""
-    from motionscope.keyframes import extract_keyframes
     from motionscope.figures import plot as draw
     from motionscope.figures import save_figure
+    from motionscope.keyframes import extract_keyframes
 
     window = parse_frames(frames)
     motion = load(path, **load_options)

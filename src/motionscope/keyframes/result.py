@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -11,6 +10,8 @@ import numpy as np
 
 from motionscope.errors import OptionError
 from motionscope.io.atomic import atomic_output
+from motionscope.io.jsontext import json_text
+from motionscope.io.table import csv_text
 
 Kind = Literal["static", "action", "shape"]
 """``static``: a pause dividing movements (Hirao & Saitoh, sec. 3); ``action``: the posture of largest
@@ -127,8 +128,9 @@ class Keyframes:
             raise OptionError(f"{path}: expected keyframes ending in .json or .csv")
         with atomic_output(path) as out:
             if suffix == "json":
-                json.dump(self.as_dict(), out, indent=2)
+                out.write(json_text(self.as_dict(), indent=2))
                 return
             out.write("frame,time_s,kind,score,score_unit\n")
-            for frame, time, kind, score, unit in zip(self.frames, self.times, self.kinds, self.scores, self.score_units):
-                out.write(f"{frame},{time:.6f},{kind},{score:.9g},{unit}\n")
+            rows = zip(self.frames, self.times, self.kinds, self.scores, self.score_units)
+            for frame, time, kind, score, unit in rows:
+                out.write(f"{frame},{time:.6f},{csv_text(kind)},{score:.9g},{csv_text(unit)}\n")

@@ -8,12 +8,12 @@ those declarations (``script_order``), so no list here has to be kept in step wi
 from __future__ import annotations
 
 import html
-import json
 import re
 from importlib import resources
 from typing import NamedTuple
 
 from motionscope.errors import MotionscopeError
+from motionscope.io.jsontext import json_text
 
 ASSETS = resources.files("motionscope.viewer") / "assets"
 _HEADER = re.compile(r"^// (provides|uses):(.*(?:\n//   .*)*)", re.MULTILINE)  # "//   " continues a line
@@ -88,7 +88,7 @@ def _asset(name: str) -> str:
 def _script_safe_json(payload: dict) -> str:
     """JSON that cannot end its ``<script>`` element or open a comment: ``<``, ``>`` and ``&``
     are written as escapes (every file-derived string stays data)."""
-    text = json.dumps(payload, ensure_ascii=True, allow_nan=False, separators=(",", ":"))
+    text = json_text(payload, ensure_ascii=True, separators=(",", ":"))
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
