@@ -43,7 +43,8 @@ def forward_kinematics(
     local = np.moveaxis(np.asarray(rotations, dtype=np.float64), 0, -1)  # (J, 3, 3, F)
     n_frames = local.shape[-1]
     offsets = np.asarray(translations, dtype=np.float64)
-    offsets = np.moveaxis(offsets, 0, -1) if offsets.ndim == 3 else offsets[..., None]  # (J, 3, F | 1)
+    # (J, 3, F | 1), contiguous along the frames: each joint's step then reads memory in order
+    offsets = np.ascontiguousarray(np.moveaxis(offsets, 0, -1)) if offsets.ndim == 3 else offsets[..., None]
     has_children = np.zeros(n_joints, dtype=bool)
     has_children[parents[parents >= 0]] = True
     # Without orientations to return, a joint's frame is needed only while its subtree is being
