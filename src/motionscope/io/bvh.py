@@ -242,10 +242,9 @@ def _parse_motion_header(path: Path, data: bytes, start: int, motion_line: int) 
 def _parse_frames(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> np.ndarray:
     """The ``(frames, n_channels)`` rows, read in one vectorised pass (``_read_rows``).
 
-    Only when that fails is the block searched for the first bad row, to say which.
+    Only when that fails is the block searched for the first bad row, to say which. Lone CR
+    line ends were made LF with the rest of the file (``_normalised``).
     """
-    if _LONE_CR.search(body):  # old Mac line ends: rows ended by CR alone
-        body = _LONE_CR.sub(b"\n", body)
     values = _read_rows(body, frames, n_channels)
     if values is None:
         _raise_bad_rows(path, body, first_line, frames, n_channels)
