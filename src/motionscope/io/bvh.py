@@ -239,25 +239,25 @@ def _parse_motion_header(path: Path, data: bytes, start: int, motion_line: int) 
     return frames, frame_time, position
 
 
-def _parse_frames(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> np.ndarray:
-    """The ``(frames, n_channels)`` rows, read in one vectorised pass (``_read_rows``).
+def _parse_frames(path: Path, body: bytes, first_line: int, n_frames: int, n_channels: int) -> np.ndarray:
+    """The ``(n_frames, n_channels)`` rows, read in one vectorised pass (``_read_rows``).
 
     Only when that fails is the block searched for the first bad row, to say which. Lone CR
     line ends were made LF with the rest of the file (``_normalised``).
     """
-    values = _read_rows(body, frames, n_channels)
+    values = _read_rows(body, n_frames, n_channels)
     if values is None:
-        _raise_bad_rows(path, body, first_line, frames, n_channels)
+        _raise_bad_rows(path, body, first_line, n_frames, n_channels)
     return values
 
 
-def _read_rows(body: bytes, frames: int, n_channels: int) -> np.ndarray | None:
-    """The rows as a ``(frames, n_channels)`` float64 view of a channel-major ``(C, F)`` array
+def _read_rows(body: bytes, n_frames: int, n_channels: int) -> np.ndarray | None:
+    """The rows as a ``(n_frames, n_channels)`` float64 view of a channel-major ``(C, F)`` array
     (the layout forward kinematics works in), or None if any row does not hold exactly
-    ``n_channels`` numbers or the rows are not ``frames``.
+    ``n_channels`` numbers or the rows are not ``n_frames``.
 
-    numpy's C parser reads the whole block in one pass (any whitespace between values, LF, CR
-    LF or CR line ends, blank lines skipped): no Python loop per frame, no threads (a native
+    numpy's C parser reads the whole block in one pass (any whitespace between values, LF or
+    CR LF line ends, blank lines skipped): no Python loop per frame, no threads (a native
     thread pool alive at interpreter exit can abort the process after its output), and memory
     a small multiple of the file's size however many columns it has.
     """
@@ -267,12 +267,12 @@ def _read_rows(body: bytes, frames: int, n_channels: int) -> np.ndarray | None:
             values = np.loadtxt(io.BytesIO(body), dtype=np.float64, comments=None, ndmin=2)
         except ValueError:
             return None  # a row of another length, or a value that is not a number
-    if values.shape != (frames, n_channels):
+    if values.shape != (n_frames, n_channels):
         return None
     return np.asfortranarray(values)
 
 
-def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_channels: int) -> NoReturn:
+def _raise_bad_rows(path: Path, body: bytes, first_line: int, n_frames: int, n_channels: int) -> NoReturn:
     """Name the first row that is missing, extra, of the wrong length or not numeric."""
     raw = np.frombuffer(body, dtype=np.uint8)
     space = _WHITESPACE[raw]
@@ -282,15 +282,15 @@ def _raise_bad_rows(path: Path, body: bytes, first_line: int, frames: int, n_cha
     line_of_token = np.searchsorted(newlines, np.flatnonzero(token_start))
     per_line = np.bincount(line_of_token, minlength=len(newlines) + 1)
     rows = np.flatnonzero(per_line)
-    if len(rows) < frames:
+    if len(rows) < n_frames:
         raise MotionFormatError(
             path,
-            f"truncated: 'Frames: {frames}' but only {len(rows)} rows of values",
+            f"truncated: 'Frames: {n_frames}' but only {len(rows)} rows of values",
             line=first_line + (int(rows[-1]) + 1 if len(rows) else 0),
         )
-    if len(rows) > frames:
+    if len(rows) > n_frames:
         raise MotionFormatError(
-            path, f"more rows than 'Frames: {frames}' promises", line=first_line + int(rows[frames])
+            path, f"more rows than 'Frames: {n_frames}' promises", line=first_line + int(rows[n_frames])
         )
     wrong = np.flatnonzero(per_line[rows] != n_channels)
     if len(wrong):

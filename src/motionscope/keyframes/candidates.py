@@ -47,9 +47,9 @@ def pauses(still: np.ndarray, max_gap: int) -> np.ndarray:
     return np.column_stack((starts[first], stops[last]))
 
 
-def covering(runs: np.ndarray, frames: int) -> np.ndarray:
-    """``(frames,)`` True on the frames of the ``(P, 2)`` runs ``(start, stop)``."""
-    edges = np.zeros(frames + 1, dtype=np.intp)
+def covering(runs: np.ndarray, n_frames: int) -> np.ndarray:
+    """``(n_frames,)`` True on the frames of the ``(P, 2)`` runs ``(start, stop)``."""
+    edges = np.zeros(n_frames + 1, dtype=np.intp)
     np.add.at(edges, runs[:, 0], 1)
     np.add.at(edges, runs[:, 1], -1)
     return np.cumsum(edges[:-1]) > 0
