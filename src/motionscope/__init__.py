@@ -35,8 +35,16 @@ __all__ = [
     "Skeleton",
     "SourceInfo",
     "UnitsWarning",
-    "UnitsWarning",
+    "compare",
     "load",
     "save",
 ]
 __version__ = "0.1.0"
+
+
+def compare(reference, take, **options):
+    """Compare a learner's take with a reference: ``motionscope.compare.compare`` (imported
+    when first called, so that ``import motionscope`` stays light; docs/compare.md)."""
+    from motionscope.compare.run import compare as run
+
+    return run(reference, take, **options)

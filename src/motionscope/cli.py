@@ -400,6 +400,51 @@ def plot(
 
 @app.command()
 @user_errors
+@reads_motion
+def compare(
+    path: Annotated[Path, typer.Argument(metavar="REFERENCE", help="The instructor's take: .bvh, or .amc.")],
+    take: Annotated[Path, typer.Argument(metavar="TAKE", help="The learner's take, read with the same options.")],
+    as_json: Annotated[bool, typer.Option("--json", help="Print the comparison as JSON.")] = False,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="Write OUT.json")] = None,
+    mirror: Annotated[bool, typer.Option("--mirror", help="Swap the reference's left and right.")] = False,
+    parts: Annotated[str, typer.Option("--parts", help="arms, legs or all")] = "all",
+    load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
+) -> None:
+    """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md)."""
+    from motionscope.compare.run import compare as run
+
+    if parts not in ("arms", "legs", "all"):
+        raise OptionError(f"--parts {parts}: expected arms, legs or all")
+    if output is not None and output.suffix.lower() != ".json":
+        raise OptionError(f"-o {output}: expected a .json file")
+    with protected_inputs(input_files(take, dict(load_options))):
+        result = run(load(path, **load_options), load(take, **load_options), mirror=mirror,
+                     parts=cast(Literal["arms", "legs", "all"], parts))
+        if output is not None:
+            result.write(output)
+            typer.echo(f"wrote {output}", err=as_json)
+    if as_json:
+        typer.echo(json_text(result.as_dict(), indent=2))
+        return
+    for finding in result.findings:
+        typer.echo(finding.sentence)
+    if not result.findings:
+        typer.echo("no part differs by more than the finding threshold")
+    table = Table(title=f"{take.name} against {path.name}", title_justify="left")
+    for column in ("part", "mean", "max", "at (s)"):
+        table.add_column(column, justify="right")
+    for name, measures in result.parts.items():
+        unit, key = ("deg", "deg") if "max_deg" in measures else ("cm", "cm")
+        table.add_row(name, f"{measures['mean_' + key]:.1f} {unit}", f"{measures['max_' + key]:.1f} {unit}",
+                      f"{measures['max_time_s']:.2f}")
+    Console().print(table)
+    for name, why in result.left_out.items():
+        typer.echo(f"left out: {name} ({why})")
+    typer.echo(f"score {result.score:.1f} / 100 (distance {result.distance:.3f}, tempo ratio {result.tempo_ratio:.2f})")
+
+
+@app.command()
+@user_errors
 def demo(
     output: Annotated[Path, typer.Option("-o", "--output", help="Folder to write the demo into.")] = Path("motionscope-demo"),
     open_page: Annotated[bool, typer.Option("--open", help="Open the viewer in the default browser.")] = False,

@@ -1,0 +1,124 @@
+"""Body parts compared, and their directions in the body frame.
+
+Each part is a bone between two body roles (``motionscope.roles``), so skeletons with
+different joint sets (CMU, Bandai, HDM05) compare through the roles, not joint names. The body
+frame is the facing-normalized one (Hirao & Saitoh, sec. 2.2): x the body's front, y its left,
+z up. A part's feature is its unit bone vector there, ``(F, 3)``; the two *reaches* are the
+back-to-hand vectors divided by the arm length (``motionscope.features.symmetry.arm_length``),
+so that people of different sizes compare.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from motionscope.features.facing import facing_heading
+from motionscope.features.symmetry import arm_length
+from motionscope.motion import Motion
+from motionscope.transform import turned_about_vertical
+
+PARTS: dict[str, tuple[str, str]] = {
+    "trunk": ("waist", "back"),
+    "head": ("neck", "head"),
+    "left upper arm": ("left_shoulder", "left_elbow"),
+    "left forearm": ("left_elbow", "left_wrist"),
+    "right upper arm": ("right_shoulder", "right_elbow"),
+    "right forearm": ("right_elbow", "right_wrist"),
+    "left thigh": ("left_hip", "left_knee"),
+    "left shank": ("left_knee", "left_ankle"),
+    "right thigh": ("right_hip", "right_knee"),
+    "right shank": ("right_knee", "right_ankle"),
+}
+"""Part name -> (proximal role, distal role): the bone whose direction is compared."""
+
+REACHES: dict[str, tuple[str, str]] = {
+    "left hand reach": ("back", "left_wrist"),
+    "right hand reach": ("back", "right_wrist"),
+}
+"""Reach name -> (from role, to role): a back-to-hand vector, in arm lengths."""
+
+GROUPS: dict[str, tuple[str, ...]] = {
+    "arms": tuple(p for p in PARTS if "arm" in p),
+    "legs": tuple(p for p in PARTS if "thigh" in p or "shank" in p),
+    "all": tuple(PARTS),
+}
+"""``--parts`` choices: which parts are reported (alignment always uses all of them)."""
+
+SIDE_OF = {name: name.split()[0] for name in (*PARTS, *REACHES) if name.split()[0] in ("left", "right")}
+
+
+@dataclass(frozen=True, eq=False)
+class BodyFeatures:
+    """One take's features in the body frame.
+
+    Attributes:
+        directions: part name -> ``(F, 3)`` unit bone vector (x front, y left, z up).
+        reaches: reach name -> ``(F, 3)`` back-to-hand vector in arm lengths.
+        arm_length_m: the arm length the reaches are divided by, metres.
+        fps: frames per second of the rows.
+        missing: parts left out because a role they need is not resolved.
+    """
+
+    directions: dict[str, np.ndarray]
+    reaches: dict[str, np.ndarray]
+    arm_length_m: float
+    fps: float
+    missing: tuple[str, ...]
+
+    @property
+    def n_frames(self) -> int:
+        return len(next(iter(self.directions.values())))
+
+    def mirrored(self) -> BodyFeatures:
+        """Left and right swapped: a left part becomes the right one with y negated."""
+        flip = np.array([1.0, -1.0, 1.0])
+
+        def swapped(name: str) -> str:
+            side = SIDE_OF.get(name)
+            return name if side is None else name.replace(side, "right" if side == "left" else "left", 1)
+
+        return BodyFeatures(
+            directions={swapped(n): v * flip for n, v in self.directions.items()},
+            reaches={swapped(n): v * flip for n, v in self.reaches.items()},
+            arm_length_m=self.arm_length_m,
+            fps=self.fps,
+            missing=tuple(swapped(n) for n in self.missing),
+        )
+
+    def resampled(self, fps: float) -> BodyFeatures:
+        """The rows at ``fps`` over the same duration (linear in time; directions renormalized)."""
+        if fps == self.fps:
+            return self
+        times = np.arange(self.n_frames) / self.fps
+        new_times = np.arange(int(np.floor(times[-1] * fps + 1e-9)) + 1) / fps
+
+        def at(values: np.ndarray) -> np.ndarray:
+            return np.column_stack([np.interp(new_times, times, values[:, k]) for k in range(3)])
+
+        directions = {n: at(v) for n, v in self.directions.items()}
+        directions = {n: v / np.linalg.norm(v, axis=1, keepdims=True) for n, v in directions.items()}
+        return BodyFeatures(directions, {n: at(v) for n, v in self.reaches.items()}, self.arm_length_m, fps, self.missing)
+
+
+def body_features(motion: Motion) -> BodyFeatures:
+    """The directions of every part whose roles ``motion`` has, and both reaches (if it has arms)."""
+    heading = facing_heading(motion)
+
+    def in_body(vectors: np.ndarray) -> np.ndarray:
+        return turned_about_vertical(vectors[:, None, :], -heading)[:, 0]
+
+    directions, missing = {}, []
+    for name, (proximal, distal) in PARTS.items():
+        if proximal not in motion.roles or distal not in motion.roles:
+            missing.append(name)
+            continue
+        bone = in_body(motion.position(distal) - motion.position(proximal))
+        length = np.linalg.norm(bone, axis=1, keepdims=True)
+        directions[name] = bone / np.where(length > 0, length, 1.0)
+    arm = arm_length(motion)
+    reaches = {
+        name: in_body(motion.position(to) - motion.position(start)) / arm for name, (start, to) in REACHES.items()
+    }
+    return BodyFeatures(directions, reaches, arm, float(motion.fps), tuple(missing))

@@ -1,0 +1,61 @@
+"""``Comparison``: what comparing a take with a reference found, and its JSON form."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+from motionscope.compare.align import Alignment
+from motionscope.compare.findings import Finding
+from motionscope.io.atomic import atomic_output
+from motionscope.io.jsontext import json_text
+
+
+@dataclass(frozen=True, eq=False)
+class Comparison:
+    """A take compared with a reference (docs/compare.md).
+
+    Attributes:
+        score: 0-100, ``100 * (1 - RMS angular difference / 60 deg)`` over the parts and the
+            aligned frames, clipped at 0; 100 for identical takes.
+        distance: the alignment's normalised cost, the RMS feature difference per matched pair
+            and feature vector (0 for identical takes, 2 for opposite directions).
+        alignment: the warping path (frames at the reference's rate).
+        tempo_ratio: take seconds per reference second along the path (1.25: the take is slower).
+        parts: part name -> its measures (degrees, centimetres, seconds, frames).
+        findings: the differences worth saying, largest first.
+        left_out: parts not compared, each with why.
+        reference_fps, take_fps: the two takes' frame rates.
+        mirror: whether the reference's left and right were swapped.
+    """
+
+    score: float
+    distance: float
+    alignment: Alignment
+    tempo_ratio: float
+    parts: dict[str, dict]
+    findings: list[Finding]
+    left_out: dict[str, str] = field(default_factory=dict)
+    reference_fps: float = 0.0
+    take_fps: float = 0.0
+    mirror: bool = False
+
+    def as_dict(self) -> dict:
+        """The JSON keys of docs/compare.md."""
+        return {
+            "score": self.score,
+            "distance": self.distance,
+            "alignment": {"fps": self.reference_fps, "corners": self.alignment.compact()},
+            "timing": {"tempo_ratio": self.tempo_ratio},
+            "parts": self.parts,
+            "findings": [finding.as_dict() for finding in self.findings],
+            "left_out": self.left_out,
+            "reference_fps": self.reference_fps,
+            "take_fps": self.take_fps,
+            "mirror": self.mirror,
+        }
+
+    def write(self, path: str | os.PathLike[str]) -> None:
+        """Write ``as_dict()`` as strict JSON, atomically."""
+        with atomic_output(path) as out:
+            out.write(json_text(self.as_dict(), indent=2) + "\n")

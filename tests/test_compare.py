@@ -1,0 +1,187 @@
+"""motionscope.compare on real takes: a take against itself, known errors put into a copy,
+time-warps, mirroring, the command line and bad input."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import motionscope
+from motionscope.assemble import assemble
+from motionscope.errors import MotionFormatError, OptionError
+from motionscope.features.facing import face_front
+from motionscope.io.bvh import read_bvh
+from motionscope.motion import Motion
+from motionscope.raw import RawMotion
+from tests.command import motionscope as run_cli
+from tests.command import one_line_error
+
+RAISE = "bvh/bandai-2/dataset-2_wave-both-hands_elderly_002.bvh"
+HDM05 = "asf_amc/hdm05/HDM_bd_lieDownFloor_001_120.amc"
+
+
+@pytest.fixture(scope="module")
+def raise_path(data_dir: Path) -> Path:
+    return data_dir / RAISE
+
+
+@pytest.fixture(scope="module")
+def raise_take(raise_path: Path) -> Motion:
+    return motionscope.load(raise_path)
+
+
+def with_bone_lowered(path: Path, role: str, child_role: str, degrees: float, middle_s: float, span_s: float = 0.7):
+    """The take read from ``path`` with the joint playing ``role`` turned so that its bone (to
+    ``child_role``) swings down by up to ``degrees``: a sin^2 bump over ``span_s`` seconds centred
+    on ``middle_s``, written into the joint's own rotation channels and assembled anew."""
+    raw = read_bvh(path)
+    motion = assemble(raw)
+    skeleton = motion.skeleton
+    joint = motion.roles.index(role)
+    bone = motion.position(child_role) - motion.position(role)
+    bone /= np.linalg.norm(bone, axis=1, keepdims=True)
+    axis = np.cross([0.0, 0.0, 1.0], bone)  # turning about it by +angle brings the bone down
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    orientation = motion.orientation(role)  # local axes in the canonical frame
+    local_axis = np.einsum("fji,fj->fi", orientation, axis)
+    times = motion.times
+    phase = np.clip((times - middle_s) / span_s + 0.5, 0.0, 1.0)
+    angle = np.radians(degrees) * np.sin(np.pi * phase) ** 2
+    order = skeleton.rotation_orders[joint].upper()
+    columns = [skeleton.channel_column(joint, f"{a}rotation") for a in order]
+    values = raw.channel_values.copy()
+    local = Rotation.from_euler(order, values[:, columns], degrees=True)
+    turned = local * Rotation.from_rotvec(local_axis * angle[:, None])
+    values[:, columns] = turned.as_euler(order, degrees=True)
+    changed = assemble(RawMotion(skeleton, values, raw.fps, raw.path, raw.format, raw.units, raw.metres_per_unit))
+    return motion, changed
+
+
+def bone_angle_deg(a: Motion, b: Motion, role: str, child_role: str, frame: int) -> float:
+    """The angle between the two takes' bones at ``frame``, from their positions alone."""
+    u = a.position(child_role)[frame] - a.position(role)[frame]
+    v = b.position(child_role)[frame] - b.position(role)[frame]
+    return float(np.degrees(np.arccos(np.clip(np.dot(u, v) / np.linalg.norm(u) / np.linalg.norm(v), -1.0, 1.0))))
+
+
+def test_a_take_against_itself_scores_100_with_no_findings(raise_take):
+    result = motionscope.compare(raise_take, raise_take)
+    assert result.score == 100.0
+    assert result.distance == 0.0
+    assert result.findings == []
+    assert result.tempo_ratio == pytest.approx(1.0)
+    assert all(part.get("max_deg", 0.0) == 0.0 for part in result.parts.values())
+
+
+@pytest.mark.parametrize("degrees", [20.0, 30.0])
+def test_a_lowered_forearm_is_the_top_finding_with_its_time_size_and_direction(raise_path, degrees):
+    middle_s = 4.0  # the middle of the 8 s take
+    original, changed = with_bone_lowered(raise_path, "left_elbow", "left_wrist", degrees, middle_s)
+    middle = int(round(middle_s * original.fps))
+    # the change made is what was meant, measured on the positions: its size, and downwards
+    assert bone_angle_deg(original, changed, "left_elbow", "left_wrist", middle) == pytest.approx(degrees, abs=0.5)
+    drop = face_front(changed).position("left_wrist")[middle, 2] - face_front(original).position("left_wrist")[middle, 2]
+    assert drop < 0
+    untouched = bone_angle_deg(original, changed, "left_shoulder", "left_elbow", middle)
+    assert untouched < 1e-6
+
+    result = motionscope.compare(original, changed)
+    top = result.findings[0]
+    assert top.part == "left forearm"
+    assert top.quantity == "direction"
+    assert abs(top.time_s - middle_s) <= 0.2
+    assert abs(top.value - degrees) <= max(0.2 * degrees, 3.0)
+    assert top.direction == "lower"
+    assert top.sentence.endswith(f"left forearm {top.value:.0f} deg lower than the instructor's")
+    assert {f.part for f in result.findings} == {"left forearm"}
+    assert result.parts["left forearm"]["max_deg"] == pytest.approx(top.value)
+    assert result.parts["right forearm"]["max_deg"] < 3.0
+    assert 0 < result.score < 100
+
+
+@pytest.mark.parametrize("fps", [24.0, 37.5])  # the same frames played 1.25x slower / 0.8x faster
+def test_a_pure_time_warp_is_no_difference(raise_path, raise_take, fps):
+    warped = motionscope.load(raise_path, fps=fps)
+    result = motionscope.compare(raise_take, warped)
+    assert max(part.get("max_deg", 0.0) for part in result.parts.values()) <= 3.0
+    assert result.score >= 98
+    assert result.findings == []
+    assert result.tempo_ratio == pytest.approx(raise_take.fps / fps, rel=0.02)
+
+
+def test_mirror_swaps_the_references_sides(data_dir):
+    left = motionscope.load(data_dir / "bvh/bandai-2/dataset-2_raise-up-left-hand_elderly_001.bvh")
+    right = motionscope.load(data_dir / "bvh/bandai-2/dataset-2_raise-up-right-hand_elderly_001.bvh")
+    plain = motionscope.compare(left, right)
+    mirrored = motionscope.compare(left, right, mirror=True)
+    assert mirrored.mirror and not plain.mirror
+    assert mirrored.score > plain.score + 10
+    assert plain.findings[0].part.endswith("arm")
+    # against itself mirrored twice over is still itself: a mirrored take's mirror is the take
+    assert motionscope.compare(left, left, mirror=True).score < motionscope.compare(left, left).score
+
+
+def test_other_skeletons_compare_through_their_roles(data_dir):
+    take = motionscope.load(data_dir / HDM05)
+    result = motionscope.compare(take, take, parts="arms")
+    assert result.score == 100.0
+    assert set(result.parts) == {
+        "left upper arm", "left forearm", "right upper arm", "right forearm", "left hand reach", "right hand reach",
+    }
+
+
+def test_json_keys_and_strict_json(raise_take):
+    warped = motionscope.compare(raise_take, raise_take).as_dict()
+    assert {"score", "distance", "alignment", "timing", "parts", "findings"} <= set(warped)
+    assert warped["timing"]["tempo_ratio"] == pytest.approx(1.0)
+    assert warped["alignment"]["corners"][0] == [0, 0]
+    assert warped["alignment"]["corners"][-1] == [raise_take.n_frames - 1] * 2
+
+
+def test_the_command_prints_findings_writes_json_and_exits_0(raise_path, tmp_path):
+    original, changed = with_bone_lowered(raise_path, "left_elbow", "left_wrist", 30.0, 4.0)
+    take = tmp_path / "take.bvh"
+    motionscope.save(changed, take)
+    out = tmp_path / "out.json"
+    shown = run_cli("compare", str(raise_path), str(take), "-o", str(out))
+    assert shown.returncode == 0, shown.stdout
+    assert "left forearm" in shown.stdout and "lower than the instructor's" in shown.stdout
+    assert "score" in shown.stdout
+    written = json.loads(out.read_text())
+    assert written["findings"][0]["part"] == "left forearm"
+    assert written["findings"][0]["direction"] == "lower"
+    printed = run_cli("compare", str(raise_path), str(take), "--json")
+    assert printed.returncode == 0
+    assert json.loads(printed.stdout)["findings"][0]["part"] == "left forearm"
+    legs = json.loads(run_cli("compare", str(raise_path), str(take), "--json", "--parts", "legs").stdout)
+    assert "left forearm" not in legs["parts"] and "left thigh" in legs["parts"]
+
+
+def test_the_command_writes_json_only(raise_path):
+    shown = run_cli("compare", str(raise_path), str(raise_path), "-o", str(raise_path))
+    assert "expected a .json file" in one_line_error(shown)
+
+
+def test_a_still_take_is_a_clear_error(raise_take):
+    still = dataclasses.replace(raise_take, positions=np.repeat(raise_take.positions[:1], raise_take.n_frames, axis=0))
+    with pytest.raises(MotionFormatError, match="does not move"):
+        motionscope.compare(raise_take, still)
+
+
+def test_a_take_shorter_than_a_second_is_a_clear_error(raise_take, raise_path, tmp_path):
+    short = dataclasses.replace(raise_take, positions=raise_take.positions[:20], channel_values=raise_take.channel_values[:20])
+    with pytest.raises(MotionFormatError, match="at least 1 s"):
+        motionscope.compare(raise_take, short)
+    path = tmp_path / "short.bvh"
+    motionscope.save(short, path)
+    assert "at least 1 s" in one_line_error(run_cli("compare", str(raise_path), str(path)))
+
+
+def test_unknown_parts_is_an_option_error(raise_take):
+    with pytest.raises(OptionError, match="arms, legs, all"):
+        motionscope.compare(raise_take, raise_take, parts="hands")
