@@ -78,17 +78,38 @@ def test_a_take_against_itself_scores_100_with_no_findings(raise_take):
     assert all(part.get("max_deg", 0.0) == 0.0 for part in result.parts.values())
 
 
-@pytest.mark.parametrize("degrees", [20.0, 30.0])
-def test_a_lowered_forearm_is_the_top_finding_with_its_time_size_and_direction(raise_path, degrees):
-    middle_s = 4.0  # the middle of the 8 s take
-    original, changed = with_bone_lowered(raise_path, "left_elbow", "left_wrist", degrees, middle_s)
+def displacement_word(before: np.ndarray, after: np.ndarray) -> str:
+    """The body-frame axis (x front, y left, z up) along which a left-side point moved most,
+    in the words of docs/compare.md."""
+    moved = after - before
+    axis = int(np.argmax(np.abs(moved)))
+    return [("forward", "back"), ("out", "in"), ("higher", "lower")][axis][0 if moved[axis] > 0 else 1]
+
+
+TAKES = [
+    "bvh/bandai-2/dataset-2_wave-both-hands_elderly_002.bvh",
+    "bvh/bandai-2/dataset-2_wave-both-hands_youthful_001.bvh",
+    "bvh/bandai-2/dataset-2_raise-up-left-hand_elderly_001.bvh",
+    "bvh/bandai-2/dataset-2_raise-up-both-hands_elderly_002.bvh",
+    "bvh/bandai-2/dataset-2_raise-up-right-hand_normal_001.bvh",
+]
+
+
+@pytest.mark.parametrize("degrees", [10.0, 20.0, 30.0])
+@pytest.mark.parametrize("name", TAKES)
+def test_a_lowered_forearm_is_the_top_finding_with_its_time_size_and_direction(data_dir, name, degrees):
+    path = data_dir / name
+    middle_s = motionscope.load(path).duration_s / 2
+    original, changed = with_bone_lowered(path, "left_elbow", "left_wrist", degrees, middle_s)
     middle = int(round(middle_s * original.fps))
-    # the change made is what was meant, measured on the positions: its size, and downwards
+    # the change made is what was meant, measured on the positions: its size, and no other bone
     assert bone_angle_deg(original, changed, "left_elbow", "left_wrist", middle) == pytest.approx(degrees, abs=0.5)
-    drop = face_front(changed).position("left_wrist")[middle, 2] - face_front(original).position("left_wrist")[middle, 2]
-    assert drop < 0
-    untouched = bone_angle_deg(original, changed, "left_shoulder", "left_elbow", middle)
-    assert untouched < 1e-6
+    assert bone_angle_deg(original, changed, "left_shoulder", "left_elbow", middle) < 1e-6
+    before, after = (face_front(m) for m in (original, changed))
+    expected = displacement_word(
+        before.position("left_wrist")[middle] - before.position("left_elbow")[middle],
+        after.position("left_wrist")[middle] - after.position("left_elbow")[middle],
+    )
 
     result = motionscope.compare(original, changed)
     top = result.findings[0]
@@ -96,8 +117,10 @@ def test_a_lowered_forearm_is_the_top_finding_with_its_time_size_and_direction(r
     assert top.quantity == "direction"
     assert abs(top.time_s - middle_s) <= 0.2
     assert abs(top.value - degrees) <= max(0.2 * degrees, 3.0)
-    assert top.direction == "lower"
-    assert top.sentence.endswith(f"left forearm {top.value:.0f} deg lower than the instructor's")
+    assert top.direction == expected
+    phrase = {"higher": "higher", "lower": "lower"}.get(expected, f"further {expected}")
+    minutes, seconds = divmod(top.time_s, 60)
+    assert top.sentence == f"{int(minutes)}:{seconds:04.1f}: left forearm {top.value:.0f} deg {phrase} than the instructor's"
     assert {f.part for f in result.findings} == {"left forearm"}
     assert result.parts["left forearm"]["max_deg"] == pytest.approx(top.value)
     assert result.parts["right forearm"]["max_deg"] < 3.0
@@ -185,3 +208,12 @@ def test_a_take_shorter_than_a_second_is_a_clear_error(raise_take, raise_path, t
 def test_unknown_parts_is_an_option_error(raise_take):
     with pytest.raises(OptionError, match="arms, legs, all"):
         motionscope.compare(raise_take, raise_take, parts="hands")
+
+
+def test_parts_chooses_what_is_reported_and_scored(data_dir, raise_path):
+    original, changed = with_bone_lowered(raise_path, "left_elbow", "left_wrist", 30.0, 4.0)
+    arms = motionscope.compare(original, changed, parts="arms")
+    legs = motionscope.compare(original, changed, parts="legs")
+    assert set(legs.parts) == {"left thigh", "left shank", "right thigh", "right shank"}
+    assert legs.findings == [] and legs.score > arms.score
+    assert arms.findings[0].part == "left forearm"

@@ -5,7 +5,10 @@ distance between their stacked features (every part's unit direction and both re
 path is the one of least total cost (Sakoe & Chiba 1978), within a Sakoe-Chiba band around the
 diagonal so that the cost grows with ``frames x band`` rather than ``frames^2``. The band
 covers the length difference plus ``BAND_SHARE`` of the longer take (at least ``BAND_MIN_S``):
-enough for tempo changes up to 2x and still time before or after the movement.
+enough for tempo changes up to 2x and still time before or after the movement. Each step off
+the diagonal costs ``STEP_PENALTY`` more: without it, the path slides along a slow or held
+phase to where the reference passes through the take's wrong pose, and a pose difference is
+explained away as a timing one.
 """
 
 from __future__ import annotations
@@ -20,6 +23,9 @@ BAND_SHARE = 0.25
 """The band's width beyond the length difference, as a share of the longer take."""
 BAND_MIN_S = 1.0
 """The band's width beyond the length difference is at least this many seconds."""
+STEP_PENALTY = 0.3
+"""Added cost of a step off the diagonal, in squared feature distance: as much as one part
+32 deg off for one frame (chord ``2 sin 16 deg``, squared)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,7 +73,7 @@ def align(reference: np.ndarray, take: np.ndarray, fps: float) -> Alignment:
     band = abs(n - m) + max(int(round(BAND_SHARE * max(n, m))), int(round(BAND_MIN_S * fps)))
     first = np.ascontiguousarray(reference, dtype=np.float64)
     second = np.ascontiguousarray(take, dtype=np.float64)
-    path = dtw.warping_path(first, second, use_ndim=True, use_c=True, window=band)
+    path = dtw.warping_path(first, second, use_ndim=True, use_c=True, window=band, penalty=STEP_PENALTY)
     pairs = np.asarray(path, dtype=np.intp)
     cost = float(np.sum((first[pairs[:, 0]] - second[pairs[:, 1]]) ** 2))
     return Alignment(pairs[:, 0], pairs[:, 1], cost)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FINDING_DEG = 10.0
+FINDING_DEG = 5.0
 """A part differing by less than this (degrees) is not told to change."""
 
 _PHRASES = {

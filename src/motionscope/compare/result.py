@@ -16,8 +16,8 @@ class Comparison:
     """A take compared with a reference (docs/compare.md).
 
     Attributes:
-        score: 0-100, ``100 * (1 - RMS angular difference / 60 deg)`` over the parts and the
-            aligned frames, clipped at 0; 100 for identical takes.
+        score: 0-100, ``100 * (1 - RMS angular difference / 60 deg)`` over the reported parts
+            and the aligned frames, clipped at 0; 100 for identical takes.
         distance: the alignment's normalised cost, the RMS feature difference per matched pair
             and feature vector (0 for identical takes, 2 for opposite directions).
         alignment: the warping path (frames at the reference's rate).

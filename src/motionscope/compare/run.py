@@ -43,7 +43,7 @@ def compare(
     Args:
         reference, take: ``Motion``s, or paths ``load`` reads with its defaults.
         mirror: swap the reference's left and right (a learner facing the instructor).
-        parts: which parts are reported; alignment always uses every part both takes have.
+        parts: which parts are reported and scored; alignment always uses every part both takes have.
         max_findings: at most this many findings, the largest.
 
     Raises:
@@ -67,10 +67,10 @@ def compare(
     all_angles = []
     take_fps = float(take_motion.fps)
     for name in shared:
-        angle = angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames)
-        all_angles.append(angle)
         if name not in reported:
             continue
+        angle = angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames)
+        all_angles.append(angle)
         peak = int(np.argmax(angle))
         measures[name] = {
             "mean_deg": float(angle.mean()),
