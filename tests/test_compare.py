@@ -127,7 +127,7 @@ def test_a_lowered_forearm_is_the_top_finding_with_its_time_size_and_direction(d
     assert 0 < result.score < 100
 
 
-@pytest.mark.parametrize("fps", [24.0, 37.5])  # the same frames played 1.25x slower / 0.8x faster
+@pytest.mark.parametrize("fps", [15.0, 24.0, 37.5, 60.0])  # the same frames played 2x, 1.25x slower; 0.8x, 0.5x
 def test_a_pure_time_warp_is_no_difference(raise_path, raise_take, fps):
     warped = motionscope.load(raise_path, fps=fps)
     result = motionscope.compare(raise_take, warped)
@@ -217,3 +217,58 @@ def test_parts_chooses_what_is_reported_and_scored(data_dir, raise_path):
     assert set(legs.parts) == {"left thigh", "left shank", "right thigh", "right shank"}
     assert legs.findings == [] and legs.score > arms.score
     assert arms.findings[0].part == "left forearm"
+
+
+def test_a_time_warp_across_a_jump_is_no_difference(data_dir):
+    """CMU 01_01 starts with a T-pose frame, 90 deg and more from the next: resampled frames
+    between them are matched through the arc, not the chord."""
+    path = data_dir / "bvh/cmu/01_01.bvh"
+    result = motionscope.compare(motionscope.load(path), motionscope.load(path, fps=96.0))
+    assert max(part.get("max_deg", 0.0) for part in result.parts.values()) <= 3.0
+    assert result.score >= 98 and result.findings == []
+    assert result.tempo_ratio == pytest.approx(1.25, rel=0.02)
+
+
+def test_still_time_before_the_movement_is_no_difference(raise_take):
+    held = 15  # 0.5 s of the first pose before the movement starts
+    delayed = dataclasses.replace(
+        raise_take,
+        positions=np.concatenate([np.repeat(raise_take.positions[:1], held, axis=0), raise_take.positions]),
+        channel_values=np.concatenate([np.repeat(raise_take.channel_values[:1], held, axis=0), raise_take.channel_values]),
+    )
+    for reference, take in ((raise_take, delayed), (delayed, raise_take)):
+        result = motionscope.compare(reference, take)
+        assert result.score >= 98 and result.findings == []
+        assert max(part.get("max_deg", 0.0) for part in result.parts.values()) <= 3.0
+    assert motionscope.compare(raise_take, delayed).alignment.compact()[:2] == [[0, 0], [0, held]]
+
+
+def test_the_nearest_direction_is_found_on_the_arcs():
+    from motionscope.compare.differences import angles_deg
+
+    rng = np.random.default_rng(7)
+    track = rng.normal(size=(40, 3))
+    track /= np.linalg.norm(track, axis=1, keepdims=True)
+    query = rng.normal(size=(40, 3))
+    query /= np.linalg.norm(query, axis=1, keepdims=True)
+    frames = np.arange(40)
+    got = angles_deg(track, query, frames, frames)
+    # by brute force: the least angle to 2001 points spread along each arc (slerp)
+    shares = np.linspace(0.0, 1.0, 2001)[:, None]
+    for p in range(40):
+        best = 180.0
+        for n in (max(p - 1, 0), min(p + 1, 39)):
+            a, b = track[p], track[n]
+            theta = np.arccos(np.clip(a @ b, -1, 1))
+            if theta < 1e-9:
+                arc = a[None]
+            else:
+                arc = (np.sin((1 - shares) * theta) * a + np.sin(shares * theta) * b) / np.sin(theta)
+            best = min(best, float(np.degrees(np.arccos(np.clip(arc @ query[p], -1, 1))).min()))
+        assert got[p] == pytest.approx(best, abs=0.1)
+
+
+def test_comparing_is_deterministic(raise_path):
+    original, changed = with_bone_lowered(raise_path, "left_elbow", "left_wrist", 20.0, 4.0)
+    first, second = (motionscope.compare(original, changed).as_dict() for _ in range(2))
+    assert json.dumps(first) == json.dumps(second)
