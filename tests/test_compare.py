@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -272,3 +273,15 @@ def test_comparing_is_deterministic(raise_path):
     original, changed = with_bone_lowered(raise_path, "left_elbow", "left_wrist", 20.0, 4.0)
     first, second = (motionscope.compare(original, changed).as_dict() for _ in range(2))
     assert json.dumps(first) == json.dumps(second)
+
+
+def test_without_dtaidistance_the_error_says_how_to_install_it(raise_take, monkeypatch):
+    monkeypatch.setitem(sys.modules, "dtaidistance", None)  # import dtaidistance now raises ImportError
+    with pytest.raises(OptionError, match=r'pip install "motionscope\[compare\]"'):
+        motionscope.compare(raise_take, raise_take)
+
+
+def test_the_command_names_a_wrong_parts_choice(raise_path):
+    assert "--parts hands: expected arms, legs or all" in one_line_error(
+        run_cli("compare", str(raise_path), str(raise_path), "--parts", "hands")
+    )

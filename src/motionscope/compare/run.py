@@ -66,9 +66,7 @@ def compare(
     found: list[Finding] = []
     all_angles = []
     take_fps = float(take_motion.fps)
-    for name in shared:
-        if name not in reported:
-            continue
+    for name in reported:
         angle = angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames)
         all_angles.append(angle)
         peak = int(np.argmax(angle))
