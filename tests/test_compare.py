@@ -245,7 +245,7 @@ def test_still_time_before_the_movement_is_no_difference(raise_take):
 
 
 def test_the_nearest_direction_is_found_on_the_arcs():
-    from motionscope.compare.differences import angles_deg
+    from motionscope.comparison.differences import angles_deg
 
     rng = np.random.default_rng(7)
     track = rng.normal(size=(40, 3))

@@ -87,7 +87,7 @@ def test_the_layers_are_one_way():
 LAYERS = [
     "errors", "kinematics", "skeleton", "channels", "roles", "motion", "canonical", "raw", "assemble",
     "transform", "stick", "io", "features", "keyframes", "figures", "viewer", "summary", "demo",
-    "synthetic", "compare", "cli", "",
+    "synthetic", "comparison", "cli", "",
 ]
 """The README's Layout line, bottom first ("" is the package itself)."""
 

@@ -43,8 +43,8 @@ __version__ = "0.1.0"
 
 
 def compare(reference, take, **options):
-    """Compare a learner's take with a reference: ``motionscope.compare.compare`` (imported
+    """Compare a learner's take with a reference: ``motionscope.comparison.compare`` (imported
     when first called, so that ``import motionscope`` stays light; docs/compare.md)."""
-    from motionscope.compare.run import compare as run
+    from motionscope.comparison.run import compare as run
 
     return run(reference, take, **options)

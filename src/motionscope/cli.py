@@ -411,7 +411,7 @@ def compare(
     load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md)."""
-    from motionscope.compare.run import compare as run
+    from motionscope.comparison.run import compare as run
 
     if parts not in ("arms", "legs", "all"):
         raise OptionError(f"--parts {parts}: expected arms, legs or all")

@@ -5,8 +5,8 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from motionscope.compare.align import Alignment
-from motionscope.compare.findings import Finding
+from motionscope.comparison.align import Alignment
+from motionscope.comparison.findings import Finding
 from motionscope.io.atomic import atomic_output
 from motionscope.io.jsontext import json_text
 

@@ -13,11 +13,11 @@ from typing import Literal
 
 import numpy as np
 
-from motionscope.compare.align import align
-from motionscope.compare.differences import angles_deg, offsets
-from motionscope.compare.findings import FINDING_DEG, Finding, direction_word, episodes
-from motionscope.compare.parts import GROUPS, BodyFeatures, body_features
-from motionscope.compare.result import Comparison
+from motionscope.comparison.align import align
+from motionscope.comparison.differences import angles_deg, offsets
+from motionscope.comparison.findings import FINDING_DEG, Finding, direction_word, episodes
+from motionscope.comparison.parts import GROUPS, BodyFeatures, body_features
+from motionscope.comparison.result import Comparison
 from motionscope.errors import MotionFormatError, OptionError
 from motionscope.io import load
 from motionscope.motion import Motion
