@@ -406,13 +406,17 @@ def compare(
     take: Annotated[Path, typer.Argument(metavar="TAKE", help="The learner's take, read with the same options.")],
     as_json: Annotated[bool, typer.Option("--json", help="Print the comparison as JSON.")] = False,
     output: Annotated[Path | None, typer.Option("-o", "--output", help="Write OUT.json")] = None,
+    plot_path: Annotated[Path | None, typer.Option("--plot", help="Draw the comparison to OUT.png, .svg or .pdf.")] = None,
     mirror: Annotated[bool, typer.Option("--mirror", help="Swap the reference's left and right.")] = False,
     parts: Annotated[str, typer.Option("--parts", help="arms, legs or all")] = "all",
     load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md)."""
     from motionscope.comparison.run import compare as run
+    from motionscope.figures import FORMATS, compare_figure, save_figure
 
+    if plot_path is not None and plot_path.suffix.lower().lstrip(".") not in FORMATS:
+        raise OptionError(f"--plot {plot_path}: expected a figure file ending in {', '.join('.' + f for f in FORMATS)}")
     if parts not in ("arms", "legs", "all"):
         raise OptionError(f"--parts {parts}: expected arms, legs or all")
     if output is not None and output.suffix.lower() != ".json":
@@ -423,6 +427,9 @@ def compare(
         if output is not None:
             result.write(output)
             typer.echo(f"wrote {output}", err=as_json)
+        if plot_path is not None:
+            save_figure(compare_figure(result), plot_path)
+            typer.echo(f"wrote {plot_path}", err=as_json)
     if as_json:
         typer.echo(json_text(result.as_dict(), indent=2))
         return

@@ -5,10 +5,13 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from motionscope.comparison.align import Alignment
 from motionscope.comparison.findings import Finding
 from motionscope.io.atomic import atomic_output
 from motionscope.io.jsontext import json_text
+from motionscope.motion import Motion
 
 
 @dataclass(frozen=True, eq=False)
@@ -27,6 +30,9 @@ class Comparison:
         left_out: parts not compared, each with why.
         reference_fps, take_fps: the two takes' frame rates.
         mirror: whether the reference's left and right were swapped.
+        differences_deg: reported part -> ``(P,)`` its angular difference at each matched pair
+            of ``alignment``, degrees (what the figure's heat strip shows; not in the JSON).
+        reference_motion, take_motion: the two takes compared, as given (for the figure).
     """
 
     score: float
@@ -39,6 +45,9 @@ class Comparison:
     reference_fps: float = 0.0
     take_fps: float = 0.0
     mirror: bool = False
+    differences_deg: dict[str, np.ndarray] = field(default_factory=dict)
+    reference_motion: Motion | None = None
+    take_motion: Motion | None = None
 
     def as_dict(self) -> dict:
         """The JSON keys of docs/compare.md."""

@@ -64,11 +64,11 @@ def compare(
     reported = [name for name in shared if name in GROUPS[parts]]
     measures: dict[str, dict] = {}
     found: list[Finding] = []
-    all_angles = []
+    all_angles: dict[str, np.ndarray] = {}
     take_fps = float(take_motion.fps)
     for name in reported:
         angle = angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames)
-        all_angles.append(angle)
+        all_angles[name] = angle
         peak = int(np.argmax(angle))
         measures[name] = {
             "mean_deg": float(angle.mean()),
@@ -93,7 +93,7 @@ def compare(
             "max_cm": float(centimetres[peak]),
             **_when(take_frames[peak], ref.fps, take_fps, "max"),
         }
-    rms_deg = float(np.sqrt(np.mean(np.concatenate(all_angles) ** 2)))
+    rms_deg = float(np.sqrt(np.mean(np.concatenate(list(all_angles.values())) ** 2)))
     vectors = len(shared) + len(ref.reaches)
     return Comparison(
         score=float(100.0 * max(0.0, 1.0 - rms_deg / SCORE_ZERO_DEG)),
@@ -106,6 +106,9 @@ def compare(
         reference_fps=ref.fps,
         take_fps=take_fps,
         mirror=mirror,
+        differences_deg=all_angles,
+        reference_motion=reference_motion,
+        take_motion=take_motion,
     )
 
 
