@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import textwrap
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 from matplotlib.collections import LineCollection
@@ -51,7 +52,7 @@ def compare_figure(comparison: Comparison) -> Figure:
         raise OptionError("this comparison holds no takes or differences to draw: make it with motionscope.compare")
     moments = comparison.findings[:MAX_MOMENTS]
     fig = Figure(figsize=(14, 9), layout="constrained")
-    top, bottom = np.ravel(fig.subfigures(2, 1, height_ratios=(1.0, 1.35)))
+    top, bottom = cast(np.ndarray, fig.subfigures(2, 1, height_ratios=(1.0, 1.35)))
     _draw_strip(top, comparison, moments)
     path_ax, *pose_axes = bottom.subplots(1, 1 + max(len(moments), 1), width_ratios=(1.1, *[1.0] * max(len(moments), 1)))
     _draw_path(path_ax, comparison, moments)
