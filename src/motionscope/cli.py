@@ -413,10 +413,12 @@ def compare(
 ) -> None:
     """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md)."""
     from motionscope.comparison.run import compare as run
-    from motionscope.figures import FORMATS, compare_figure, save_figure
 
-    if plot_path is not None and plot_path.suffix.lower().lstrip(".") not in FORMATS:
-        raise OptionError(f"--plot {plot_path}: expected a figure file ending in {', '.join('.' + f for f in FORMATS)}")
+    if plot_path is not None:  # matplotlib is imported only when a figure is asked for
+        from motionscope.figures import FORMATS, compare_figure, save_figure
+
+        if plot_path.suffix.lower().lstrip(".") not in FORMATS:
+            raise OptionError(f"--plot {plot_path}: expected a figure file ending in {', '.join('.' + f for f in FORMATS)}")
     if parts not in ("arms", "legs", "all"):
         raise OptionError(f"--parts {parts}: expected arms, legs or all")
     if output is not None and output.suffix.lower() != ".json":
