@@ -1,0 +1,250 @@
+"""Comparison: the same movement found among other people's and styles' takes, and speed.
+
+Issue 10's measures 2 and 3 of ``motionscope.compare`` (``docs/compare.md``):
+
+1. **HDM05, other actors.** For each clip of ``asf_amc/hdm05`` (11 classes, 3 actors), the
+   clips of the *other* actors ranked by ``distance`` (the clip as the reference, each
+   candidate as the take): precision at 1 (the nearest is of the same class) and mean average
+   precision. Clips shorter than 1 s, which ``compare`` refuses, are left out and counted.
+2. **Bandai, other styles.** For each take of ``bvh/bandai-1`` and ``bvh/bandai-2`` (the name
+   is ``dataset-N_<content>_<style>_<nnn>.bvh``), the takes of the same dataset in the *other*
+   styles ranked by ``distance``: precision at 1 (the nearest has the same content).
+3. **Speed.** ``compare`` of two 1,000 / 10,000 / 50,000-frame takes (the seeded CMU-style BVH
+   of ``bench_load.py``, two seeds), loading untimed, median of the runs after a warm-up.
+
+Every clip is loaded once; each pair is one ``compare`` call with its defaults.
+Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
+
+    python benchmarks/bench_compare.py [--write-results] [--every N] [--runs N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.metadata
+import os
+import re
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from bench_load import machine, write_cmu_bvh
+from results import RESULTS, write_section
+from timing import median_time
+
+import motionscope
+from motionscope.comparison.run import MIN_DURATION_S
+from motionscope.io import load
+from motionscope.motion import Motion
+
+REPO = Path(__file__).resolve().parents[1]
+SECTION = "# Compare"
+DATA = Path(os.environ.get("MOTIONSCOPE_DATA", REPO.parent / "shared" / "data"))
+HDM05_NAME = re.compile(r"HDM_(?P<group>[a-z]+)_(?P<label>[A-Za-z0-9]+)_\d+_120\.amc")
+BANDAI_NAME = re.compile(r"dataset-\d_(?P<label>[a-z-]+)_(?P<group>[a-z-]+)_\d+\.bvh")
+HDM05_GOAL, BANDAI_GOAL = 0.95, 0.9
+SPEED_FRAMES = (1_000, 10_000, 50_000)
+SPEED_GOAL_FRAMES, SPEED_GOAL_S = 10_000, 1.0
+
+
+@dataclass(frozen=True)
+class Clip:
+    """A loaded take with its label (class or content) and group (actor or style)."""
+
+    name: str
+    label: str
+    group: str
+    motion: Motion
+
+
+@dataclass(frozen=True)
+class Retrieval:
+    """Nearest-neighbour results of one collection.
+
+    Attributes:
+        queries: how many clips were queried; hits: those whose nearest candidate shares the label.
+        average_precision: per query with at least one relevant candidate.
+        pairs: ``compare`` calls made; seconds: their wall time.
+        left_out: clips too short to compare.
+    """
+
+    clips: int
+    queries: int
+    hits: int
+    average_precision: list[float]
+    pairs: int
+    seconds: float
+    left_out: list[str]
+
+    @property
+    def precision_at_1(self) -> float:
+        return self.hits / self.queries
+
+
+def clips(folder: Path, pattern: re.Pattern, suffix: str) -> tuple[list[Clip], list[str]]:
+    """Every file of ``folder`` matching ``pattern``, loaded once; those too short apart."""
+    kept, short = [], []
+    for path in sorted(folder.glob(f"*{suffix}")):
+        named = pattern.fullmatch(path.name)
+        if named is None:
+            raise SystemExit(f"{path}: name does not match {pattern.pattern}")
+        motion = load(path)
+        if motion.duration_s < MIN_DURATION_S:
+            short.append(path.name)
+            continue
+        kept.append(Clip(path.name, named["label"], named["group"], motion))
+    return kept, short
+
+
+def average_precision(relevant_in_rank_order: np.ndarray) -> float:
+    """Mean over the relevant candidates of the precision at their rank."""
+    ranks = np.flatnonzero(relevant_in_rank_order) + 1
+    return float(np.mean(np.arange(1, len(ranks) + 1) / ranks))
+
+
+def retrieval(collection: list[Clip], short: list[str], every: int) -> Retrieval:
+    """Each ``every``-th clip against the clips of the other groups, nearest by ``distance``."""
+    start = time.perf_counter()
+    hits = pairs = 0
+    precisions = []
+    queries = collection[::every]
+    for query in queries:
+        candidates = [clip for clip in collection if clip.group != query.group]
+        distances = np.array([motionscope.compare(query.motion, c.motion).distance for c in candidates])
+        pairs += len(candidates)
+        order = np.argsort(distances, kind="stable")
+        relevant = np.array([candidates[i].label == query.label for i in order])
+        hits += bool(relevant[0])
+        if relevant.any():
+            precisions.append(average_precision(relevant))
+    return Retrieval(len(collection), len(queries), hits, precisions, pairs, time.perf_counter() - start, short)
+
+
+def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, what: str, every: int) -> list[str]:
+    rows = []
+    for name, r in results.items():
+        met = "met" if r.precision_at_1 >= goal else "NOT met"
+        rows.append([
+            name, str(r.clips), str(len(r.left_out)), str(r.queries), f"{r.precision_at_1:.3f} ({met})",
+            f"{np.mean(r.average_precision):.3f}", f"{r.pairs:,}", f"{r.seconds:.0f}",
+        ])
+    sampled = "every clip queried" if every == 1 else f"every {every}th clip (in name order) queried"
+    return [
+        f"## {title}",
+        "",
+        f"Nearest by `distance` among the clips of the other {what}; {sampled}, against all the "
+        f"others' clips. Goal: precision at 1 at least {goal}. Clips shorter than "
+        f"{MIN_DURATION_S:g} s (refused by `compare`) are left out.",
+        "",
+        *markdown_table(
+            ["collection", "clips", "left out (< 1 s)", "queries", "precision at 1", "mean average precision",
+             "pairs compared", "seconds"],
+            rows,
+        ),
+        "",
+    ]
+
+
+def speed(runs: int) -> dict[int, tuple[float, float]]:
+    """Per length: median seconds of ``compare`` on two takes (loading untimed), and the
+    process's peak resident memory after it, MiB (lengths run shortest first)."""
+    measured = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for frames in SPEED_FRAMES:
+            paths = [Path(folder) / f"take_{frames}_{seed}.bvh" for seed in (1, 2)]
+            for seed, path in zip((1, 2), paths):
+                write_cmu_bvh(path, frames, seed)
+            reference, take = (load(path) for path in paths)
+            seconds = median_time(lambda pair: motionscope.compare(*pair), runs, lambda pair=(reference, take): pair)
+            measured[frames] = (seconds, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+            progress(f"  {frames} frames: {seconds:.3f} s, peak {measured[frames][1]:.0f} MiB")
+    return measured
+
+
+def report_speed(measured: dict[int, tuple[float, float]], runs: int) -> list[str]:
+    goal = measured[SPEED_GOAL_FRAMES][0]
+    met = "met" if goal <= SPEED_GOAL_S else "NOT met"
+    first = SPEED_FRAMES[0]
+    rows = [
+        [f"{frames:,}", f"{seconds:.3f}", f"{seconds / measured[first][0]:.1f}", f"{peak:,.0f}"]
+        for frames, (seconds, peak) in measured.items()
+    ]
+    return [
+        "## Speed",
+        "",
+        f"`compare` (defaults) of two takes of the seeded CMU-style BVH of `bench_load.py` (120 fps, "
+        f"seeds 1 and 2), loading untimed; median of {runs} runs after a warm-up; the peak memory is the "
+        "process's resident high-water mark after each length (the alignment's banded cost matrix). "
+        f"Goal: at most {SPEED_GOAL_S:g} s at {SPEED_GOAL_FRAMES:,} frames: {goal:.3f} s, goal {met}.",
+        "",
+        *markdown_table(["frames", "seconds", f"x {first:,} frames", "peak memory of the process (MiB)"], rows),
+        "",
+    ]
+
+
+def markdown_table(header: list[str], rows: list[list[str]]) -> list[str]:
+    """A table with the first column left-aligned and the others right-aligned."""
+    return [
+        "| " + " | ".join(header) + " |",
+        "|---|" + "---:|" * (len(header) - 1),
+        *("| " + " | ".join(row) + " |" for row in rows),
+    ]
+
+
+def commit() -> str:
+    done = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    return done.stdout.strip() or "unknown"
+
+
+def header_lines(info: dict) -> list[str]:
+    return [
+        SECTION,
+        "",
+        f"`python benchmarks/bench_compare.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit "
+        f"{commit()}; `compare` with its defaults; `docs/compare.md` explains the method.",
+        f"motionscope {importlib.metadata.version('motionscope')}, dtaidistance "
+        f"{importlib.metadata.version('dtaidistance')}; Python {info['python']}, numpy {info['numpy']}, scipy "
+        f"{info['scipy']}; {info['cpu']} ({info['simd']}), {info['cores']} cores, {info['ram_gib']:.1f} GiB "
+        f"RAM; {info['os']}.",
+        "",
+    ]
+
+
+def progress(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--write-results", action="store_true", help=f"write the section into {RESULTS.name}")
+    parser.add_argument("--every", type=int, default=1, help="query every N-th clip only (default 1: all)")
+    parser.add_argument("--runs", type=int, default=3, help="timed runs per length (default 3)")
+    parser.add_argument("--skip-speed", action="store_true", help="leave out the speed measure")
+    args = parser.parse_args()
+
+    lines = header_lines(machine())
+    if not args.skip_speed:
+        progress("measuring speed ...")
+        lines += report_speed(speed(args.runs), args.runs)
+    progress("measuring HDM05 ...")
+    hdm05 = {"HDM05": retrieval(*clips(DATA / "asf_amc/hdm05", HDM05_NAME, ".amc"), args.every)}
+    lines += report_retrieval("HDM05: same class, other actors", hdm05, HDM05_GOAL, "actors", args.every)
+    progress("measuring Bandai ...")
+    bandai = {
+        name: retrieval(*clips(DATA / "bvh" / name, BANDAI_NAME, ".bvh"), args.every)
+        for name in ("bandai-1", "bandai-2")
+    }
+    lines += report_retrieval("Bandai: same content, other styles", bandai, BANDAI_GOAL, "styles", args.every)
+    text = "\n".join(lines)
+    print(text)
+    if args.write_results:
+        write_section(text)
+
+
+if __name__ == "__main__":
+    main()
