@@ -25,7 +25,6 @@ import importlib.metadata
 import os
 import re
 import resource
-import subprocess
 import sys
 import tempfile
 import time
@@ -34,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 from bench_load import machine, write_cmu_bvh
-from results import RESULTS, write_section
+from results import RESULTS, commit, markdown_table, write_section
 from timing import median_time
 
 import motionscope
@@ -185,20 +184,6 @@ def report_speed(measured: dict[int, tuple[float, float]], runs: int) -> list[st
         *markdown_table(["frames", "seconds", f"x {first:,} frames", "peak memory of the process (MiB)"], rows),
         "",
     ]
-
-
-def markdown_table(header: list[str], rows: list[list[str]]) -> list[str]:
-    """A table with the first column left-aligned and the others right-aligned."""
-    return [
-        "| " + " | ".join(header) + " |",
-        "|---|" + "---:|" * (len(header) - 1),
-        *("| " + " | ".join(row) + " |" for row in rows),
-    ]
-
-
-def commit() -> str:
-    done = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
-    return done.stdout.strip() or "unknown"
 
 
 def header_lines(info: dict) -> list[str]:

@@ -28,7 +28,6 @@ import dataclasses
 import importlib.metadata
 import os
 import re
-import subprocess
 import sys
 import tempfile
 import time
@@ -41,7 +40,7 @@ from scipy.signal import find_peaks
 
 import motionscope
 from bench_load import machine, write_cmu_bvh
-from results import RESULTS, write_section
+from results import RESULTS, commit, markdown_table, write_section
 from timing import median_time
 from motionscope.demo import routine
 from motionscope.keyframes import METHODS, Keyframes, extract_keyframes
@@ -531,20 +530,6 @@ def report_speed(measured: dict[str, float], runs: int) -> list[str]:
 
 
 # ---------------------------------------------------------------- report
-
-
-def markdown_table(header: list[str], rows: list[list[str]]) -> list[str]:
-    """A table with the first column left-aligned and the others right-aligned."""
-    return [
-        "| " + " | ".join(header) + " |",
-        "|---|" + "---:|" * (len(header) - 1),
-        *("| " + " | ".join(row) + " |" for row in rows),
-    ]
-
-
-def commit() -> str:
-    done = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
-    return done.stdout.strip() or "unknown"
 
 
 def header_lines(info: dict) -> list[str]:

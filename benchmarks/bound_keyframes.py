@@ -46,12 +46,11 @@ from bench_keyframes import (
     DATA,
     GOAL_RATE,
     GOAL_RATIO,
-    commit,
     long_enough,
     reconstruction_takes,
 )
 from bench_load import machine
-from results import RESULTS, write_section
+from results import RESULTS, commit, write_section
 
 import motionscope
 from motionscope.keyframes.evaluate import (

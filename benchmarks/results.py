@@ -3,9 +3,26 @@
 
 from __future__ import annotations
 
+import subprocess
 from pathlib import Path
 
 RESULTS = Path(__file__).with_name("RESULTS.md")
+REPO = Path(__file__).resolve().parents[1]
+
+
+def markdown_table(header: list[str], rows: list[list[str]]) -> list[str]:
+    """A table with the first column left-aligned and the others right-aligned."""
+    return [
+        "| " + " | ".join(header) + " |",
+        "|---|" + "---:|" * (len(header) - 1),
+        *("| " + " | ".join(row) + " |" for row in rows),
+    ]
+
+
+def commit() -> str:
+    """The checkout's commit (short), or "unknown" outside a git checkout: the code measured."""
+    done = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    return done.stdout.strip() or "unknown"
 
 
 def write_section(text: str) -> None:
