@@ -30,6 +30,7 @@ class Comparison:
         left_out: parts not compared, each with why.
         reference_fps, take_fps: the two takes' frame rates.
         mirror: whether the reference's left and right were swapped.
+        references: how many reference takes were compared against (several: judged by their spread).
         differences_deg: reported part -> ``(P,)`` its angular difference at each matched pair
             of ``alignment``, degrees (what the figure's heat strip shows; not in the JSON).
         reference_motion, take_motion: the two takes compared, as given (for the figure).
@@ -45,6 +46,7 @@ class Comparison:
     reference_fps: float = 0.0
     take_fps: float = 0.0
     mirror: bool = False
+    references: int = 1
     differences_deg: dict[str, np.ndarray] = field(default_factory=dict)
     reference_motion: Motion | None = None
     take_motion: Motion | None = None
@@ -62,6 +64,7 @@ class Comparison:
             "reference_fps": self.reference_fps,
             "take_fps": self.take_fps,
             "mirror": self.mirror,
+            "references": self.references,
         }
 
     def write(self, path: str | os.PathLike[str]) -> None:

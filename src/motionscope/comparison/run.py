@@ -3,12 +3,13 @@
 Both takes are turned into body-frame features (``parts``), the take resampled to the
 reference's frame rate, aligned in time by dynamic time warping (``align``); each part's
 difference is measured along the path (``differences``) and the largest moments are said in
-words (``findings``).
+words (``findings``). Several references are judged together by their spread (``spread``).
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -18,6 +19,7 @@ from motionscope.comparison.differences import angles_deg, offsets
 from motionscope.comparison.findings import FINDING_DEG, Finding, direction_word, episodes
 from motionscope.comparison.parts import GROUPS, BodyFeatures, body_features
 from motionscope.comparison.result import Comparison
+from motionscope.comparison.spread import reference_spread
 from motionscope.errors import MotionFormatError, OptionError
 from motionscope.io import load
 from motionscope.motion import Motion
@@ -30,8 +32,12 @@ SCORE_ZERO_DEG = 60.0
 """The RMS angular difference that scores 0."""
 
 
+MotionLike = Motion | str | os.PathLike[str]
+"""A take: a ``Motion``, or a path ``load`` reads with its defaults."""
+
+
 def compare(
-    reference: Motion | str | os.PathLike[str],
+    reference: MotionLike | Sequence[MotionLike],
     take: Motion | str | os.PathLike[str],
     *,
     mirror: bool = False,
@@ -41,24 +47,33 @@ def compare(
     """Compare ``take`` (the learner's) with ``reference`` (the instructor's).
 
     Args:
-        reference, take: ``Motion``s, or paths ``load`` reads with its defaults.
+        reference, take: ``Motion``s, or paths ``load`` reads with its defaults. ``reference``
+            may be a sequence of them, several correct takes of the movement: the first (the
+            primary) gives the timeline and the body size, the others their spread (``spread``).
         mirror: swap the reference's left and right (a learner facing the instructor).
         parts: which parts are reported and scored; alignment always uses every part both takes have.
         max_findings: at most this many findings, the largest.
 
     Raises:
         MotionFormatError: a take shorter than ``MIN_DURATION_S`` or one that does not move.
-        OptionError: an unknown ``parts``; dtaidistance missing.
+        OptionError: an unknown ``parts``; an empty sequence of references; dtaidistance missing.
     """
     if parts not in GROUPS:
         raise OptionError(f"parts '{parts}': expected {', '.join(GROUPS)}")
-    reference_motion, take_motion = (m if isinstance(m, Motion) else load(m) for m in (reference, take))
+    references = [reference] if isinstance(reference, Motion | str | os.PathLike) else list(reference)
+    if not references:
+        raise OptionError("compare needs at least one reference")
+    reference_motion, *other_motions, take_motion = (m if isinstance(m, Motion) else load(m) for m in (*references, take))
     ref, learner = (_checked(motion, who) for motion, who in ((reference_motion, "reference"), (take_motion, "take")))
+    others = [_checked(motion, f"reference {k}") for k, motion in enumerate(other_motions, start=2)]
     ref = ref.mirrored() if mirror else ref
+    others = [(other.mirrored() if mirror else other).resampled(ref.fps) for other in others]
     learner = learner.resampled(ref.fps)
-    shared = [name for name in ref.directions if name in learner.directions]
-    left_out = {name: "a role it needs is missing" for name in (*ref.missing, *learner.missing) if name not in shared}
+    shared = [name for name in ref.directions if all(name in f.directions for f in (learner, *others))]
+    missing = (*ref.missing, *learner.missing, *(name for other in others for name in other.missing))
+    left_out = {name: "a role it needs is missing" for name in missing if name not in shared}
     path = align(_stacked(ref, shared), _stacked(learner, shared), ref.fps)
+    spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared)) if others else None
     ref_frames, take_frames = path.reference, path.take
 
     reported = [name for name in shared if name in GROUPS[parts]]
@@ -68,6 +83,9 @@ def compare(
     take_fps = float(take_motion.fps)
     for name in reported:
         angle = angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames)
+        shift = offsets(ref.directions[name], learner.directions[name], ref_frames, take_frames)
+        if spread is not None:
+            angle, shift = spread.judged_direction(name, angle, shift, learner.directions[name], ref_frames, take_frames)
         all_angles[name] = angle
         peak = int(np.argmax(angle))
         measures[name] = {
@@ -75,7 +93,8 @@ def compare(
             "max_deg": float(angle[peak]),
             **_when(take_frames[peak], ref.fps, take_fps, "max"),
         }
-        shift = offsets(ref.directions[name], learner.directions[name], ref_frames, take_frames)
+        if spread is not None:
+            measures[name]["spread_deg"] = spread.mean_radius(name, ref_frames)
         for start, stop in episodes(angle, FINDING_DEG):
             top = start + int(np.argmax(angle[start:stop]))
             when = _when(take_frames[top], ref.fps, take_fps)
@@ -86,6 +105,8 @@ def compare(
         if not side_parts:
             continue
         centimetres = np.linalg.norm(offsets(reach, learner.reaches[name], ref_frames, take_frames), axis=1)
+        if spread is not None:
+            centimetres = spread.judged_reach(name, centimetres, learner.reaches[name], ref_frames, take_frames)
         centimetres *= ref.arm_length_m * 100.0
         peak = int(np.argmax(centimetres))
         measures[name] = {
@@ -93,6 +114,8 @@ def compare(
             "max_cm": float(centimetres[peak]),
             **_when(take_frames[peak], ref.fps, take_fps, "max"),
         }
+        if spread is not None:
+            measures[name]["spread_cm"] = spread.mean_radius(name, ref_frames) * ref.arm_length_m * 100.0
     rms_deg = float(np.sqrt(np.mean(np.concatenate(list(all_angles.values())) ** 2)))
     vectors = len(shared) + len(ref.reaches)
     return Comparison(
@@ -106,6 +129,7 @@ def compare(
         reference_fps=ref.fps,
         take_fps=take_fps,
         mirror=mirror,
+        references=1 + len(others),
         differences_deg=all_angles,
         reference_motion=reference_motion,
         take_motion=take_motion,

@@ -1,0 +1,104 @@
+"""Several references of one movement: a learner's difference judged against their spread.
+
+Every extra reference is aligned to the primary (the first) by the same dynamic time warping
+as the learner (``align``), so that at each primary frame ``i`` each reference has a direction
+per part: the mean of its frames matched to ``i``, renormalized. The references' *region* at
+``i`` is the smallest cone about their mean direction that holds all of them: its centre the
+normalized mean of the references' directions (the primary's included), its radius (the
+*spread*) the largest angle from the centre to any of them. Every reference is a correct
+performance, so the region holds each one (a maximum, not a quantile: with the few takes an
+instructor records, a quantile would leave one of them out). Centred between the references,
+not on the primary, the region does not excuse a learner who turns the other way from them.
+
+A learner's difference at a matched pair is the angle to the nearest correct direction: to the
+region (``max(0, angle to the centre - spread)``) or to the primary along its arcs
+(``differences``), whichever is less. A learner inside the references' variation differs by
+0; one outside it by the excess. With only the primary, the region is its direction and the
+difference the single reference's. A reach is judged the same way, with distances in arm
+lengths instead of angles (a ball about the references' mean reach).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from motionscope.comparison.align import align
+from motionscope.comparison.parts import BodyFeatures
+
+
+@dataclass(frozen=True, eq=False)
+class Spread:
+    """The references' region at each of the primary's ``N`` frames.
+
+    Attributes:
+        centres: part or reach name -> ``(N, 3)`` the region's centre (a unit direction for a
+            part; arm lengths for a reach).
+        radii: part or reach name -> ``(N,)`` the spread: degrees for a part, arm lengths for a reach.
+    """
+
+    centres: dict[str, np.ndarray]
+    radii: dict[str, np.ndarray]
+
+    def judged_direction(
+        self, name: str, angle: np.ndarray, shift: np.ndarray, take: np.ndarray, ref_frames: np.ndarray, take_frames: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """A part's ``(P,)`` degrees and ``(P, 3)`` displacements judged against the region.
+
+        ``angle`` and ``shift`` are the differences from the primary (``differences``);
+        ``take`` ``(M, 3)`` the learner's unit directions. Where the region is nearer, the
+        angle is the excess beyond the spread and the displacement the learner's from the centre.
+        """
+        query = take[take_frames]
+        centre = self.centres[name][ref_frames]
+        sine = np.linalg.norm(np.cross(centre, query), axis=1)
+        to_centre = np.degrees(np.arctan2(sine, np.einsum("pk,pk->p", centre, query)))
+        excess = np.maximum(to_centre - self.radii[name][ref_frames], 0.0)
+        nearer = excess < angle
+        return np.where(nearer, excess, angle), np.where(nearer[:, None], query - centre, shift)
+
+    def judged_reach(
+        self, name: str, distance: np.ndarray, take: np.ndarray, ref_frames: np.ndarray, take_frames: np.ndarray
+    ) -> np.ndarray:
+        """A reach's ``(P,)`` distances (arm lengths) from the primary, judged against the
+        region: the less of that and the excess beyond the spread. ``take`` ``(M, 3)``."""
+        to_centre = np.linalg.norm(take[take_frames] - self.centres[name][ref_frames], axis=1)
+        return np.minimum(distance, np.maximum(to_centre - self.radii[name][ref_frames], 0.0))
+
+    def mean_radius(self, name: str, ref_frames: np.ndarray) -> float:
+        """The spread of ``name`` averaged over the matched pairs (degrees or arm lengths)."""
+        return float(self.radii[name][ref_frames].mean())
+
+
+def reference_spread(
+    primary: BodyFeatures, others: list[BodyFeatures], names: list[str], stacked: Callable[[BodyFeatures], np.ndarray]
+) -> Spread:
+    """The region of ``primary`` and ``others`` (all at the primary's frame rate) for the parts
+    ``names`` and both reaches; each of ``others`` aligned to the primary over ``stacked(features)``
+    ``(F, D)``, the features the learner is aligned over."""
+    paths = [align(stacked(primary), stacked(other), primary.fps) for other in others]
+
+    def on_primary(values: np.ndarray, path) -> np.ndarray:
+        """``(N, 3)`` the mean of ``values`` ``(M, 3)`` over the frames matched to each primary frame."""
+        total = np.zeros((primary.n_frames, 3))
+        np.add.at(total, path.reference, values[path.take])
+        return total / np.bincount(path.reference, minlength=primary.n_frames)[:, None]
+
+    centres, radii = {}, {}
+    for name in names:
+        directions = np.stack([primary.directions[name]] + [on_primary(o.directions[name], p) for o, p in zip(others, paths)])
+        norms = np.linalg.norm(directions, axis=2, keepdims=True)
+        directions /= np.where(norms > 0, norms, 1.0)
+        mean = directions.mean(axis=0)
+        length = np.linalg.norm(mean, axis=1, keepdims=True)
+        centre = np.where(length > 1e-9, mean / np.where(length > 0, length, 1.0), directions[0])
+        sine = np.linalg.norm(np.cross(centre[None], directions), axis=2)
+        angles = np.degrees(np.arctan2(sine, np.einsum("fk,rfk->rf", centre, directions)))
+        centres[name], radii[name] = centre, angles.max(axis=0)
+    for name, reach in primary.reaches.items():
+        points = np.stack([reach] + [on_primary(o.reaches[name], p) for o, p in zip(others, paths)])
+        centre = points.mean(axis=0)
+        centres[name], radii[name] = centre, np.linalg.norm(points - centre[None], axis=2).max(axis=0)
+    return Spread(centres, radii)
