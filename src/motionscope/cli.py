@@ -409,9 +409,17 @@ def compare(
     plot_path: Annotated[Path | None, typer.Option("--plot", help="Draw the comparison to OUT.png, .svg or .pdf.")] = None,
     mirror: Annotated[bool, typer.Option("--mirror", help="Swap the reference's left and right.")] = False,
     parts: Annotated[str, typer.Option("--parts", help="arms, legs or all")] = "all",
+    more_references: Annotated[
+        list[Path] | None,
+        typer.Option("--reference", metavar="MORE", help="Another correct take of the movement, read with the same options "
+                     "(repeatable): a difference inside the references' spread is no finding."),
+    ] = None,
     load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
-    """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md)."""
+    """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md).
+
+    With --reference, the learner is aligned to REFERENCE and told only what lies beyond the references' own variation.
+    """
     from motionscope.comparison.run import compare as run
 
     if plot_path is not None:  # matplotlib is imported only when a figure is asked for
@@ -423,8 +431,10 @@ def compare(
         raise OptionError(f"--parts {parts}: expected arms, legs or all")
     if output is not None and output.suffix.lower() != ".json":
         raise OptionError(f"-o {output}: expected a .json file")
-    with protected_inputs(input_files(take, dict(load_options))):
-        result = run(load(path, **load_options), load(take, **load_options), mirror=mirror,
+    extra = more_references or []
+    with protected_inputs([file for given in (take, *extra) for file in input_files(given, dict(load_options))]):
+        references = [load(given, **load_options) for given in (path, *extra)]
+        result = run(references, load(take, **load_options), mirror=mirror,
                      parts=cast(Literal["arms", "legs", "all"], parts))
         if output is not None:
             result.write(output)
@@ -439,13 +449,15 @@ def compare(
         typer.echo(finding.sentence)
     if not result.findings:
         typer.echo("no part differs by more than the finding threshold")
-    table = Table(title=f"{take.name} against {path.name}", title_justify="left")
-    for column in ("part", "mean", "max", "at (s)"):
+    against = path.name if not extra else f"{path.name} and {_counted(len(extra), 'more reference')}"
+    table = Table(title=f"{take.name} against {against}", title_justify="left")
+    for column in ("part", "mean", "max", "at (s)", *(("spread",) if extra else ())):
         table.add_column(column, justify="right")
     for name, measures in result.parts.items():
         unit, key = ("deg", "deg") if "max_deg" in measures else ("cm", "cm")
+        spread = (f"{measures['spread_' + key]:.1f} {unit}",) if extra else ()
         table.add_row(name, f"{measures['mean_' + key]:.1f} {unit}", f"{measures['max_' + key]:.1f} {unit}",
-                      f"{measures['max_time_s']:.2f}")
+                      f"{measures['max_time_s']:.2f}", *spread)
     Console().print(table)
     for name, why in result.left_out.items():
         typer.echo(f"left out: {name} ({why})")
