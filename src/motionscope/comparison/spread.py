@@ -53,9 +53,7 @@ class Spread:
         """
         query = take[take_frames]
         centre = self.centres[name][ref_frames]
-        sine = np.linalg.norm(np.cross(centre, query), axis=1)
-        to_centre = np.degrees(np.arctan2(sine, np.einsum("pk,pk->p", centre, query)))
-        excess = np.maximum(to_centre - self.radii[name][ref_frames], 0.0)
+        excess = np.maximum(_angle_deg(centre, query) - self.radii[name][ref_frames], 0.0)
         nearer = excess < angle
         return np.where(nearer, excess, angle), np.where(nearer[:, None], query - centre, shift)
 
@@ -94,11 +92,16 @@ def reference_spread(
         mean = directions.mean(axis=0)
         length = np.linalg.norm(mean, axis=1, keepdims=True)
         centre = np.where(length > 1e-9, mean / np.where(length > 0, length, 1.0), directions[0])
-        sine = np.linalg.norm(np.cross(centre[None], directions), axis=2)
-        angles = np.degrees(np.arctan2(sine, np.einsum("fk,rfk->rf", centre, directions)))
-        centres[name], radii[name] = centre, angles.max(axis=0)
+        centres[name], radii[name] = centre, _angle_deg(centre[None], directions).max(axis=0)
     for name, reach in primary.reaches.items():
         points = np.stack([reach] + [on_primary(o.reaches[name], p) for o, p in zip(others, paths)])
         centre = points.mean(axis=0)
         centres[name], radii[name] = centre, np.linalg.norm(points - centre[None], axis=2).max(axis=0)
     return Spread(centres, radii)
+
+
+def _angle_deg(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Degrees between unit vectors along the last axis (``(..., 3)``, broadcast), as
+    ``atan2(|a x b|, a . b)``: exact near 0, where ``arccos`` is not."""
+    sine = np.linalg.norm(np.cross(first, second), axis=-1)
+    return np.degrees(np.arctan2(sine, np.sum(first * second, axis=-1)))
