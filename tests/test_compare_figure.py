@@ -11,10 +11,11 @@ from matplotlib.collections import LineCollection, QuadMesh
 from PIL import Image
 
 import motionscope
+from motionscope.comparison.parts import PARTS
 from motionscope.errors import OptionError
 from motionscope.features.facing import face_front
 from motionscope.figures import compare_figure
-from motionscope.figures.compare import MAX_MOMENTS
+from motionscope.figures.compare import MAX_MOMENTS, moment_pair
 from motionscope.stick import bones
 from tests.command import motionscope as run_cli
 from tests.command import one_line_error
@@ -151,3 +152,45 @@ def test_the_plot_never_replaces_an_input(data_dir, tmp_path):
         message = one_line_error(run_cli("compare", reference, take, "--plot", alias))
         assert victim.name in message or alias.name in message, message
         assert victim.read_bytes() == before
+
+
+MIRRORED = ("bvh/bandai-2/dataset-2_raise-up-left-hand_elderly_001.bvh", "bvh/bandai-2/dataset-2_raise-up-right-hand_elderly_001.bvh")
+
+
+def drawn_points(fig, gid: str) -> np.ndarray:
+    """``(N, 2)`` the points of the one line with ``gid``."""
+    (line,) = gid_artists(fig, gid)
+    return np.asarray(line.get_xydata())
+
+
+def test_under_mirror_the_reference_is_drawn_as_recorded_with_its_other_sides_part(data_dir):
+    """An instructor raising the left hand, a learner raising the right facing them: the
+    instructor's pose is the recorded one (the raised hand is its left, drawn green on the
+    viewer's left), and a finding on the take's right arm is highlighted on the instructor's left."""
+    reference, take = (motionscope.load(data_dir / name) for name in MIRRORED)
+    comparison = motionscope.compare(reference, take, mirror=True)
+    sided = [f for f in comparison.findings[:MAX_MOMENTS] if f.part.startswith(("left ", "right "))]
+    assert sided and sided[0].part.startswith("right ")  # the learner's raised arm
+    fig = compare_figure(comparison)
+    for finding in sided:
+        panel = comparison.findings.index(finding)
+        reference_frame, _ = moment_pair(comparison, finding.part, finding.time_s)
+        front = face_front(reference)
+        segments = bones(front, np.array([reference_frame]))[0]
+        # the reference's pose is its own, unmirrored: heights and sides as recorded
+        assert pose_heights(fig, 0, panel) == pytest.approx(segments[..., 2], abs=1e-9)
+        offset = segments[..., 1].max()  # the first pose starts at x = 0: x = -y + offset
+        hands = {side: drawn_points(fig, f"{side}_hand.compare.{panel}.0")[0] for side in ("left", "right")}
+        for side, point in hands.items():
+            wrist = front.position(f"{side}_wrist")[reference_frame]
+            assert point == pytest.approx([-wrist[1] + offset, wrist[2]], abs=1e-9)
+        assert hands["left"][0] < hands["right"][0]  # seen from the front, its left is on the viewer's left
+        # the highlighted part is the reference's other side, the take's own side
+        side, _, bone = finding.part.partition(" ")
+        other = f"{'left' if side == 'right' else 'right'} {bone}"
+        ends = np.stack([front.position(role)[reference_frame] for role in PARTS[other]])
+        assert drawn_points(fig, f"compare.part.{panel}.0") == pytest.approx(np.column_stack([-ends[:, 1] + offset, ends[:, 2]]), abs=1e-9)
+        take_ends = np.stack([face_front(take).position(role)[finding.frame] for role in PARTS[finding.part]])
+        scale = reference.height_m / take.height_m
+        assert drawn_points(fig, f"compare.part.{panel}.1")[:, 1] == pytest.approx(take_ends[:, 2] * scale, abs=1e-9)
+    check_layout(fig)

@@ -62,7 +62,7 @@ def compare_figure(comparison: Comparison) -> Figure:
     for panel, (ax, finding) in enumerate(zip(pose_axes, moments)):
         _draw_poses(ax, comparison, reference, take, finding, panel)
     names = [Path(m.source.path).name if m.source.path else "demo" for m in (take, reference)]
-    mirrored = ", reference mirrored" if comparison.mirror else ""
+    mirrored = ", reference mirrored (drawn as recorded)" if comparison.mirror else ""
     fig.suptitle(f"{names[0]} (take) against {names[1]} (reference){mirrored}\n"
                  f"score {comparison.score:.1f} / 100, tempo ratio {comparison.tempo_ratio:.2f}")
     return fig
@@ -126,7 +126,9 @@ def _draw_path(ax, comparison: Comparison, moments) -> None:
 
 def _draw_poses(ax, comparison: Comparison, reference: Motion, take: Motion, finding, panel: int) -> None:
     """The reference's pose and the take's at ``finding``, front view, the take at the
-    reference's height; ids ``compare.pose.PANEL.0`` (reference) and ``.1`` (take)."""
+    reference's height; ids ``compare.pose.PANEL.0`` (reference) and ``.1`` (take), the
+    finding's part ``compare.part.PANEL.SLOT``. Under ``mirror`` the reference is drawn as
+    recorded, its part on the other side (the one the take's was compared with)."""
     reference_frame, take_at_reference_rate = moment_pair(comparison, finding.part, finding.time_s)
     take_frame = min(int(round(take_at_reference_rate / comparison.reference_fps * take.fps)), take.n_frames - 1)
     scale = reference.height_m / take.height_m
@@ -144,7 +146,7 @@ def _draw_poses(ax, comparison: Comparison, reference: Motion, take: Motion, fin
         if part in PARTS:
             ends = np.stack([front.position(role)[frame] * size for role in PARTS[part]])
             ax.plot(-ends[:, 1] + offset, ends[:, 2], color=HIGHLIGHT, linewidth=4.5, solid_capstyle="round",
-                    zorder=3, label=finding.part if slot == 0 else None)
+                    zorder=3, label=finding.part if slot == 0 else None, gid=f"compare.part.{panel}.{slot}")
         for side, colour in (("right", RIGHT), ("left", LEFT)):
             hand = front.position(f"{side}_wrist")[frame] * size
             ax.plot(-hand[1] + offset, hand[2], "o", color=colour, markersize=6, zorder=4,
