@@ -4,14 +4,20 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from motionscope.comparison.align import Alignment
 from motionscope.comparison.findings import Finding
+from motionscope.errors import OptionError
 from motionscope.io.atomic import atomic_output
 from motionscope.io.jsontext import json_text
+from motionscope.io.table import write_table
 from motionscope.motion import Motion
+
+PAIR_COLUMNS = ("reference_frame", "reference_time_s", "take_frame", "take_time_s")
+"""The first columns of ``Comparison.pair_table``: each matched pair's frames and times."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,6 +38,8 @@ class Comparison:
         mirror: whether the reference's left and right were swapped.
         differences_deg: reported part -> ``(P,)`` its angular difference at each matched pair
             of ``alignment``, degrees (what the figure's heat strip shows; not in the JSON).
+        differences_cm: reported reach -> ``(P,)`` its position difference at each matched
+            pair, centimetres on the reference's arm length (not in the JSON).
         reference_motion, take_motion: the two takes compared, as given (for the figure).
     """
 
@@ -46,6 +54,7 @@ class Comparison:
     take_fps: float = 0.0
     mirror: bool = False
     differences_deg: dict[str, np.ndarray] = field(default_factory=dict)
+    differences_cm: dict[str, np.ndarray] = field(default_factory=dict)
     reference_motion: Motion | None = None
     take_motion: Motion | None = None
 
@@ -64,7 +73,32 @@ class Comparison:
             "mirror": self.mirror,
         }
 
+    def pair_table(self) -> tuple[list[str], np.ndarray]:
+        """Column names and the ``(P, 4 + parts + reaches)`` float64 table of the matched pairs
+        (``-o OUT.csv``): ``PAIR_COLUMNS`` (the take's frame its own, at its own rate; both times
+        in seconds from each take's start), then ``<part>_deg`` for each reported part and
+        ``<reach>_cm`` for each reported reach (spaces as ``_``: ``left_forearm_deg``)."""
+        path = self.alignment
+        take_time_s = path.take / self.reference_fps
+        names = [
+            *PAIR_COLUMNS,
+            *(f"{name.replace(' ', '_')}_deg" for name in self.differences_deg),
+            *(f"{name.replace(' ', '_')}_cm" for name in self.differences_cm),
+        ]
+        columns = [path.reference, path.reference / self.reference_fps, np.rint(take_time_s * self.take_fps), take_time_s]
+        return names, np.column_stack([*columns, *self.differences_deg.values(), *self.differences_cm.values()]).astype(np.float64)
+
     def write(self, path: str | os.PathLike[str]) -> None:
-        """Write ``as_dict()`` as strict JSON, atomically."""
-        with atomic_output(path) as out:
-            out.write(json_text(self.as_dict(), indent=2) + "\n")
+        """Write ``.json`` (``as_dict()``, strict JSON) or ``.csv`` (``pair_table()``), atomically.
+
+        Raises:
+            OptionError: another suffix.
+        """
+        suffix = Path(path).suffix.lower()
+        if suffix == ".csv":
+            write_table(path, *self.pair_table(), integers=("reference_frame", "take_frame"))
+        elif suffix == ".json":
+            with atomic_output(path) as out:
+                out.write(json_text(self.as_dict(), indent=2) + "\n")
+        else:
+            raise OptionError(f"{path}: expected a comparison ending in .json or .csv")

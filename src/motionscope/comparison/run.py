@@ -57,7 +57,7 @@ def compare(
     ref = ref.mirrored() if mirror else ref
     learner = learner.resampled(ref.fps)
     shared = [name for name in ref.directions if name in learner.directions]
-    left_out = {name: "a role it needs is missing" for name in (*ref.missing, *learner.missing) if name not in shared}
+    left_out = _left_out(ref, learner)
     path = align(_stacked(ref, shared), _stacked(learner, shared), ref.fps)
     ref_frames, take_frames = path.reference, path.take
 
@@ -65,6 +65,7 @@ def compare(
     measures: dict[str, dict] = {}
     found: list[Finding] = []
     all_angles: dict[str, np.ndarray] = {}
+    all_reaches: dict[str, np.ndarray] = {}
     take_fps = float(take_motion.fps)
     for name in reported:
         angle = angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames)
@@ -87,6 +88,7 @@ def compare(
             continue
         centimetres = np.linalg.norm(offsets(reach, learner.reaches[name], ref_frames, take_frames), axis=1)
         centimetres *= ref.arm_length_m * 100.0
+        all_reaches[name] = centimetres
         peak = int(np.argmax(centimetres))
         measures[name] = {
             "mean_cm": float(centimetres.mean()),
@@ -107,6 +109,7 @@ def compare(
         take_fps=take_fps,
         mirror=mirror,
         differences_deg=all_angles,
+        differences_cm=all_reaches,
         reference_motion=reference_motion,
         take_motion=take_motion,
     )
@@ -132,6 +135,15 @@ def _checked(motion: Motion, who: str) -> BodyFeatures:
             "comparing needs a movement",
         )
     return features
+
+
+def _left_out(reference: BodyFeatures, take: BodyFeatures) -> dict[str, str]:
+    """Part -> why it is not compared: which of the two takes lacks a role it needs."""
+    lacking = {}
+    for name in dict.fromkeys((*reference.missing, *take.missing)):
+        who = [w for w, features in (("reference", reference), ("take", take)) if name in features.missing]
+        lacking[name] = "neither take has the roles it needs" if len(who) == 2 else f"the {who[0]} lacks a role it needs"
+    return lacking
 
 
 def _stacked(features: BodyFeatures, names: list[str]) -> np.ndarray:

@@ -51,19 +51,23 @@ def csv_text(text: str) -> str:
     return '"' + text.replace('"', '""') + '"' if any(c in text for c in ',"\n\r') else text
 
 
-def write_table(path: str | os.PathLike[str], names: list[str], table: np.ndarray) -> None:
-    """Write ``table`` ``(F, N)`` with column ``names`` (the first, ``frame``, as integers) to
-    ``.csv`` (values to 7 decimals) or ``.parquet`` (full float64), atomically."""
+def write_table(
+    path: str | os.PathLike[str], names: list[str], table: np.ndarray, integers: tuple[str, ...] = ("frame",)
+) -> None:
+    """Write ``table`` ``(F, N)`` with column ``names`` to ``.csv`` (values to 7 decimals) or
+    ``.parquet`` (full float64), atomically; the columns named in ``integers`` (frame numbers)
+    are written as integers."""
     suffix = Path(path).suffix.lower()
+    whole = [name in integers for name in names]
     if suffix == ".csv":
         with atomic_output(path) as out:
             out.write(",".join(map(csv_text, names)) + "\n")
-            np.savetxt(out, table, fmt=["%d"] + ["%.7f"] * (len(names) - 1), delimiter=",")
+            np.savetxt(out, table, fmt=["%d" if w else "%.7f" for w in whole], delimiter=",")
     elif suffix == ".parquet":
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        arrays = [pa.array(table[:, 0].astype(np.int64))] + [pa.array(table[:, i]) for i in range(1, len(names))]
+        arrays = [pa.array(table[:, i].astype(np.int64) if w else table[:, i]) for i, w in enumerate(whole)]
         with atomic_output(path, "wb") as out:
             pq.write_table(pa.Table.from_arrays(arrays, names=names), out)
     else:
