@@ -188,7 +188,7 @@ def test_the_command_prints_findings_writes_json_and_exits_0(raise_path, tmp_pat
 
 def test_the_command_writes_json_only(raise_path):
     shown = run_cli("compare", str(raise_path), str(raise_path), "-o", str(raise_path))
-    assert "expected a .json file" in one_line_error(shown)
+    assert "expected a .json or .csv file" in one_line_error(shown)
 
 
 def test_a_still_take_is_a_clear_error(raise_take):

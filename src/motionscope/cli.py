@@ -35,6 +35,9 @@ from motionscope.io.table import write_table
 from motionscope.motion import Motion
 from motionscope.summary import motion_info
 
+if typing.TYPE_CHECKING:
+    from motionscope.comparison.result import Comparison
+
 app = typer.Typer(
     help="Motion-capture recordings turned into features, keyframes and pictures.",
     no_args_is_help=True,
@@ -101,24 +104,51 @@ LOAD_OPTIONS = {"skeleton": SkeletonOption, "roles": RolesOption, "up": UpOption
 def reads_motion(command):
     """Give a command the options of ``load`` (``--skeleton --roles --up --units --fps``); it
     receives them gathered as ``load_options``, for ``load(path, **load_options)``."""
+    return _reading(command, {"": "path"})
+
+
+COMPARED = {"reference": "path", "take": "take"}
+"""``compare``'s two motions: side -> the argument naming its file."""
+
+
+def reads_motions(command):
+    """``reads_motion`` for ``compare``: the plain options read both motions, and
+    ``--reference-skeleton ... --reference-fps`` and ``--take-skeleton ... --take-fps`` one
+    side only, over the plain ones. ``load_options`` is side -> that side's options."""
+    return _reading(command, COMPARED)
+
+
+def side_option(side: str, name: str) -> Any:
+    """The annotation of ``--SIDE-NAME``: load option ``NAME`` for one side of ``compare``."""
+    kind = typing.get_args(LOAD_OPTIONS[name])[0]
+    return Annotated[kind, typer.Option(f"--{side}-{name}", help=f"As --{name}, for the {side} only.")]
+
+
+def _reading(command, sides: Mapping[str, str]):
+    """``command`` with the load options (and, for a named side, ``--SIDE-...`` ones) added; it
+    receives ``load_options``: the options themselves for the one unnamed side ``""``, else
+    side -> options. Every file read (``input_files``) is protected from the outputs."""
     hints = typing.get_type_hints(command, include_extras=True)
-    shown = [
-        parameter.replace(annotation=hints[name])
-        for name, parameter in inspect.signature(command).parameters.items()
-        if name != "load_options"
-    ]
-    added = [
-        inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None, annotation=kind)
-        for name, kind in LOAD_OPTIONS.items()
-    ]
+    signature = inspect.signature(command)
+    shown = [parameter.replace(annotation=hints[name]) for name, parameter in signature.parameters.items()
+             if name != "load_options"]
+    kinds = dict(LOAD_OPTIONS) | {f"{side}_{name}": side_option(side, name) for side in sides if side for name in LOAD_OPTIONS}
+    added = [inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None, annotation=kind) for name, kind in kinds.items()]
 
     @functools.wraps(command)
     def run(*args, **kwargs):
-        options = {name: kwargs.pop(name, None) for name in LOAD_OPTIONS}
-        with protected_inputs(input_files(kwargs["path"] if "path" in kwargs else args[0], options)):
-            return command(*args, load_options=options, **kwargs)
+        given = {name: kwargs.pop(name, None) for name in kinds}
+        arguments = signature.bind_partial(*args, **kwargs).arguments
+        options = {
+            side: {name: given[f"{side}_{name}"] if side and given[f"{side}_{name}"] is not None else given[name]
+                   for name in LOAD_OPTIONS}
+            for side in sides
+        }
+        files = [file for side, argument in sides.items() for file in input_files(arguments[argument], options[side])]
+        with protected_inputs(files):
+            return command(*args, load_options=options.get("", options), **kwargs)
 
-    run.__signature__ = inspect.Signature(shown + added, return_annotation=None)
+    run.__signature__ = inspect.Signature(shown + added, return_annotation=None)  # type: ignore[attr-defined]
     run.__annotations__ = {p.name: p.annotation for p in shown + added}
     return run
 
@@ -400,18 +430,25 @@ def plot(
 
 @app.command()
 @user_errors
-@reads_motion
+@reads_motions
 def compare(
     path: Annotated[Path, typer.Argument(metavar="REFERENCE", help="The instructor's take: .bvh, or .amc.")],
-    take: Annotated[Path, typer.Argument(metavar="TAKE", help="The learner's take, read with the same options.")],
+    take: Annotated[Path, typer.Argument(metavar="TAKE", help="The learner's take: .bvh, or .amc.")],
     as_json: Annotated[bool, typer.Option("--json", help="Print the comparison as JSON.")] = False,
-    output: Annotated[Path | None, typer.Option("-o", "--output", help="Write OUT.json")] = None,
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", help="Write OUT.json (as --json) or OUT.csv (one row per matched pair).")
+    ] = None,
     plot_path: Annotated[Path | None, typer.Option("--plot", help="Draw the comparison to OUT.png, .svg or .pdf.")] = None,
     mirror: Annotated[bool, typer.Option("--mirror", help="Swap the reference's left and right.")] = False,
     parts: Annotated[str, typer.Option("--parts", help="arms, legs or all")] = "all",
     load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
-    """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md)."""
+    """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md).
+
+    --skeleton --roles --up --units --fps read both takes; --reference-... and --take-... one only, over the plain ones.
+
+    E.g. an instructor's BVH in cm with Y up and a learner's AMC: --reference-units cm --reference-up y --take-skeleton learner.asf
+    """
     from motionscope.comparison.run import compare as run
 
     if plot_path is not None:  # matplotlib is imported only when a figure is asked for
@@ -421,35 +458,71 @@ def compare(
             raise OptionError(f"--plot {plot_path}: expected a figure file ending in {', '.join('.' + f for f in FORMATS)}")
     if parts not in ("arms", "legs", "all"):
         raise OptionError(f"--parts {parts}: expected arms, legs or all")
-    if output is not None and output.suffix.lower() != ".json":
-        raise OptionError(f"-o {output}: expected a .json file")
-    with protected_inputs(input_files(take, dict(load_options))):
-        result = run(load(path, **load_options), load(take, **load_options), mirror=mirror,
-                     parts=cast(Literal["arms", "legs", "all"], parts))
-        if output is not None:
-            result.write(output)
-            typer.echo(f"wrote {output}", err=as_json)
-        if plot_path is not None:
-            save_figure(compare_figure(result), plot_path)
-            typer.echo(f"wrote {plot_path}", err=as_json)
+    if output is not None and output.suffix.lower() not in (".json", ".csv"):
+        raise OptionError(f"-o {output}: expected a .json or .csv file")
+    reference_motion, take_motion = (_load_side(side, file, load_options[side]) for side, file in (("reference", path), ("take", take)))
+    result = run(reference_motion, take_motion, mirror=mirror, parts=cast(Literal["arms", "legs", "all"], parts))
+    if output is not None:
+        result.write(output)
+        typer.echo(f"wrote {output}", err=as_json)
+    if plot_path is not None:
+        save_figure(compare_figure(result), plot_path)
+        typer.echo(f"wrote {plot_path}", err=as_json)
     if as_json:
         typer.echo(json_text(result.as_dict(), indent=2))
         return
+    print_comparison(result, reference_motion, take_motion, Console())
+
+
+def _load_side(side: str, path: Path, options: Mapping[str, Any]) -> Motion:
+    """``load`` one of compare's takes; an AMC without its skeleton is told ``--SIDE-skeleton``."""
+    try:
+        return load(path, **options)
+    except SkeletonNeeded as error:
+        raise error.on_command_line(f"--{side}-skeleton") from None
+
+
+TEMPO_RANGE = 2.0
+"""The alignment is made for a take up to this many times faster or slower than the reference
+(``comparison.align``); takes whose lengths differ more get a note."""
+
+
+def print_comparison(result: Comparison, reference: Motion, take: Motion, console: Console) -> None:
+    """``take`` compared with ``reference`` for a learner: the findings, the per-part table, then the score."""
+    from motionscope.comparison.findings import FINDING_DEG, clock
+
+    mirrored = ", mirrored" if result.mirror else ""
+    typer.echo(f"{_name(take)} ({take.duration_s:.1f} s) against the instructor's {_name(reference)} "
+               f"({reference.duration_s:.1f} s{mirrored}), at the take's times:")
     for finding in result.findings:
-        typer.echo(finding.sentence)
+        typer.echo(f"  {finding.sentence}")
     if not result.findings:
-        typer.echo("no part differs by more than the finding threshold")
-    table = Table(title=f"{take.name} against {path.name}", title_justify="left")
-    for column in ("part", "mean", "max", "at (s)"):
+        typer.echo(f"  no part differs from the instructor's by more than {FINDING_DEG:g} deg")
+    table = Table(title="per part, over the whole take", title_justify="left")
+    table.add_column("part")
+    for column in ("mean", "largest", "at"):
         table.add_column(column, justify="right")
     for name, measures in result.parts.items():
-        unit, key = ("deg", "deg") if "max_deg" in measures else ("cm", "cm")
-        table.add_row(name, f"{measures['mean_' + key]:.1f} {unit}", f"{measures['max_' + key]:.1f} {unit}",
-                      f"{measures['max_time_s']:.2f}")
-    Console().print(table)
-    for name, why in result.left_out.items():
-        typer.echo(f"left out: {name} ({why})")
-    typer.echo(f"score {result.score:.1f} / 100 (distance {result.distance:.3f}, tempo ratio {result.tempo_ratio:.2f})")
+        unit = "deg" if "max_deg" in measures else "cm"
+        largest = f"{measures['max_' + unit]:.1f}"
+        table.add_row(name, f"{measures['mean_' + unit]:.1f} {unit}", f"{largest} {unit}",
+                      "-" if largest == "0.0" else clock(measures["max_time_s"]))  # no moment for no difference
+    console.print(table)
+    if result.left_out:
+        typer.echo("left out (motionscope info lists a take's roles; --roles names them): "
+                   + "; ".join(f"{name}, {why}" for name, why in result.left_out.items()))
+    lengths = take.duration_s / reference.duration_s
+    if not 1 / TEMPO_RANGE <= lengths <= TEMPO_RANGE:
+        typer.echo(f"note: the take is {lengths:.2f}x as long as the instructor's (the alignment allows "
+                   f"{1 / TEMPO_RANGE:g}x-{TEMPO_RANGE:g}x): it may hold only part of the movement, or more")
+    pace = "slower" if result.tempo_ratio > 1.005 else "faster" if result.tempo_ratio < 0.995 else "as fast"
+    typer.echo(f"tempo: {pace}, {result.tempo_ratio:.2f} s of the take for each second of the instructor's")
+    typer.echo(f"score {result.score:.1f} / 100 (100: the instructor's poses throughout; distance {result.distance:.3f})")
+
+
+def _name(motion: Motion) -> str:
+    """A take as the output names it: its file's name."""
+    return Path(motion.source.path).name if motion.source.path else "the motion"
 
 
 @app.command()

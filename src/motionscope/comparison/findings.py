@@ -38,9 +38,8 @@ class Finding:
     @property
     def sentence(self) -> str:
         """E.g. ``0:03.2: left forearm 25 deg lower than the instructor's``."""
-        minutes, seconds = divmod(self.time_s, 60.0)
         return (
-            f"{int(minutes)}:{seconds:04.1f}: {self.part} {self.value:.0f} {self.unit} "
+            f"{clock(self.time_s)}: {self.part} {self.value:.0f} {self.unit} "
             f"{_PHRASES[self.direction]} than the instructor's"
         )
 
@@ -73,3 +72,9 @@ def episodes(values: np.ndarray, threshold: float) -> list[tuple[int, int]]:
     above = np.concatenate(([False], values > threshold, [False]))
     edges = np.flatnonzero(np.diff(above.astype(np.int8)))
     return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+
+
+def clock(time_s: float) -> str:
+    """``time_s`` as the findings say a time: minutes and seconds to a tenth, ``0:03.2``, ``1:05.0``."""
+    minutes, tenths = divmod(int(round(time_s * 10)), 600)
+    return f"{minutes}:{tenths / 10:04.1f}"

@@ -307,14 +307,16 @@ class SkeletonNeeded(MotionFormatError):
     ``on_command_line()`` gives the same error spelled for the CLI (``--skeleton``)."""
 
     def __init__(
-        self, path: str | os.PathLike[str], template: str, asf: str = "SKELETON.asf", *, cli: bool = False
+        self, path: str | os.PathLike[str], template: str, asf: str = "SKELETON.asf", *, cli: str | None = None
     ) -> None:
-        self.given, self.template, self.asf = path, template, asf
-        option = f"--skeleton {asf}" if cli else f"skeleton='{asf}'"
+        self.given, self.template, self.asf, self.flag = path, template, asf, cli
+        option = f"{cli} {asf}" if cli else f"skeleton='{asf}'"
         super().__init__(path, template.format(option=option))
 
-    def on_command_line(self) -> SkeletonNeeded:
-        return type(self)(self.given, self.template, self.asf, cli=True)
+    def on_command_line(self, flag: str | None = None) -> SkeletonNeeded:
+        """The error naming the command line's option: ``flag`` (``--take-skeleton``), the one
+        it already names, or ``--skeleton``."""
+        return type(self)(self.given, self.template, self.asf, cli=flag or self.flag or "--skeleton")
 
 
 class SkeletonNotFoundError(SkeletonNeeded, MotionFileNotFoundError):
