@@ -305,3 +305,13 @@ def test_a_reference_much_longer_than_the_take_is_compared_and_noted(data_dir, t
         notes[share] = [line for line in shown.stdout.splitlines() if line.startswith("note:")]
     assert len(notes[0.4]) == 1 and "0.40x as long as the instructor's" in notes[0.4][0]
     assert notes[0.6] == []
+
+
+def test_a_comparison_writes_json_or_csv_only_and_times_read_as_the_findings_say(data_dir, tmp_path):
+    from motionscope.errors import OptionError
+
+    motion = motionscope.load(data_dir / RAISE)
+    with pytest.raises(OptionError, match=r"expected a comparison ending in \.json or \.csv"):
+        motionscope.compare(motion, motion).write(tmp_path / "x.txt")
+    assert list(tmp_path.iterdir()) == []
+    assert [clock(t) for t in (0.0, 3.24, 59.96, 65.0, 600.04)] == ["0:00.0", "0:03.2", "1:00.0", "1:05.0", "10:00.0"]
