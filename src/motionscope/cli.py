@@ -146,7 +146,7 @@ def _reading(command, sides: Mapping[str, str]):
         }
         files = [file for side, argument in sides.items() for file in input_files(arguments[argument], options[side])]
         with protected_inputs(files):
-            return command(*args, load_options=options.get("", options), **kwargs)
+            return command(*args, load_options=options[""] if "" in sides else options, **kwargs)
 
     run.__signature__ = inspect.Signature(shown + added, return_annotation=None)  # type: ignore[attr-defined]
     run.__annotations__ = {p.name: p.annotation for p in shown + added}

@@ -86,7 +86,7 @@ class Comparison:
             *(f"{name.replace(' ', '_')}_cm" for name in self.differences_cm),
         ]
         columns = [path.reference, path.reference / self.reference_fps, np.rint(take_time_s * self.take_fps), take_time_s]
-        return names, np.column_stack([*columns, *self.differences_deg.values(), *self.differences_cm.values()]).astype(np.float64)
+        return names, np.column_stack([*columns, *self.differences_deg.values(), *self.differences_cm.values()])
 
     def write(self, path: str | os.PathLike[str]) -> None:
         """Write ``.json`` (``as_dict()``, strict JSON) or ``.csv`` (``pair_table()``), atomically.
