@@ -70,8 +70,7 @@ def compare(
     others = [(other.mirrored() if mirror else other).resampled(ref.fps) for other in others]
     learner = learner.resampled(ref.fps)
     shared = [name for name in ref.directions if all(name in f.directions for f in (learner, *others))]
-    missing = (*ref.missing, *learner.missing, *(name for other in others for name in other.missing))
-    left_out = {name: "a role it needs is missing" for name in missing if name not in shared}
+    left_out = _left_out(ref, learner, others)
     path = align(_stacked(ref, shared), _stacked(learner, shared), ref.fps)
     spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared)) if others else None
     ref_frames, take_frames = path.reference, path.take
@@ -80,6 +79,7 @@ def compare(
     measures: dict[str, dict] = {}
     found: list[Finding] = []
     all_angles: dict[str, np.ndarray] = {}
+    all_reaches: dict[str, np.ndarray] = {}
     take_fps = float(take_motion.fps)
     for name in reported:
         angle = angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames)
@@ -108,6 +108,7 @@ def compare(
         if spread is not None:
             centimetres = spread.judged_reach(name, centimetres, learner.reaches[name], ref_frames, take_frames)
         centimetres *= ref.arm_length_m * 100.0
+        all_reaches[name] = centimetres
         peak = int(np.argmax(centimetres))
         measures[name] = {
             "mean_cm": float(centimetres.mean()),
@@ -131,6 +132,7 @@ def compare(
         mirror=mirror,
         references=1 + len(others),
         differences_deg=all_angles,
+        differences_cm=all_reaches,
         reference_motion=reference_motion,
         take_motion=take_motion,
     )
@@ -156,6 +158,19 @@ def _checked(motion: Motion, who: str) -> BodyFeatures:
             "comparing needs a movement",
         )
     return features
+
+
+def _left_out(reference: BodyFeatures, take: BodyFeatures, others: list[BodyFeatures]) -> dict[str, str]:
+    """Part -> why it is not compared: which takes lack a role it needs."""
+    takes = [("reference", reference), *((f"reference {k}", o) for k, o in enumerate(others, start=2)), ("take", take)]
+    lacking = {}
+    for name in dict.fromkeys(n for _, features in takes for n in features.missing):
+        who = [w for w, features in takes if name in features.missing]
+        if len(who) == len(takes):
+            lacking[name] = f"{'neither' if len(takes) == 2 else 'no'} take has the roles it needs"
+        else:
+            lacking[name] = f"the {' and the '.join(who)} {'lacks' if len(who) == 1 else 'lack'} a role it needs"
+    return lacking
 
 
 def _stacked(features: BodyFeatures, names: list[str]) -> np.ndarray:
