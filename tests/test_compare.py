@@ -70,6 +70,11 @@ def bone_angle_deg(a: Motion, b: Motion, role: str, child_role: str, frame: int)
     return float(np.degrees(np.arccos(np.clip(np.dot(u, v) / np.linalg.norm(u) / np.linalg.norm(v), -1.0, 1.0))))
 
 
+def pose_findings(result) -> list:
+    """The findings about a part's pose, not the timing ones."""
+    return [finding for finding in result.findings if finding.quantity != "timing"]
+
+
 def test_a_take_against_itself_scores_100_with_no_findings(raise_take):
     result = motionscope.compare(raise_take, raise_take)
     assert result.score == 100.0
@@ -121,7 +126,8 @@ def test_a_lowered_forearm_is_the_top_finding_with_its_time_size_and_direction(d
     assert top.direction == expected
     phrase = {"higher": "higher", "lower": "lower"}.get(expected, f"further {expected}")
     minutes, seconds = divmod(top.time_s, 60)
-    assert top.sentence == f"{int(minutes)}:{seconds:04.1f}: left forearm {top.value:.0f} deg {phrase} than the instructor's"
+    place = f" ({top.context})" if top.context else ""  # the reference keyframe it belongs to (test_compare_timing.py)
+    assert top.sentence == f"{int(minutes)}:{seconds:04.1f}{place}: left forearm {top.value:.0f} deg {phrase} than the instructor's"
     assert {f.part for f in result.findings} == {"left forearm"}
     assert result.parts["left forearm"]["max_deg"] == pytest.approx(top.value)
     assert result.parts["right forearm"]["max_deg"] < 3.0
@@ -134,7 +140,7 @@ def test_a_pure_time_warp_is_no_difference(raise_path, raise_take, fps):
     result = motionscope.compare(raise_take, warped)
     assert max(part.get("max_deg", 0.0) for part in result.parts.values()) <= 3.0
     assert result.score >= 98
-    assert result.findings == []
+    assert pose_findings(result) == []  # its timing findings: test_compare_timing.py
     assert result.tempo_ratio == pytest.approx(raise_take.fps / fps, rel=0.02)
 
 
@@ -226,7 +232,7 @@ def test_a_time_warp_across_a_jump_is_no_difference(data_dir):
     path = data_dir / "bvh/cmu/01_01.bvh"
     result = motionscope.compare(motionscope.load(path), motionscope.load(path, fps=96.0))
     assert max(part.get("max_deg", 0.0) for part in result.parts.values()) <= 3.0
-    assert result.score >= 98 and result.findings == []
+    assert result.score >= 98 and pose_findings(result) == []
     assert result.tempo_ratio == pytest.approx(1.25, rel=0.02)
 
 
@@ -239,7 +245,7 @@ def test_still_time_before_the_movement_is_no_difference(raise_take):
     )
     for reference, take in ((raise_take, delayed), (delayed, raise_take)):
         result = motionscope.compare(reference, take)
-        assert result.score >= 98 and result.findings == []
+        assert result.score >= 98 and pose_findings(result) == []
         assert max(part.get("max_deg", 0.0) for part in result.parts.values()) <= 3.0
     assert motionscope.compare(raise_take, delayed).alignment.compact()[:2] == [[0, 0], [0, held]]
 

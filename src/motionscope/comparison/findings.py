@@ -25,7 +25,9 @@ _PHRASES = {
 @dataclass(frozen=True)
 class Finding:
     """One difference worth saying: at ``time_s`` (take's time, seconds; ``frame`` the take's
-    own frame there) ``part``'s ``quantity`` differs by ``value`` (``unit``) in ``direction``."""
+    own frame there) ``part``'s ``quantity`` differs by ``value`` (``unit``) in ``direction``;
+    ``keyframe`` is the index of the reference keyframe it belongs to (``comparison.timing``),
+    ``context`` says where it is from it in words (``4th action state``)."""
 
     time_s: float
     frame: int
@@ -34,21 +36,30 @@ class Finding:
     value: float
     unit: str
     direction: str
+    keyframe: int | None = None
+    context: str = ""
 
     @property
     def sentence(self) -> str:
-        """E.g. ``0:03.2: left forearm 25 deg lower than the instructor's``."""
-        minutes, seconds = divmod(self.time_s, 60.0)
+        """E.g. ``0:03.2 (4th action state): left forearm 25 deg lower than the instructor's``."""
+        place = f" ({self.context})" if self.context else ""
         return (
-            f"{int(minutes)}:{seconds:04.1f}: {self.part} {self.value:.0f} {self.unit} "
+            f"{clock(self.time_s)}{place}: {self.part} {self.value:.0f} {self.unit} "
             f"{_PHRASES[self.direction]} than the instructor's"
         )
 
     def as_dict(self) -> dict:
         return {
             "time_s": self.time_s, "frame": self.frame, "part": self.part, "quantity": self.quantity,
-            "value": self.value, "unit": self.unit, "direction": self.direction, "text": self.sentence,
+            "value": self.value, "unit": self.unit, "direction": self.direction, "keyframe": self.keyframe,
+            "text": self.sentence,
         }
+
+
+def clock(time_s: float) -> str:
+    """``time_s`` seconds as ``m:ss.s``."""
+    minutes, seconds = divmod(round(time_s, 1), 60.0)  # 59.96 s is 1:00.0, not 0:60.0
+    return f"{int(minutes)}:{seconds:04.1f}"
 
 
 def direction_word(part: str, offset: np.ndarray) -> str:

@@ -9,6 +9,7 @@ import numpy as np
 
 from motionscope.comparison.align import Alignment
 from motionscope.comparison.findings import Finding
+from motionscope.comparison.timing import KeyframeMatch
 from motionscope.io.atomic import atomic_output
 from motionscope.io.jsontext import json_text
 from motionscope.motion import Motion
@@ -33,6 +34,8 @@ class Comparison:
         differences_deg: reported part -> ``(P,)`` its angular difference at each matched pair
             of ``alignment``, degrees (what the figure's heat strip shows; not in the JSON).
         reference_motion, take_motion: the two takes compared, as given (for the figure).
+        keyframes: the reference's keyframes, each with the take frame matched with it, the
+            learner's lag there and each reported part's difference (``comparison.timing``).
     """
 
     score: float
@@ -48,6 +51,7 @@ class Comparison:
     differences_deg: dict[str, np.ndarray] = field(default_factory=dict)
     reference_motion: Motion | None = None
     take_motion: Motion | None = None
+    keyframes: list[KeyframeMatch] = field(default_factory=list)
 
     def as_dict(self) -> dict:
         """The JSON keys of docs/compare.md."""
@@ -55,8 +59,9 @@ class Comparison:
             "score": self.score,
             "distance": self.distance,
             "alignment": {"fps": self.reference_fps, "corners": self.alignment.compact()},
-            "timing": {"tempo_ratio": self.tempo_ratio},
+            "timing": {"tempo_ratio": self.tempo_ratio, "lag_s": [match.lag_s for match in self.keyframes]},
             "parts": self.parts,
+            "keyframes": [match.as_dict() for match in self.keyframes],
             "findings": [finding.as_dict() for finding in self.findings],
             "left_out": self.left_out,
             "reference_fps": self.reference_fps,

@@ -18,6 +18,7 @@ from motionscope.comparison.differences import angles_deg, offsets
 from motionscope.comparison.findings import FINDING_DEG, Finding, direction_word, episodes
 from motionscope.comparison.parts import GROUPS, BodyFeatures, body_features
 from motionscope.comparison.result import Comparison
+from motionscope.comparison.timing import at_keyframe, matched_keyframes, ranked, timing_findings, with_differences
 from motionscope.errors import MotionFormatError, OptionError
 from motionscope.io import load
 from motionscope.motion import Motion
@@ -62,10 +63,11 @@ def compare(
     ref_frames, take_frames = path.reference, path.take
 
     reported = [name for name in shared if name in GROUPS[parts]]
+    take_fps = float(take_motion.fps)
+    keyframes = matched_keyframes(reference_motion, path, take_fps)
     measures: dict[str, dict] = {}
     found: list[Finding] = []
     all_angles: dict[str, np.ndarray] = {}
-    take_fps = float(take_motion.fps)
     for name in reported:
         angle = angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames)
         all_angles[name] = angle
@@ -81,6 +83,7 @@ def compare(
             when = _when(take_frames[top], ref.fps, take_fps)
             found.append(Finding(when["time_s"], when["frame"], name, "direction", float(angle[top]), "deg",
                                  direction_word(name, shift[top])))
+            found[-1] = at_keyframe(found[-1], int(ref_frames[top]), keyframes, ref.fps)
     for name, reach in ref.reaches.items():
         side_parts = [p for p in reported if p.startswith(name.split()[0]) and "arm" in p]
         if not side_parts:
@@ -93,6 +96,7 @@ def compare(
             "max_cm": float(centimetres[peak]),
             **_when(take_frames[peak], ref.fps, take_fps, "max"),
         }
+    keyframes = with_differences(keyframes, all_angles)
     rms_deg = float(np.sqrt(np.mean(np.concatenate(list(all_angles.values())) ** 2)))
     vectors = len(shared) + len(ref.reaches)
     return Comparison(
@@ -101,7 +105,8 @@ def compare(
         alignment=path,
         tempo_ratio=_tempo(ref_frames, take_frames),
         parts=measures,
-        findings=sorted(found, key=lambda f: -f.value)[:max_findings],
+        findings=ranked([*found, *timing_findings(keyframes, reference_motion, take_fps)], max_findings),
+        keyframes=keyframes,
         left_out=left_out,
         reference_fps=ref.fps,
         take_fps=take_fps,

@@ -50,7 +50,7 @@ def compare_figure(comparison: Comparison) -> Figure:
     reference, take = comparison.reference_motion, comparison.take_motion
     if reference is None or take is None or not comparison.differences_deg:
         raise OptionError("this comparison holds no takes or differences to draw: make it with motionscope.compare")
-    moments = comparison.findings[:MAX_MOMENTS]
+    moments = [finding for finding in comparison.findings if finding.quantity != "timing"][:MAX_MOMENTS]  # poses of parts
     fig = Figure(figsize=(14, 9), layout="constrained")
     top, bottom = cast(np.ndarray, fig.subfigures(2, 1, height_ratios=(1.0, 1.35)))
     _draw_strip(top, comparison, moments)

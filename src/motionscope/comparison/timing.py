@@ -1,0 +1,247 @@
+"""Timing: the reference's keyframes matched in the take, the learner's lag at each, and the
+spans where the learner falls behind or gets ahead (docs/compare.md, "Timing").
+
+The reference's keyframes (``motionscope.keyframes``, method ``robust``: its static and action
+states) are the landmarks of its movement. Each is matched along the warping path to a take
+frame, the middle of the take frames paired with it, and its **lag** is the take's time of that
+frame minus the reference's time of the keyframe (seconds; both clocks start at each take's
+first frame, as when both are recorded from the start of the same music): positive when the
+learner is late. A take delayed by 0.5 s is 0.5 s late at every keyframe; one played 1.25x
+slower is ``0.25 t`` late at a keyframe at reference time ``t``.
+
+A **timing finding** is a span in which the lag moves one way by more than ``LATE_S``. The
+lags at the common start (0 there by definition) and at each keyframe, in order, are cut into
+the legs of a zigzag: a leg goes on while the lag does not turn back by more than ``LATE_S``,
+so a slow drift (a take slower throughout) is one finding, not many small ones. A leg's ends
+are pulled in to the points where its lag starts and stops changing (by more than
+``STEADY_S``); its value is the change of lag between them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from motionscope.comparison.align import Alignment
+from motionscope.comparison.findings import FINDING_DEG, Finding, clock
+from motionscope.keyframes import extract_keyframes
+from motionscope.motion import Motion
+
+LATE_S = 0.15
+"""A lag that changes by more than this (seconds) over a span is a timing finding."""
+STEADY_S = 0.05
+"""A lag changing by at most this (s, about 1.5 frames at 30 fps) from a leg's end is not part
+of the change: the leg's span is pulled in past it."""
+NEAR_S = 0.2
+"""A pose finding within this (s, reference time) of its nearest keyframe is said to be at it;
+farther, how long before or after it."""
+VERTICAL_SHARE = 0.1
+"""A segment is "on the way up" ("down") when a hand or the waist rises (falls) by at least this
+share of the reference's height over it, and ``VERTICAL_NET`` of its vertical range."""
+VERTICAL_NET = 0.67
+"""The share of its vertical range over a segment that a rise or fall must be, so that a hand that
+goes up and comes back down within it is not "on the way up"."""
+VERTICAL_ROLES = ("left_wrist", "right_wrist", "waist")
+
+
+@dataclass(frozen=True)
+class KeyframeMatch:
+    """A reference keyframe and the take frame matched with it.
+
+    Attributes:
+        index: its place among the reference's keyframes (0-based).
+        kind: ``static`` or ``action``.
+        label: e.g. ``4th action state`` (counted among its kind).
+        reference_frame, reference_time_s: the reference's frame and time of it.
+        take_frame, take_time_s: the take's own frame and time matched with it.
+        lag_s: ``take_time_s - reference_time_s`` (positive: the learner is late).
+        parts: reported part -> its angular difference at the matched pair, degrees.
+        pair: the matched pair's index along the alignment (not in the JSON).
+    """
+
+    index: int
+    kind: str
+    label: str
+    reference_frame: int
+    reference_time_s: float
+    take_frame: int
+    take_time_s: float
+    lag_s: float
+    parts: dict[str, float]
+    pair: int
+
+    def as_dict(self) -> dict:
+        fields = dataclasses.asdict(self)
+        del fields["pair"]
+        return fields
+
+
+@dataclass(frozen=True)
+class TimingFinding(Finding):
+    """A span (take's time ``time_s`` to ``end_time_s``; its own frames ``frame`` to
+    ``end_frame``) in which the learner's lag changes by ``value`` seconds (``direction``
+    ``late``: by more; ``early``: by less), reaching ``lag_s`` at keyframe ``keyframe`` at its
+    end; ``segment`` says which part of the movement it is, in words."""
+
+    end_time_s: float = 0.0
+    end_frame: int = 0
+    lag_s: float = 0.0
+    segment: str = ""
+
+    @property
+    def sentence(self) -> str:
+        """E.g. ``0:05.0-0:06.1: 0.3 s late on the way down``; when the learner was not on time
+        at the span's start, the change and the lag reached: ``0.3 s later ..., 0.8 s late in all``."""
+        span = f"{clock(self.time_s)}-{clock(self.end_time_s)}"
+        before = self.lag_s - (self.value if self.direction == "late" else -self.value)
+        if abs(before) < LATE_S:
+            return f"{span}: {self.value:.1f} s {self.direction} {self.segment}"
+        change = "later" if self.direction == "late" else "earlier"
+        reached = "back on time" if abs(self.lag_s) < LATE_S else f"{abs(self.lag_s):.1f} s {'late' if self.lag_s > 0 else 'early'} in all"
+        return f"{span}: {self.value:.1f} s {change} {self.segment}, {reached}"
+
+    def as_dict(self) -> dict:
+        return {**super().as_dict(), "end_time_s": self.end_time_s, "end_frame": self.end_frame, "lag_s": self.lag_s}
+
+
+def ordinal(number: int) -> str:
+    """``1st``, ``2nd``, ``3rd``, ``4th``, ..., ``11th``, ``12th``, ``13th``, ``21st``."""
+    suffix = "th" if 10 <= number % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(number % 10, "th")
+    return f"{number}{suffix}"
+
+
+def matched_keyframes(reference: Motion, path: Alignment, take_fps: float) -> list[KeyframeMatch]:
+    """The reference's static and action states (``robust``), each with the take frame matched
+    with it along ``path`` (frames at the reference's rate): the middle of those paired with it;
+    ``parts`` empty (``with_differences`` fills it)."""
+    fps = float(reference.fps)
+    found = extract_keyframes(reference, "robust")
+    counts: dict[str, int] = {}
+    matches = []
+    for index, (frame, kind) in enumerate(zip(found.frames.tolist(), found.kinds)):
+        counts[kind] = counts.get(kind, 0) + 1
+        first, stop = np.searchsorted(path.reference, [frame, frame + 1])
+        pair = int((first + stop - 1) // 2)
+        take_time_s = float(path.take[pair] / fps)
+        matches.append(KeyframeMatch(
+            index=index, kind=kind, label=f"{ordinal(counts[kind])} {kind} state",
+            reference_frame=int(frame), reference_time_s=frame / fps,
+            take_frame=int(round(take_time_s * take_fps)), take_time_s=take_time_s,
+            lag_s=take_time_s - frame / fps,
+            parts={}, pair=pair,
+        ))
+    return matches
+
+
+def with_differences(matches: list[KeyframeMatch], differences_deg: dict[str, np.ndarray]) -> list[KeyframeMatch]:
+    """``matches`` with each part's difference at its pair; ``differences_deg``: part -> ``(P,)``
+    degrees at each pair of the alignment."""
+    return [
+        dataclasses.replace(match, parts={name: float(values[match.pair]) for name, values in differences_deg.items()})
+        for match in matches
+    ]
+
+
+def at_keyframe(finding: Finding, reference_frame: int, matches: list[KeyframeMatch], fps: float) -> Finding:
+    """``finding`` (at the pair matched with reference frame ``reference_frame``) with the
+    nearest reference keyframe: ``4th action state``, or ``0.8 s after the 1st static state``
+    when farther than ``NEAR_S`` from every keyframe (reference time)."""
+    if not matches:
+        return finding
+    times = np.array([match.reference_time_s for match in matches])
+    offset = reference_frame / fps - times
+    nearest = matches[int(np.argmin(np.abs(offset)))]
+    gap = float(offset[nearest.index])
+    place = nearest.label if abs(gap) <= NEAR_S else f"{abs(gap):.1f} s {'after' if gap > 0 else 'before'} the {nearest.label}"
+    return dataclasses.replace(finding, keyframe=nearest.index, context=place)
+
+
+def timing_findings(matches: list[KeyframeMatch], reference: Motion, take_fps: float) -> list[TimingFinding]:
+    """The spans in which the lag changes by more than ``LATE_S`` (module docstring), from the
+    common start (lag 0) through each keyframe in turn."""
+    lags = np.array([0.0] + [match.lag_s for match in matches])
+    found = []
+    for start, end in _legs(lags, LATE_S):
+        start, end = _steady_ends(lags, start, end)
+        change = float(lags[end] - lags[start])
+        if abs(change) <= LATE_S:
+            continue
+        last = matches[end - 1]
+        begin_s = matches[start - 1].take_time_s if start else 0.0
+        found.append(TimingFinding(
+            time_s=begin_s, frame=int(round(begin_s * take_fps)), part="whole body", quantity="timing",
+            value=abs(change), unit="s", direction="late" if change > 0 else "early", keyframe=last.index,
+            end_time_s=last.take_time_s, end_frame=last.take_frame, lag_s=last.lag_s,
+            segment=_segment_words(reference, matches[start - 1] if start else None, last),
+        ))
+    return found
+
+
+def ranked(findings: list[Finding], limit: int) -> list[Finding]:
+    """The ``limit`` largest findings, pose and timing together, each measured in its own
+    threshold (``FINDING_DEG``, ``LATE_S``): a 0.3 s lag ranks with a 10 deg difference."""
+    def size(finding: Finding) -> float:
+        return finding.value / (LATE_S if finding.quantity == "timing" else FINDING_DEG)
+
+    return sorted(findings, key=lambda finding: -size(finding))[:limit]
+
+
+def _legs(values: np.ndarray, turn: float) -> list[tuple[int, int]]:
+    """The legs of the zigzag over ``values``: ``[(start, end), ...]`` indices of its turning
+    points, each leg moving one way without turning back by more than ``turn``, the first one
+    from the lowest or highest value before the values first move by more than ``turn``, the
+    last one ending at its extreme. Values that never move by more than ``turn``: no legs."""
+    legs: list[tuple[int, int]] = []
+    pivot, extreme, direction = 0, 0, 0
+    high = low = 0  # before the first leg: the extremes so far
+    for k in range(1, len(values)):
+        if direction == 0:
+            high = k if values[k] > values[high] else high
+            low = k if values[k] < values[low] else low
+            if values[k] - values[low] > turn:
+                pivot, extreme, direction = low, k, 1
+            elif values[high] - values[k] > turn:
+                pivot, extreme, direction = high, k, -1
+        elif direction * (values[k] - values[extreme]) >= 0:
+            extreme = k
+        elif direction * (values[extreme] - values[k]) > turn:
+            legs.append((pivot, extreme))
+            pivot, extreme, direction = extreme, k, -direction
+    if direction:
+        legs.append((pivot, extreme))
+    return legs
+
+
+def _steady_ends(values: np.ndarray, start: int, end: int) -> tuple[int, int]:
+    """``(start, end)`` pulled in: the last point before the values leave ``STEADY_S`` of
+    ``values[start]``, and the first point within ``STEADY_S`` of ``values[end]``."""
+    sign = 1.0 if values[end] >= values[start] else -1.0
+    inner = np.arange(start, end + 1)
+    left = inner[sign * (values[inner] - values[start]) > STEADY_S]
+    right = inner[sign * (values[end] - values[inner]) <= STEADY_S]
+    first = int(left[0]) - 1 if len(left) else start
+    last = int(right[0]) if len(right) else end
+    return first, max(last, first + 1)
+
+
+def _segment_words(reference: Motion, first: KeyframeMatch | None, last: KeyframeMatch) -> str:
+    """Which part of the reference's movement runs from keyframe ``first`` (``None``: the start)
+    to ``last``. Between consecutive ones: ``on the way up`` / ``on the way down`` when a hand
+    or the waist rises or falls over it by ``VERTICAL_SHARE`` of the reference's height
+    (``VERTICAL_NET`` of its range there); otherwise, and over several keyframes, which ones:
+    ``before the 1st static state``, ``from the 2nd action state to the 4th static state``."""
+    begin = first.reference_frame if first is not None else 0
+    best = 0.0
+    consecutive = last.index == (first.index + 1 if first is not None else 0)
+    for role in VERTICAL_ROLES if consecutive else ():
+        if role not in reference.roles:
+            continue
+        height = reference.position(role)[begin:last.reference_frame + 1, 2]
+        net = float(height[-1] - height[0])
+        if min(abs(net) / reference.height_m / VERTICAL_SHARE, abs(net) / np.ptp(height) / VERTICAL_NET) >= 1 and abs(net) > abs(best):
+            best = net
+    if best:
+        return "on the way up" if best > 0 else "on the way down"
+    return f"before the {last.label}" if first is None else f"from the {first.label} to the {last.label}"
