@@ -34,6 +34,10 @@ LATE_S = 0.15
 STEADY_S = 0.05
 """A lag changing by at most this (s, about 1.5 frames at 30 fps) from a leg's end is not part
 of the change: the leg's span is pulled in past it."""
+PLATEAU_S = 1.0
+"""A lag steady (within ``STEADY_S``) for this long (s, reference time) within a leg cuts it in
+two, when both sides are timing findings: a learner who is 0.5 s late, keeps that for a while
+and then falls 0.5 s further behind gets two findings, one 1 s drift does not."""
 NEAR_S = 0.2
 """A pose finding within this (s, reference time) of its nearest keyframe is said to be at it;
 farther, how long before or after it."""
@@ -162,8 +166,9 @@ def timing_findings(matches: list[KeyframeMatch], reference: Motion, take_fps: f
     """The spans in which the lag changes by more than ``LATE_S`` (module docstring), from the
     common start (lag 0) through each keyframe in turn."""
     lags = np.array([0.0] + [match.lag_s for match in matches])
+    times = np.array([0.0] + [match.reference_time_s for match in matches])
     found = []
-    for start, end in _legs(lags, LATE_S):
+    for start, end in (piece for leg in _legs(lags, LATE_S) for piece in _split_at_plateaus(lags, times, *leg)):
         start, end = _steady_ends(lags, start, end)
         change = float(lags[end] - lags[start])
         if abs(change) <= LATE_S:
@@ -214,6 +219,25 @@ def _legs(values: np.ndarray, turn: float) -> list[tuple[int, int]]:
     return legs
 
 
+def _split_at_plateaus(values: np.ndarray, times: np.ndarray, start: int, end: int) -> list[tuple[int, int]]:
+    """The leg ``(start, end)`` cut at its plateaus, where ``values`` stay within ``STEADY_S``
+    for ``PLATEAU_S`` of ``times`` or longer, as long as both sides change by more than
+    ``LATE_S`` (longest plateau first): a learner late, then on the beat for a while, then later
+    again, hears of both spans."""
+    plateaus = []
+    for first in range(start, end):
+        last, low, high = first, values[first], values[first]
+        while last < end and max(high, values[last + 1]) - min(low, values[last + 1]) <= STEADY_S:
+            last += 1
+            low, high = min(low, values[last]), max(high, values[last])
+        if times[last] - times[first] >= PLATEAU_S:
+            plateaus.append((first, last))
+    for first, last in sorted(plateaus, key=lambda plateau: times[plateau[0]] - times[plateau[1]]):
+        if min(abs(values[first] - values[start]), abs(values[end] - values[last])) > LATE_S:
+            return _split_at_plateaus(values, times, start, first) + _split_at_plateaus(values, times, last, end)
+    return [(start, end)]
+
+
 def _steady_ends(values: np.ndarray, start: int, end: int) -> tuple[int, int]:
     """``(start, end)`` pulled in: the last point before the values leave ``STEADY_S`` of
     ``values[start]``, and the first point within ``STEADY_S`` of ``values[end]``."""
@@ -231,7 +255,8 @@ def _segment_words(reference: Motion, first: KeyframeMatch | None, last: Keyfram
     to ``last``. Between consecutive ones: ``on the way up`` / ``on the way down`` when a hand
     or the waist rises or falls over it by ``VERTICAL_SHARE`` of the reference's height
     (``VERTICAL_NET`` of its range there); otherwise, and over several keyframes, which ones:
-    ``before the 1st static state``, ``from the 2nd action state to the 4th static state``."""
+    ``before the 1st static state``, ``from the start to the 3rd action state``, ``from the 2nd
+    action state to the 4th static state``."""
     begin = first.reference_frame if first is not None else 0
     best = 0.0
     consecutive = last.index == (first.index + 1 if first is not None else 0)
@@ -244,4 +269,6 @@ def _segment_words(reference: Motion, first: KeyframeMatch | None, last: Keyfram
             best = net
     if best:
         return "on the way up" if best > 0 else "on the way down"
-    return f"before the {last.label}" if first is None else f"from the {first.label} to the {last.label}"
+    if first is None:
+        return f"before the {last.label}" if consecutive else f"from the start to the {last.label}"
+    return f"from the {first.label} to the {last.label}"
