@@ -21,6 +21,7 @@ from motionscope.motion import Motion
 from motionscope.raw import RawMotion
 from tests.command import motionscope as run_cli
 from tests.command import one_line_error
+from tests.retiming import delayed
 
 RAISE = "bvh/bandai-2/dataset-2_wave-both-hands_elderly_002.bvh"
 HDM05 = "asf_amc/hdm05/HDM_bd_lieDownFloor_001_120.amc"
@@ -238,16 +239,12 @@ def test_a_time_warp_across_a_jump_is_no_difference(data_dir):
 
 def test_still_time_before_the_movement_is_no_difference(raise_take):
     held = 15  # 0.5 s of the first pose before the movement starts
-    delayed = dataclasses.replace(
-        raise_take,
-        positions=np.concatenate([np.repeat(raise_take.positions[:1], held, axis=0), raise_take.positions]),
-        channel_values=np.concatenate([np.repeat(raise_take.channel_values[:1], held, axis=0), raise_take.channel_values]),
-    )
-    for reference, take in ((raise_take, delayed), (delayed, raise_take)):
+    late = delayed(raise_take, held / raise_take.fps)
+    for reference, take in ((raise_take, late), (late, raise_take)):
         result = motionscope.compare(reference, take)
         assert result.score >= 98 and pose_findings(result) == []
         assert max(part.get("max_deg", 0.0) for part in result.parts.values()) <= 3.0
-    assert motionscope.compare(raise_take, delayed).alignment.compact()[:2] == [[0, 0], [0, held]]
+    assert motionscope.compare(raise_take, late).alignment.compact()[:2] == [[0, 0], [0, held]]
 
 
 def test_the_nearest_direction_is_found_on_the_arcs():

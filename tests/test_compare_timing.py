@@ -4,7 +4,6 @@ known (delayed, played slower or faster, slowed in one span)."""
 
 from __future__ import annotations
 
-import dataclasses
 import json
 from pathlib import Path
 
@@ -16,6 +15,7 @@ from motionscope.comparison.timing import LATE_S, NEAR_S, ordinal
 from motionscope.keyframes import extract_keyframes
 from motionscope.motion import Motion
 from tests.command import motionscope as run_cli
+from tests.retiming import delayed, retimed
 from tests.test_compare import pose_findings, with_bone_lowered
 
 WAVES = [
@@ -26,32 +26,6 @@ RAISE = "bvh/bandai-2/dataset-2_raise-up-left-hand_elderly_001.bvh"  # one stati
 TOLERANCE_S = 0.1
 """Issue 10's goal for a timing finding's size; on these takes the lag at a keyframe is within
 0.021 s of the truth (docs/compare.md)."""
-
-
-def delayed(motion: Motion, seconds: float) -> Motion:
-    """``motion`` with its first frame held for ``seconds`` before it starts."""
-    held = int(round(seconds * motion.fps))
-    return dataclasses.replace(
-        motion,
-        positions=np.concatenate([np.repeat(motion.positions[:1], held, axis=0), motion.positions]),
-        channel_values=np.concatenate([np.repeat(motion.channel_values[:1], held, axis=0), motion.channel_values]),
-    )
-
-
-def retimed(motion: Motion, take_knots: list[float], reference_knots: list[float]) -> Motion:
-    """``motion`` replayed on a new clock: at the take's time ``take_knots[k]`` it is where it was
-    at ``reference_knots[k]`` (piecewise linear between the knots, at its own speed after the
-    last); positions and channels interpolated linearly, at the same frame rate."""
-    times = np.arange(motion.n_frames) / motion.fps
-    end = take_knots[-1] + times[-1] - reference_knots[-1]
-    new_times = np.interp(np.arange(int(end * motion.fps) + 1) / motion.fps, [*take_knots, end], [*reference_knots, times[-1]])
-
-    def at(values: np.ndarray) -> np.ndarray:
-        flat = values.reshape(len(values), -1)
-        return np.column_stack([np.interp(new_times, times, flat[:, k]) for k in range(flat.shape[1])]).reshape(
-            (len(new_times), *values.shape[1:]))
-
-    return dataclasses.replace(motion, positions=at(motion.positions), channel_values=at(motion.channel_values))
 
 
 def timing(result) -> list:
@@ -114,14 +88,15 @@ def test_a_delayed_take_is_late_by_the_delay_at_every_keyframe(data_dir, name, s
 @pytest.mark.parametrize("fps, slower", [(24.0, 1.25), (37.5, 0.8)])  # the same frames played 1.25x slower, 0.8x
 @pytest.mark.parametrize("name", WAVES)
 def test_a_time_warped_take_falls_behind_as_it_goes(data_dir, name, fps, slower):
-    reference = motionscope.load(data_dir / name)
-    result = motionscope.compare(reference, motionscope.load(data_dir / name, fps=fps))
+    reference, take = motionscope.load(data_dir / name), motionscope.load(data_dir / name, fps=fps)
+    result = motionscope.compare(reference, take)
     truth = [(slower - 1.0) * match.reference_time_s for match in result.keyframes]  # take time = slower x reference time
     assert all(abs(match.lag_s - lag) <= TOLERANCE_S for match, lag in zip(result.keyframes, truth))
     (drift,) = timing(result)  # one finding for the whole drift, not one per keyframe
     assert drift.direction == ("late" if slower > 1 else "early")
-    assert abs(drift.value - abs(truth[-1])) <= TOLERANCE_S
-    assert drift.time_s == 0.0 and drift.keyframe >= len(result.keyframes) - 2
+    assert abs(drift.value - abs(slower - 1.0) * reference.duration_s) <= TOLERANCE_S  # by the reference's end
+    assert drift.time_s == 0.0 and drift.keyframe is None and abs(drift.end_time_s - take.duration_s) <= TOLERANCE_S
+    assert drift.sentence.endswith(" over the whole take")
     assert pose_findings(result) == []
 
 
@@ -197,6 +172,7 @@ def test_the_command_says_when_the_learner_is_late(data_dir, tmp_path):
     shown = run_cli("compare", str(reference), str(take))
     assert shown.returncode == 0, shown.stdout
     assert "0:00.0-0:02.5: 0.5 s late on the way up" in shown.stdout
+    assert "lag at the reference's 1 keyframe: 0.5 s (positive: later than the instructor)" in shown.stdout
     printed = json.loads(run_cli("compare", str(reference), str(take), "--json").stdout)
     assert printed["timing"]["lag_s"] == [pytest.approx(0.5, abs=TOLERANCE_S)]
     (late,) = [finding for finding in printed["findings"] if finding["quantity"] == "timing"]
@@ -211,3 +187,16 @@ def test_late_then_on_the_beat_then_later_again_is_two_findings(waves):
     assert second.direction == "late" and abs(second.value - 0.5) <= TOLERANCE_S and abs(second.lag_s - 1.0) <= TOLERANCE_S
     assert first.end_time_s < 3.5 and 3.0 <= second.time_s < 4.5
     assert second.sentence.endswith(f", {second.lag_s:.1f} s late in all")
+
+
+def test_after_the_last_keyframe_the_reference_end_is_the_landmark(data_dir):
+    reference = motionscope.load(data_dir / RAISE)  # arms held up at 2.0 s (its one keyframe), then lowered
+    (keyframe,) = motionscope.compare(reference, reference).keyframes
+    start = keyframe.reference_time_s + 0.3
+    take = retimed(reference, [0.0, start, start + 1.4 * 0.8], [0.0, start, start + 0.8])  # the way down 1.4x slower
+    result = motionscope.compare(reference, take)
+    (late,) = timing(result)
+    assert late.direction == "late" and abs(late.value - 0.4 * 0.8) <= TOLERANCE_S
+    assert late.keyframe is None and late.time_s == pytest.approx(result.keyframes[0].take_time_s)
+    assert abs(late.end_time_s - take.duration_s) <= TOLERANCE_S
+    assert late.sentence == f"0:{late.time_s:04.1f}-0:{late.end_time_s:04.1f}: {late.value:.1f} s late on the way down"

@@ -413,6 +413,7 @@ def compare(
 ) -> None:
     """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md)."""
     from motionscope.comparison.run import compare as run
+    from motionscope.comparison.timing import timing_line
 
     if plot_path is not None:  # matplotlib is imported only when a figure is asked for
         from motionscope.figures import FORMATS, compare_figure, save_figure
@@ -438,7 +439,7 @@ def compare(
     for finding in result.findings:
         typer.echo(finding.sentence)
     if not result.findings:
-        typer.echo("no part differs by more than the finding threshold")
+        typer.echo("no part differs by more than the finding threshold, and the timing holds")
     table = Table(title=f"{take.name} against {path.name}", title_justify="left")
     for column in ("part", "mean", "max", "at (s)"):
         table.add_column(column, justify="right")
@@ -449,6 +450,7 @@ def compare(
     Console().print(table)
     for name, why in result.left_out.items():
         typer.echo(f"left out: {name} ({why})")
+    typer.echo(timing_line(result.keyframes))
     typer.echo(f"score {result.score:.1f} / 100 (distance {result.distance:.3f}, tempo ratio {result.tempo_ratio:.2f})")
 
 

@@ -105,7 +105,7 @@ def compare(
         alignment=path,
         tempo_ratio=_tempo(ref_frames, take_frames),
         parts=measures,
-        findings=ranked([*found, *timing_findings(keyframes, reference_motion, take_fps)], max_findings),
+        findings=ranked([*found, *timing_findings(keyframes, path, reference_motion, take_fps)], max_findings),
         keyframes=keyframes,
         left_out=left_out,
         reference_fps=ref.fps,

@@ -10,11 +10,14 @@ learner is late. A take delayed by 0.5 s is 0.5 s late at every keyframe; one pl
 slower is ``0.25 t`` late at a keyframe at reference time ``t``.
 
 A **timing finding** is a span in which the lag moves one way by more than ``LATE_S``. The
-lags at the common start (0 there by definition) and at each keyframe, in order, are cut into
-the legs of a zigzag: a leg goes on while the lag does not turn back by more than ``LATE_S``,
-so a slow drift (a take slower throughout) is one finding, not many small ones. A leg's ends
-are pulled in to the points where its lag starts and stops changing (by more than
-``STEADY_S``); its value is the change of lag between them.
+lags at the landmarks, in order (the common start, 0 there by definition; each keyframe; the
+reference's end, at the first take frame paired with its last frame), are cut into the legs of
+a zigzag: a leg goes on while the lag does not turn back by more than ``LATE_S``, so a slow
+drift (a take slower throughout) is one finding, not many small ones; a leg is cut where the
+lag holds steady for ``PLATEAU_S`` when both sides are findings. A leg's ends are pulled in to
+the points where its lag starts and stops changing (by more than ``STEADY_S``); its value is
+the change of lag between them. Pose and timing findings rank together, each over its own
+threshold (``ranked``).
 """
 
 from __future__ import annotations
@@ -86,8 +89,9 @@ class KeyframeMatch:
 class TimingFinding(Finding):
     """A span (take's time ``time_s`` to ``end_time_s``; its own frames ``frame`` to
     ``end_frame``) in which the learner's lag changes by ``value`` seconds (``direction``
-    ``late``: by more; ``early``: by less), reaching ``lag_s`` at keyframe ``keyframe`` at its
-    end; ``segment`` says which part of the movement it is, in words."""
+    ``late``: it grows; ``early``: it shrinks), reaching ``lag_s`` at its end, at keyframe
+    ``keyframe`` (``None``: the reference's end); ``segment`` says which part of the movement
+    it is, in words."""
 
     end_time_s: float = 0.0
     end_frame: int = 0
@@ -162,26 +166,54 @@ def at_keyframe(finding: Finding, reference_frame: int, matches: list[KeyframeMa
     return dataclasses.replace(finding, keyframe=nearest.index, context=place)
 
 
-def timing_findings(matches: list[KeyframeMatch], reference: Motion, take_fps: float) -> list[TimingFinding]:
-    """The spans in which the lag changes by more than ``LATE_S`` (module docstring), from the
-    common start (lag 0) through each keyframe in turn."""
-    lags = np.array([0.0] + [match.lag_s for match in matches])
-    times = np.array([0.0] + [match.reference_time_s for match in matches])
+def timing_findings(matches: list[KeyframeMatch], path: Alignment, reference: Motion, take_fps: float) -> list[TimingFinding]:
+    """The spans in which the lag changes by more than ``LATE_S`` (module docstring), over the
+    landmarks: the common start (lag 0), each keyframe in turn, and the reference's end (its
+    last frame, at the first take frame paired with it: when the learner got there)."""
+    fps = float(reference.fps)
+    end_take_s = float(path.take[np.searchsorted(path.reference, path.reference[-1])] / fps)
+    end_s = float(path.reference[-1] / fps)
+    marks = [_Landmark(0, 0.0, 0.0, "start", None), *(_Landmark(m.reference_frame, m.reference_time_s, m.take_time_s, m.label, m.index)
+                                                     for m in matches)]
+    if not matches or matches[-1].reference_frame < path.reference[-1]:
+        marks.append(_Landmark(int(path.reference[-1]), end_s, end_take_s, "end", None))
+    lags = np.array([mark.take_time_s - mark.reference_time_s for mark in marks])
+    times = np.array([mark.reference_time_s for mark in marks])
     found = []
     for start, end in (piece for leg in _legs(lags, LATE_S) for piece in _split_at_plateaus(lags, times, *leg)):
         start, end = _steady_ends(lags, start, end)
         change = float(lags[end] - lags[start])
         if abs(change) <= LATE_S:
             continue
-        last = matches[end - 1]
-        begin_s = matches[start - 1].take_time_s if start else 0.0
+        first, last = marks[start], marks[end]
         found.append(TimingFinding(
-            time_s=begin_s, frame=int(round(begin_s * take_fps)), part="whole body", quantity="timing",
+            time_s=first.take_time_s, frame=int(round(first.take_time_s * take_fps)), part="whole body", quantity="timing",
             value=abs(change), unit="s", direction="late" if change > 0 else "early", keyframe=last.index,
-            end_time_s=last.take_time_s, end_frame=last.take_frame, lag_s=last.lag_s,
-            segment=_segment_words(reference, matches[start - 1] if start else None, last),
+            end_time_s=last.take_time_s, end_frame=int(round(last.take_time_s * take_fps)), lag_s=float(lags[end]),
+            segment=_segment_words(reference, first, last, consecutive=end == start + 1),
         ))
     return found
+
+
+@dataclass(frozen=True)
+class _Landmark:
+    """A moment of the reference whose lag is known: a keyframe (``index``), or its start or end."""
+
+    reference_frame: int
+    reference_time_s: float
+    take_time_s: float
+    label: str
+    index: int | None
+
+
+def timing_line(matches: list[KeyframeMatch]) -> str:
+    """The lags in one line for the command's output: ``lag at the reference's 15 keyframes:
+    -0.1 to 0.5 s (positive: later than the instructor)`` (one keyframe: its lag)."""
+    if not matches:
+        return "the reference has no keyframes: its timing is judged at its start and end only"
+    lags = [match.lag_s for match in matches]
+    spread = f"{lags[0]:.1f} s" if len(lags) == 1 else f"{min(lags):.1f} to {max(lags):.1f} s"
+    return f"lag at the reference's {len(lags)} keyframe{'s' if len(lags) > 1 else ''}: {spread} (positive: later than the instructor)"
 
 
 def ranked(findings: list[Finding], limit: int) -> list[Finding]:
@@ -250,25 +282,27 @@ def _steady_ends(values: np.ndarray, start: int, end: int) -> tuple[int, int]:
     return first, max(last, first + 1)
 
 
-def _segment_words(reference: Motion, first: KeyframeMatch | None, last: KeyframeMatch) -> str:
-    """Which part of the reference's movement runs from keyframe ``first`` (``None``: the start)
-    to ``last``. Between consecutive ones: ``on the way up`` / ``on the way down`` when a hand
-    or the waist rises or falls over it by ``VERTICAL_SHARE`` of the reference's height
-    (``VERTICAL_NET`` of its range there); otherwise, and over several keyframes, which ones:
-    ``before the 1st static state``, ``from the start to the 3rd action state``, ``from the 2nd
-    action state to the 4th static state``."""
-    begin = first.reference_frame if first is not None else 0
+def _segment_words(reference: Motion, first: _Landmark, last: _Landmark, consecutive: bool) -> str:
+    """Which part of the reference's movement runs from landmark ``first`` to ``last``. Between
+    consecutive ones: ``on the way up`` / ``on the way down`` when a hand or the waist rises or
+    falls over it by ``VERTICAL_SHARE`` of the reference's height (``VERTICAL_NET`` of its range
+    there); otherwise which landmarks: ``before the 1st static state``, ``after the 4th action
+    state``, ``from the start to the 3rd action state``, ``from the 2nd action state to the 4th
+    static state``, ``over the whole take``."""
     best = 0.0
-    consecutive = last.index == (first.index + 1 if first is not None else 0)
     for role in VERTICAL_ROLES if consecutive else ():
         if role not in reference.roles:
             continue
-        height = reference.position(role)[begin:last.reference_frame + 1, 2]
+        height = reference.position(role)[first.reference_frame:last.reference_frame + 1, 2]
         net = float(height[-1] - height[0])
         if min(abs(net) / reference.height_m / VERTICAL_SHARE, abs(net) / np.ptp(height) / VERTICAL_NET) >= 1 and abs(net) > abs(best):
             best = net
     if best:
         return "on the way up" if best > 0 else "on the way down"
-    if first is None:
-        return f"before the {last.label}" if consecutive else f"from the start to the {last.label}"
+    if first.index is None and last.index is None:
+        return "over the whole take"
+    if consecutive and first.index is None:
+        return f"before the {last.label}"
+    if consecutive and last.index is None:
+        return f"after the {first.label}"
     return f"from the {first.label} to the {last.label}"
