@@ -24,8 +24,8 @@ WAVES = [
 ]
 RAISE = "bvh/bandai-2/dataset-2_raise-up-left-hand_elderly_001.bvh"  # one static state, arms up
 TOLERANCE_S = 0.1
-"""Issue 10's goal for a timing finding's size; on these takes the lag at a keyframe is within
-0.021 s of the truth (docs/compare.md)."""
+"""Issue 10's goal for a timing finding's size; on real takes the lag at a keyframe is within
+0.033 s of the truth (docs/compare.md, benchmarks/bench_compare_timing.py)."""
 
 
 def timing(result) -> list:
@@ -177,6 +177,8 @@ def test_the_command_says_when_the_learner_is_late(data_dir, tmp_path):
     assert printed["timing"]["lag_s"] == [pytest.approx(0.5, abs=TOLERANCE_S)]
     (late,) = [finding for finding in printed["findings"] if finding["quantity"] == "timing"]
     assert late["unit"] == "s" and late["direction"] == "late" and late["keyframe"] == 0
+    assert late["time_s"] == 0.0 and late["end_time_s"] == pytest.approx(printed["keyframes"][0]["take_time_s"])
+    assert late["end_frame"] == printed["keyframes"][0]["take_frame"] and late["lag_s"] == pytest.approx(0.5, abs=TOLERANCE_S)
 
 
 def test_late_then_on_the_beat_then_later_again_is_two_findings(waves):
