@@ -92,7 +92,7 @@ def test_the_output_leads_with_the_findings_then_the_table_then_the_score(lowere
 def test_a_take_like_the_instructors_says_no_part_differs(lowered):
     reference, _ = lowered
     lines = run_cli("compare", reference, reference).stdout.splitlines()
-    assert lines[1] == f"  no part differs from the instructor's by more than {FINDING_DEG:g} deg"
+    assert lines[1] == f"  no part differs from the instructor's by more than {FINDING_DEG:g} deg, and the timing holds"
     assert lines[-1].startswith("score 100.0 / 100")
 
 
@@ -159,7 +159,9 @@ def test_plain_options_read_both_takes_and_side_options_one(data_dir, options, t
     path = data_dir / RAISE
     result = compared(path, path, *options)
     assert result["timing"]["tempo_ratio"] == pytest.approx(tempo, rel=0.02)
-    assert result["score"] >= 98 and result["findings"] == []
+    assert result["score"] >= 98
+    assert [f for f in result["findings"] if f["quantity"] != "timing"] == []
+    assert any(f["quantity"] == "timing" for f in result["findings"]) == (tempo != 1.0)  # a tempo is a timing finding
 
 
 def test_units_given_for_one_side_reach_that_side_only(data_dir):

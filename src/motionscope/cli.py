@@ -500,6 +500,7 @@ TEMPO_RANGE = 2.0
 def print_comparison(result: Comparison, reference: Motion, take: Motion, console: Console) -> None:
     """``take`` compared with ``reference`` for a learner: the findings, the per-part table, then the score."""
     from motionscope.comparison.findings import FINDING_DEG, clock
+    from motionscope.comparison.timing import timing_line
 
     mirrored = ", mirrored" if result.mirror else ""
     more = f" and {_counted(result.references - 1, 'more reference')}" if result.references > 1 else ""
@@ -508,7 +509,7 @@ def print_comparison(result: Comparison, reference: Motion, take: Motion, consol
     for finding in result.findings:
         typer.echo(f"  {finding.sentence}")
     if not result.findings:
-        typer.echo(f"  no part differs from the instructor's by more than {FINDING_DEG:g} deg")
+        typer.echo(f"  no part differs from the instructor's by more than {FINDING_DEG:g} deg, and the timing holds")
     several = result.references > 1
     beyond = ", beyond the references' spread" if several else ""
     table = Table(title=f"per part, over the whole take{beyond}", title_justify="left")
@@ -529,6 +530,7 @@ def print_comparison(result: Comparison, reference: Motion, take: Motion, consol
     if not 1 / TEMPO_RANGE <= lengths <= TEMPO_RANGE:
         typer.echo(f"note: the take is {lengths:.2f}x as long as the instructor's (the alignment allows "
                    f"{1 / TEMPO_RANGE:g}x-{TEMPO_RANGE:g}x): it may hold only part of the movement, or more")
+    typer.echo(timing_line(result.keyframes))
     pace = "slower" if result.tempo_ratio > 1.005 else "faster" if result.tempo_ratio < 0.995 else "as fast"
     typer.echo(f"tempo: {pace}, {result.tempo_ratio:.2f} s of the take for each second of the instructor's")
     typer.echo(f"score {result.score:.1f} / 100 (100: the instructor's poses throughout; distance {result.distance:.3f})")

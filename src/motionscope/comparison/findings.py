@@ -25,7 +25,9 @@ _PHRASES = {
 @dataclass(frozen=True)
 class Finding:
     """One difference worth saying: at ``time_s`` (take's time, seconds; ``frame`` the take's
-    own frame there) ``part``'s ``quantity`` differs by ``value`` (``unit``) in ``direction``."""
+    own frame there) ``part``'s ``quantity`` differs by ``value`` (``unit``) in ``direction``;
+    ``keyframe`` is the index of the reference keyframe it belongs to (``comparison.timing``),
+    ``context`` says where it is from it in words (``4th action state``)."""
 
     time_s: float
     frame: int
@@ -34,19 +36,23 @@ class Finding:
     value: float
     unit: str
     direction: str
+    keyframe: int | None = None
+    context: str = ""
 
     @property
     def sentence(self) -> str:
-        """E.g. ``0:03.2: left forearm 25 deg lower than the instructor's``."""
+        """E.g. ``0:03.2 (4th action state): left forearm 25 deg lower than the instructor's``."""
+        place = f" ({self.context})" if self.context else ""
         return (
-            f"{clock(self.time_s)}: {self.part} {self.value:.0f} {self.unit} "
+            f"{clock(self.time_s)}{place}: {self.part} {self.value:.0f} {self.unit} "
             f"{_PHRASES[self.direction]} than the instructor's"
         )
 
     def as_dict(self) -> dict:
         return {
             "time_s": self.time_s, "frame": self.frame, "part": self.part, "quantity": self.quantity,
-            "value": self.value, "unit": self.unit, "direction": self.direction, "text": self.sentence,
+            "value": self.value, "unit": self.unit, "direction": self.direction, "keyframe": self.keyframe,
+            "text": self.sentence,
         }
 
 
