@@ -37,6 +37,7 @@ __all__ = [
     "UnitsWarning",
     "compare",
     "load",
+    "repetitions",
     "save",
 ]
 __version__ = "0.1.0"
@@ -48,3 +49,12 @@ def compare(reference, take, **options):
     from motionscope.comparison.run import compare as run
 
     return run(reference, take, **options)
+
+
+def repetitions(reference, take, **options):
+    """Every occurrence of a reference's movement in a longer take, in the order of time:
+    ``motionscope.comparison.repetitions.repetitions`` (imported when first called;
+    docs/compare.md, "Repetitions")."""
+    from motionscope.comparison.repetitions import repetitions as find
+
+    return find(reference, take, **options)

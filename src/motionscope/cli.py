@@ -409,11 +409,16 @@ def compare(
     plot_path: Annotated[Path | None, typer.Option("--plot", help="Draw the comparison to OUT.png, .svg or .pdf.")] = None,
     mirror: Annotated[bool, typer.Option("--mirror", help="Swap the reference's left and right.")] = False,
     parts: Annotated[str, typer.Option("--parts", help="arms, legs or all")] = "all",
+    repetitions: Annotated[
+        bool, typer.Option("--repetitions", help="List every occurrence of the reference in the take: start, end, score.")
+    ] = False,
     load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md)."""
     from motionscope.comparison.run import compare as run
 
+    if repetitions and plot_path is not None:
+        raise OptionError("--plot draws one comparison, not --repetitions: compare one repetition's frames to draw it")
     if plot_path is not None:  # matplotlib is imported only when a figure is asked for
         from motionscope.figures import FORMATS, compare_figure, save_figure
 
@@ -423,6 +428,10 @@ def compare(
         raise OptionError(f"--parts {parts}: expected arms, legs or all")
     if output is not None and output.suffix.lower() != ".json":
         raise OptionError(f"-o {output}: expected a .json file")
+    if repetitions:
+        with protected_inputs(input_files(take, dict(load_options))):
+            print_repetitions(path, take, load_options, mirror, parts, as_json, output)
+        return
     with protected_inputs(input_files(take, dict(load_options))):
         result = run(load(path, **load_options), load(take, **load_options), mirror=mirror,
                      parts=cast(Literal["arms", "legs", "all"], parts))
@@ -450,6 +459,33 @@ def compare(
     for name, why in result.left_out.items():
         typer.echo(f"left out: {name} ({why})")
     typer.echo(f"score {result.score:.1f} / 100 (distance {result.distance:.3f}, tempo ratio {result.tempo_ratio:.2f})")
+
+
+def print_repetitions(
+    path: Path, take: Path, load_options: Mapping[str, Any], mirror: bool, parts: str, as_json: bool, output: Path | None
+) -> None:
+    """``compare --repetitions``: every occurrence of the reference in the take, as a table or JSON."""
+    from motionscope.comparison.repetitions import repetitions as find
+    from motionscope.comparison.repetitions import repetitions_dict, write_repetitions
+
+    found = find(load(path, **load_options), load(take, **load_options), mirror=mirror,
+                 parts=cast(Literal["arms", "legs", "all"], parts))
+    if output is not None:
+        write_repetitions(found, output)
+        typer.echo(f"wrote {output}", err=as_json)
+    if as_json:
+        typer.echo(json_text(repetitions_dict(found), indent=2))
+        return
+    if not found:
+        typer.echo(f"no repetition of {path.name} found in {take.name}")
+        return
+    table = Table(title=f"{len(found)} repetitions of {path.name} in {take.name}", title_justify="left")
+    for column in ("n", "start (s)", "end (s)", "duration (s)", "score"):
+        table.add_column(column, justify="right")
+    for n, repetition in enumerate(found, 1):
+        table.add_row(str(n), f"{repetition.start_s:.2f}", f"{repetition.end_s:.2f}", f"{repetition.duration_s:.2f}",
+                      f"{repetition.score:.1f}")
+    Console().print(table)
 
 
 @app.command()

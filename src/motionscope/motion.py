@@ -7,7 +7,7 @@ Z up, metres; the skeleton keeps the source's units and axes (``motionscope.skel
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Generic, Literal, TypeVar
 
@@ -134,3 +134,8 @@ class Motion:
     def position(self, role: str) -> np.ndarray:
         """``(F, 3)`` global positions (m) of the joint playing ``role``."""
         return self.positions[:, self.roles.index(role)]
+
+    def segment(self, start: int, stop: int) -> Motion:
+        """Frames ``start`` to ``stop - 1`` as a take of their own (same skeleton, roles, source
+        and height; its first frame at time 0)."""
+        return replace(self, channel_values=self.channel_values[start:stop], positions=self.positions[start:stop])

@@ -53,10 +53,7 @@ def compare(
     if parts not in GROUPS:
         raise OptionError(f"parts '{parts}': expected {', '.join(GROUPS)}")
     reference_motion, take_motion = (m if isinstance(m, Motion) else load(m) for m in (reference, take))
-    ref, learner = (_checked(motion, who) for motion, who in ((reference_motion, "reference"), (take_motion, "take")))
-    ref = ref.mirrored() if mirror else ref
-    learner = learner.resampled(ref.fps)
-    shared = [name for name in ref.directions if name in learner.directions]
+    ref, learner, shared = alignment_features(reference_motion, take_motion, mirror)
     left_out = {name: "a role it needs is missing" for name in (*ref.missing, *learner.missing) if name not in shared}
     path = align(_stacked(ref, shared), _stacked(learner, shared), ref.fps)
     ref_frames, take_frames = path.reference, path.take
@@ -110,6 +107,16 @@ def compare(
         reference_motion=reference_motion,
         take_motion=take_motion,
     )
+
+
+def alignment_features(reference: Motion, take: Motion, mirror: bool = False) -> tuple[BodyFeatures, BodyFeatures, list[str]]:
+    """Both takes' features as ``compare`` aligns them (each checked by ``_checked``; the
+    reference mirrored if asked, the take resampled to the reference's rate), and the parts
+    both have."""
+    ref, learner = (_checked(motion, who) for motion, who in ((reference, "reference"), (take, "take")))
+    ref = ref.mirrored() if mirror else ref
+    learner = learner.resampled(ref.fps)
+    return ref, learner, [name for name in ref.directions if name in learner.directions]
 
 
 def _checked(motion: Motion, who: str) -> BodyFeatures:

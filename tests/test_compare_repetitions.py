@@ -1,0 +1,208 @@
+"""motionscope.repetitions and ``compare --repetitions``: a real movement put into a take
+several times, with still pauses between, is found each time, and nothing else is."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import motionscope
+from motionscope.errors import OptionError
+from motionscope.motion import Motion
+from tests.command import motionscope as run_cli
+from tests.command import one_line_error
+
+WAVE = "bvh/bandai-2/dataset-2_wave-both-hands_elderly_002.bvh"
+WALK = "bvh/bandai-2/dataset-2_walk_normal_001.bvh"
+TOLERANCE_S = 0.2
+"""A repetition's start and end are found within this of where it was put."""
+
+
+def still(motion: Motion, frame: int, seconds: float) -> Motion:
+    """``seconds`` of ``motion``'s pose at ``frame``, held."""
+    count = int(round(seconds * motion.fps))
+    return dataclasses.replace(
+        motion,
+        positions=np.repeat(motion.positions[frame:frame + 1], count, axis=0),
+        channel_values=np.repeat(motion.channel_values[frame:frame + 1], count, axis=0),
+    )
+
+
+def played(motion: Motion, slower: float = 1.0, fps: float | None = None) -> Motion:
+    """``motion`` played ``slower`` times slower, sampled at ``fps`` (default its own):
+    positions interpolated linearly in time, channels those of the nearest frame."""
+    rate = motion.fps if fps is None else fps
+    count = int(round(motion.duration_s * slower * rate)) + 1
+    times = np.linspace(0.0, motion.n_frames - 1, count)
+    frames = np.arange(motion.n_frames)
+    flat = motion.positions.reshape(motion.n_frames, -1)
+    positions = np.column_stack([np.interp(times, frames, flat[:, k]) for k in range(flat.shape[1])])
+    return dataclasses.replace(
+        motion,
+        fps=rate,
+        positions=positions.reshape(count, *motion.positions.shape[1:]),
+        channel_values=motion.channel_values[np.rint(times).astype(int)],
+    )
+
+
+def routine(pieces: list[Motion], pause_s: float = 1.0) -> tuple[Motion, list[tuple[float, float]]]:
+    """The pieces one after the other, each after ``pause_s`` of its first pose, the last
+    followed by ``pause_s`` of its last pose; and each piece's ``(start_s, end_s)`` in it."""
+    parts, spans, frames = [], [], 0
+    for piece in pieces:
+        pause = still(piece, 0, pause_s)
+        parts += [pause, piece]
+        spans.append(((frames + pause.n_frames) / piece.fps, (frames + pause.n_frames + piece.n_frames - 1) / piece.fps))
+        frames += pause.n_frames + piece.n_frames
+    parts.append(still(pieces[-1], pieces[-1].n_frames - 1, pause_s))
+    joined = dataclasses.replace(
+        pieces[0],
+        positions=np.concatenate([p.positions for p in parts]),
+        channel_values=np.concatenate([p.channel_values for p in parts]),
+    )
+    return joined, spans
+
+
+@pytest.fixture(scope="module")
+def wave(data_dir: Path) -> Motion:
+    return motionscope.load(data_dir / WAVE)
+
+
+@pytest.fixture(scope="module")
+def walk(data_dir: Path) -> Motion:
+    return motionscope.load(data_dir / WALK)
+
+
+def assert_found_at(found, spans: list[tuple[float, float]]) -> None:
+    assert len(found) == len(spans), [(r.start_s, r.end_s) for r in found]
+    for repetition, (start_s, end_s) in zip(found, spans):
+        assert abs(repetition.start_s - start_s) <= TOLERANCE_S
+        assert abs(repetition.end_s - end_s) <= TOLERANCE_S
+
+
+def test_three_copies_with_pauses_are_three_repetitions(wave):
+    take, spans = routine([wave, wave, wave])
+    found = motionscope.repetitions(wave, take)
+    assert_found_at(found, spans)
+    for repetition in found:
+        assert repetition.score >= 99.0 and repetition.comparison.findings == []
+        assert repetition.distance <= 0.01
+        assert repetition.start_s == repetition.start_frame / take.fps
+        assert repetition.end_s == repetition.end_frame / take.fps
+        assert repetition.comparison.take_motion.n_frames == repetition.end_frame - repetition.start_frame + 1
+
+
+def test_a_repetition_done_slower_is_still_found(wave):
+    take, spans = routine([wave, played(wave, 1.3), wave])
+    found = motionscope.repetitions(wave, take)
+    assert_found_at(found, spans)
+    slow = found[1]
+    assert slow.comparison.tempo_ratio == pytest.approx(1.3, rel=0.05)
+    assert slow.score >= 98.0  # the same poses, only slower
+    assert slow.duration_s == pytest.approx(1.3 * wave.duration_s, abs=2 * TOLERANCE_S)
+
+
+def test_another_movement_between_them_is_not_counted(wave, walk):
+    take, spans = routine([wave, walk, wave, wave])
+    found = motionscope.repetitions(wave, take)
+    assert_found_at(found, [spans[0], spans[2], spans[3]])
+    walking = spans[1]
+    assert all(r.end_s < walking[0] or r.start_s > walking[1] for r in found)
+
+
+def test_a_take_without_the_movement_has_no_repetition(wave, walk):
+    take, _ = routine([walk, walk])
+    assert motionscope.repetitions(wave, take) == []
+
+
+def test_a_take_shorter_than_half_the_reference_has_no_repetition(wave):
+    assert motionscope.repetitions(wave, wave.segment(0, int(0.4 * wave.n_frames))) == []
+
+
+def test_a_take_against_itself_is_one_repetition_scoring_100(wave):
+    (found,) = motionscope.repetitions(wave, wave)
+    assert (found.start_frame, found.end_frame) == (0, wave.n_frames - 1)
+    assert found.score == 100.0 and found.distance == 0.0
+
+
+def test_frames_are_the_takes_own_at_another_rate(wave):
+    take, spans = routine([wave, wave, wave])
+    faster = played(take, fps=2.5 * take.fps)  # the same movement sampled at 75 fps
+    found = motionscope.repetitions(wave, faster)
+    assert_found_at(found, spans)
+    assert all(r.start_s == r.start_frame / faster.fps and r.end_s == r.end_frame / faster.fps for r in found)
+    assert all(r.score >= 99.0 for r in found)
+
+
+def test_repetitions_do_not_overlap_and_run_in_time_order(wave, walk):
+    take, _ = routine([wave, played(wave, 0.7), walk, wave])
+    found = motionscope.repetitions(wave, take)
+    assert len(found) == 3
+    for before, after in zip(found, found[1:]):
+        assert before.end_frame < after.start_frame
+
+
+def test_finding_repetitions_is_deterministic(wave, walk):
+    take, _ = routine([wave, played(wave, 1.3), walk, wave])
+    first, second = ([r.as_dict() for r in motionscope.repetitions(wave, take)] for _ in range(2))
+    assert json.dumps(first) == json.dumps(second)
+
+
+def test_unknown_parts_is_an_option_error(wave):
+    with pytest.raises(OptionError, match="arms, legs, all"):
+        motionscope.repetitions(wave, wave, parts="hands")
+
+
+@pytest.fixture(scope="module")
+def routine_path(wave, walk, tmp_path_factory) -> Path:
+    take, _ = routine([wave, walk, wave, wave])
+    path = tmp_path_factory.mktemp("routine") / "routine.bvh"
+    motionscope.save(take, path)
+    return path
+
+
+def test_the_command_prints_a_table_of_repetitions(data_dir, routine_path):
+    shown = run_cli("compare", data_dir / WAVE, routine_path, "--repetitions")
+    assert shown.returncode == 0, shown.stderr
+    assert shown.stdout.startswith("3 repetitions of")
+    lines = [line.replace("┃", "│") for line in shown.stdout.splitlines()]  # rich's header rule is heavier
+    cells = [[cell.strip() for cell in line.strip("│ ").split("│")] for line in lines if "│" in line]
+    assert cells[0] == ["n", "start (s)", "end (s)", "duration (s)", "score"]
+    found = motionscope.repetitions(motionscope.load(data_dir / WAVE), motionscope.load(routine_path))
+    assert cells[1:] == [
+        [str(n), f"{r.start_s:.2f}", f"{r.end_s:.2f}", f"{r.duration_s:.2f}", f"{r.score:.1f}"] for n, r in enumerate(found, 1)
+    ]
+
+
+def test_the_command_writes_and_prints_the_repetitions_as_json(data_dir, routine_path, tmp_path):
+    out = tmp_path / "reps.json"
+    shown = run_cli("compare", data_dir / WAVE, routine_path, "--repetitions", "--json", "-o", out)
+    assert shown.returncode == 0, shown.stderr
+    printed = json.loads(shown.stdout)
+    assert printed == json.loads(out.read_text())
+    assert len(printed["repetitions"]) == 3
+    for repetition in printed["repetitions"]:
+        assert {"start_frame", "end_frame", "start_s", "end_s", "distance", "score", "comparison"} <= set(repetition)
+        assert repetition["score"] == repetition["comparison"]["score"] >= 99.0
+    assert [r["start_frame"] for r in printed["repetitions"]] == sorted(r["start_frame"] for r in printed["repetitions"])
+
+
+def test_the_command_says_when_there_is_no_repetition(data_dir, tmp_path, walk):
+    take, _ = routine([walk, walk])
+    path = tmp_path / "walks.bvh"
+    motionscope.save(take, path)
+    shown = run_cli("compare", data_dir / WAVE, path, "--repetitions")
+    assert shown.returncode == 0, shown.stderr
+    assert shown.stdout.strip() == f"no repetition of {Path(WAVE).name} found in walks.bvh"
+    printed = run_cli("compare", data_dir / WAVE, path, "--repetitions", "--json")
+    assert json.loads(printed.stdout) == {"repetitions": []}
+
+
+def test_the_command_refuses_a_plot_of_repetitions(data_dir, tmp_path):
+    shown = run_cli("compare", data_dir / WAVE, data_dir / WAVE, "--repetitions", "--plot", tmp_path / "out.png")
+    assert "--plot draws one comparison" in one_line_error(shown)
+    assert not (tmp_path / "out.png").exists()
