@@ -152,6 +152,21 @@ def test_finding_repetitions_is_deterministic(wave, walk):
     assert json.dumps(first) == json.dumps(second)
 
 
+def test_the_starts_are_those_of_dtaidistances_best_paths(wave, walk):
+    from dtaidistance.subsequence.dtw import subsequence_alignment
+
+    from motionscope.comparison.align import STEP_PENALTY
+    from motionscope.comparison.repetitions import match_starts
+    from motionscope.comparison.run import _stacked, alignment_features
+
+    take, _ = routine([wave, walk, played(wave, 1.3)])
+    reference, features, shared = alignment_features(wave, take)
+    alignment = subsequence_alignment(_stacked(reference, shared), _stacked(features, shared), penalty=STEP_PENALTY, use_c=True)
+    ends = np.arange(0, features.n_frames, 7)
+    starts = match_starts(alignment.warping_paths(), alignment.settings.adj_penalty, ends)
+    assert starts.tolist() == [alignment.get_match(int(end)).segment[0] for end in ends]
+
+
 def test_unknown_parts_is_an_option_error(wave):
     with pytest.raises(OptionError, match="arms, legs, all"):
         motionscope.repetitions(wave, wave, parts="hands")
@@ -206,3 +221,43 @@ def test_the_command_refuses_a_plot_of_repetitions(data_dir, tmp_path):
     shown = run_cli("compare", data_dir / WAVE, data_dir / WAVE, "--repetitions", "--plot", tmp_path / "out.png")
     assert "--plot draws one comparison" in one_line_error(shown)
     assert not (tmp_path / "out.png").exists()
+
+
+EXERCISE_PAIRS = [("14_14", "14_20"), ("14_20", "14_14"), ("13_29", "13_31"), ("13_30", "13_29")]
+"""CMU exercise trials of one subject: (the reference's trial, the take's)."""
+
+
+def exercise(data_dir: Path, trial: str) -> tuple[Motion, np.ndarray]:
+    """A CMU exercise trial (AMC on subject 02's ASF, as the data's README says) and its
+    exercise label per frame (the labels are per 12 frames)."""
+    folder = data_dir / "asf_amc/cmu_exercise"
+    motion = motionscope.load(folder / f"amc/{trial}.amc", skeleton=data_dir / "asf_amc/cmu/02.asf")
+    steps = (folder / f"truelabels/{trial}.txt").read_text().split()
+    labels = np.array(steps)[np.minimum(np.arange(motion.n_frames) // 12, len(steps) - 1)]
+    return motion, labels
+
+
+def test_a_real_routine_is_cut_by_example(data_dir):
+    """Two seconds from the middle of each labelled exercise (of at least 4 s) of one trial,
+    searched in another trial of the same subject: every repetition found lies in the same
+    exercise, an exercise the take does not have is not found, and most that it has are."""
+    present = found_present = 0
+    for reference_trial, take_trial in EXERCISE_PAIRS:
+        reference, reference_labels = exercise(data_dir, reference_trial)
+        take, take_labels = exercise(data_dir, take_trial)
+        edges = np.flatnonzero(reference_labels[1:] != reference_labels[:-1]) + 1
+        for start, stop in zip(np.r_[0, edges], np.r_[edges, len(reference_labels)]):
+            if stop - start < 4 * reference.fps:
+                continue
+            middle = (start + stop) // 2
+            label = reference_labels[middle]
+            found = motionscope.repetitions(reference.segment(middle - int(reference.fps), middle + int(reference.fps)), take)
+            for repetition in found:
+                covered, counts = np.unique(take_labels[repetition.start_frame:repetition.end_frame + 1], return_counts=True)
+                assert covered[np.argmax(counts)] == label, (reference_trial, label, repetition.start_s)
+            if label in take_labels:
+                present += 1
+                found_present += bool(found)
+            else:
+                assert found == []
+    assert present == 12 and found_present >= 10  # measured: 10 of 12

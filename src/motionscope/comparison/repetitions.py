@@ -140,19 +140,38 @@ def matches(
     )
     # the matching function is sqrt(cost) / N; the distance is sqrt(cost / (N * vectors))
     distances = alignment.matching_function() * math.sqrt(len(query) / (query.shape[1] / 3))
+    ends = np.flatnonzero(distances <= cutoff)
+    ends = ends[np.argsort(distances[ends], kind="stable")]
+    starts = match_starts(alignment.warping_paths(), alignment.settings.adj_penalty, ends)
     taken = np.zeros(len(series), dtype=bool)
     kept: list[tuple[int, int, float]] = []
-    for end in np.argsort(distances, kind="stable"):
-        if distances[end] > cutoff:
-            break
-        if taken[end]:
+    for start, end in zip(starts.tolist(), ends.tolist()):
+        if taken[start:end + 1].any() or not lasting_s[0] <= (end - start) / fps <= lasting_s[1]:
             continue
-        start, last = alignment.get_match(int(end)).segment
-        if taken[start:last + 1].any() or not lasting_s[0] <= (last - start) / fps <= lasting_s[1]:
-            continue
-        taken[start:last + 1] = True
-        kept.append((int(start), int(last), float(distances[end])))
+        taken[start:end + 1] = True
+        kept.append((start, end, float(distances[end])))
     return kept
+
+
+def match_starts(paths: np.ndarray, penalty: float, ends: np.ndarray) -> np.ndarray:
+    """``(K,)`` the series frame where the least-cost match ending at each of ``ends`` starts.
+
+    ``paths`` ``(N + 1, M + 1)`` is the subsequence alignment's cumulative cost (its first row
+    free, squared costs), ``penalty`` the cost of a step off the diagonal there. All the paths
+    are traced back at once with dtaidistance's ``best_path`` rule (the least of the diagonal,
+    the step up and the step left, the first on ties) until they pass the first query frame.
+    """
+    row = np.full(len(ends), paths.shape[0] - 1)
+    column = np.asarray(ends, dtype=np.intp) + 1
+    tracing = np.flatnonzero(row > 0)
+    while len(tracing):
+        i, j = row[tracing], column[tracing]
+        steps = np.stack([paths[i - 1, j - 1], paths[i - 1, j] + penalty, paths[i, j - 1] + penalty])
+        choice = np.argmin(steps, axis=0)
+        row[tracing] = i - (choice != 2)
+        column[tracing] = j - (choice != 1)
+        tracing = tracing[(row[tracing] > 0) & (column[tracing] > 0)]
+    return column
 
 
 def repetitions_dict(found: list[Repetition]) -> dict:
