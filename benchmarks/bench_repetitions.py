@@ -12,8 +12,8 @@
 2. **CMU exercise, cut by example.** Two seconds from the middle of each labelled exercise of at
    least 4 s of one trial, searched in another trial of the same subject (the test's setup):
    the repetitions found, how many lie in the same exercise, and how many exercises found.
-3. **Speed.** A Bandai take (8 s, 30 fps) 8, 75 and 225 times with 1 s of still pose between
-   (1, 10 and 30 minutes): ``repetitions`` including each repetition's ``compare``, one run.
+3. **Speed.** A Bandai take (8 s, 30 fps) 8, 75 and 225 times, each after 1 s of its first
+   pose (1, 11 and 34 minutes): ``repetitions`` including each repetition's ``compare``, one run.
 
 Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
 

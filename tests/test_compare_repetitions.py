@@ -152,6 +152,23 @@ def test_finding_repetitions_is_deterministic(wave, walk):
     assert json.dumps(first) == json.dumps(second)
 
 
+def test_mirror_finds_the_other_sides_repetitions(data_dir):
+    """A raise of the left hand against three of the right (another recording of the same
+    performer): mirrored, they are found where they are (distance 0.44 measured, as their
+    ``compare``); not mirrored, the nearest matches are further off (0.51) and elsewhere."""
+    left = motionscope.load(data_dir / "bvh/bandai-2/dataset-2_raise-up-left-hand_elderly_001.bvh")
+    right = motionscope.load(data_dir / "bvh/bandai-2/dataset-2_raise-up-right-hand_elderly_001.bvh")
+    take, spans = routine([right, right, right])
+    mirrored = motionscope.repetitions(left, take, mirror=True, cutoff=0.5)
+    assert len(mirrored) == 3
+    for repetition, (start_s, end_s) in zip(mirrored, spans):
+        assert start_s <= (repetition.start_s + repetition.end_s) / 2 <= end_s
+        assert repetition.duration_s >= 0.8 * (end_s - start_s)
+        assert repetition.comparison.mirror
+        assert repetition.distance == pytest.approx(motionscope.compare(left, right, mirror=True).distance, abs=0.05)
+    assert motionscope.repetitions(left, take, cutoff=0.5) == []
+
+
 def test_the_starts_are_those_of_dtaidistances_best_paths(wave, walk):
     from dtaidistance.subsequence.dtw import subsequence_alignment
 
