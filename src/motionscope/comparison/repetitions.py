@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -28,6 +29,7 @@ from motionscope.errors import OptionError
 from motionscope.io import load
 from motionscope.io.atomic import atomic_output
 from motionscope.io.jsontext import json_text
+from motionscope.io.table import write_table
 from motionscope.motion import Motion
 
 SEARCH_FPS = 30.0
@@ -39,6 +41,8 @@ LONGEST = 2.0
 """... and at most this multiple of it (up to 2x slower)."""
 CUTOFF = 0.35
 """A match whose distance (see ``Repetition``) is above this is not a repetition."""
+CSV_COLUMNS = ("start_frame", "end_frame", "start_s", "end_s", "distance", "score")
+"""The columns of ``write_repetitions``' CSV, one row per repetition."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -180,6 +184,18 @@ def repetitions_dict(found: list[Repetition]) -> dict:
 
 
 def write_repetitions(found: list[Repetition], path: str | os.PathLike[str]) -> None:
-    """Write ``repetitions_dict(found)`` as strict JSON, atomically."""
-    with atomic_output(path) as out:
-        out.write(json_text(repetitions_dict(found), indent=2) + "\n")
+    """Write ``.json`` (``repetitions_dict(found)``, strict JSON) or ``.csv`` (one row per
+    repetition: ``CSV_COLUMNS``), atomically.
+
+    Raises:
+        OptionError: another suffix.
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix == ".csv":
+        rows = np.array([[getattr(repetition, name) for name in CSV_COLUMNS] for repetition in found], dtype=np.float64)
+        write_table(path, list(CSV_COLUMNS), rows.reshape(len(found), len(CSV_COLUMNS)), integers=("start_frame", "end_frame"))
+    elif suffix == ".json":
+        with atomic_output(path) as out:
+            out.write(json_text(repetitions_dict(found), indent=2) + "\n")
+    else:
+        raise OptionError(f"{path}: expected repetitions ending in .json or .csv")
