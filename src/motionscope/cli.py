@@ -446,6 +446,9 @@ def compare(
         typer.Option("--reference", metavar="MORE", help="Another correct take of the movement, read with the same options "
                      "(repeatable): a difference inside the references' spread is no finding."),
     ] = None,
+    repetitions: Annotated[
+        bool, typer.Option("--repetitions", help="List every occurrence of the reference in the take: start, end, score.")
+    ] = False,
     load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
     """Compare a learner's take with an instructor's: findings, per-part table, score (docs/compare.md).
@@ -458,6 +461,8 @@ def compare(
     """
     from motionscope.comparison.run import compare as run
 
+    if repetitions and plot_path is not None:
+        raise OptionError("--plot draws one comparison, not --repetitions: compare one repetition's frames to draw it")
     if plot_path is not None:  # matplotlib is imported only when a figure is asked for
         from motionscope.figures import FORMATS, compare_figure, save_figure
 
@@ -467,6 +472,12 @@ def compare(
         raise OptionError(f"--parts {parts}: expected arms, legs or all")
     if output is not None and output.suffix.lower() not in (".json", ".csv"):
         raise OptionError(f"-o {output}: expected a .json or .csv file")
+    if repetitions:
+        if more_references:
+            raise OptionError("--repetitions searches for one reference: not with --reference")
+        print_repetitions(_load_side("reference", path, load_options["reference"]), _load_side("take", take, load_options["take"]),
+                          mirror, parts, as_json, output)
+        return
     extra = more_references or []
     with protected_inputs([file for given in extra for file in input_files(given, dict(load_options["reference"]))]):
         references = [_load_side("reference", file, load_options["reference"]) for file in (path, *extra)]
@@ -539,6 +550,32 @@ def print_comparison(result: Comparison, reference: Motion, take: Motion, consol
 def _name(motion: Motion) -> str:
     """A take as the output names it: its file's name."""
     return Path(motion.source.path).name if motion.source.path else "the motion"
+
+
+def print_repetitions(
+    reference: Motion, take: Motion, mirror: bool, parts: str, as_json: bool, output: Path | None
+) -> None:
+    """``compare --repetitions``: every occurrence of the reference in the take, as a table or JSON."""
+    from motionscope.comparison.repetitions import repetitions as find
+    from motionscope.comparison.repetitions import repetitions_dict, write_repetitions
+
+    found = find(reference, take, mirror=mirror, parts=cast(Literal["arms", "legs", "all"], parts))
+    if output is not None:
+        write_repetitions(found, output)
+        typer.echo(f"wrote {output}", err=as_json)
+    if as_json:
+        typer.echo(json_text(repetitions_dict(found), indent=2))
+        return
+    if not found:
+        typer.echo(f"no repetition of {_name(reference)} found in {_name(take)}")
+        return
+    table = Table(title=f"{len(found)} repetitions of {_name(reference)} in {_name(take)}", title_justify="left")
+    for column in ("n", "start (s)", "end (s)", "duration (s)", "score"):
+        table.add_column(column, justify="right")
+    for n, repetition in enumerate(found, 1):
+        table.add_row(str(n), f"{repetition.start_s:.2f}", f"{repetition.end_s:.2f}", f"{repetition.duration_s:.2f}",
+                      f"{repetition.score:.1f}")
+    Console().print(table)
 
 
 @app.command()

@@ -65,12 +65,10 @@ def compare(
     if not references:
         raise OptionError("compare needs at least one reference")
     reference_motion, *other_motions, take_motion = (m if isinstance(m, Motion) else load(m) for m in (*references, take))
-    ref, learner = (_checked(motion, who) for motion, who in ((reference_motion, "reference"), (take_motion, "take")))
+    ref, learner, shared = alignment_features(reference_motion, take_motion, mirror)
     others = [_checked(motion, f"reference {k}") for k, motion in enumerate(other_motions, start=2)]
-    ref = ref.mirrored() if mirror else ref
     others = [(other.mirrored() if mirror else other).resampled(ref.fps) for other in others]
-    learner = learner.resampled(ref.fps)
-    shared = [name for name in ref.directions if all(name in f.directions for f in (learner, *others))]
+    shared = [name for name in shared if all(name in f.directions for f in others)]
     left_out = _left_out(ref, learner, others)
     path = align(_stacked(ref, shared), _stacked(learner, shared), ref.fps)
     spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared)) if others else None
@@ -141,6 +139,16 @@ def compare(
         reference_motion=reference_motion,
         take_motion=take_motion,
     )
+
+
+def alignment_features(reference: Motion, take: Motion, mirror: bool = False) -> tuple[BodyFeatures, BodyFeatures, list[str]]:
+    """Both takes' features as ``compare`` aligns them (each checked by ``_checked``; the
+    reference mirrored if asked, the take resampled to the reference's rate), and the parts
+    both have."""
+    ref, learner = (_checked(motion, who) for motion, who in ((reference, "reference"), (take, "take")))
+    ref = ref.mirrored() if mirror else ref
+    learner = learner.resampled(ref.fps)
+    return ref, learner, [name for name in ref.directions if name in learner.directions]
 
 
 def _checked(motion: Motion, who: str) -> BodyFeatures:
