@@ -3,6 +3,7 @@ several times, with still pauses between, is found each time, and nothing else i
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 import json
 from pathlib import Path
@@ -234,10 +235,23 @@ def test_the_command_says_when_there_is_no_repetition(data_dir, tmp_path, walk):
     assert json.loads(printed.stdout) == {"repetitions": []}
 
 
-def test_the_command_refuses_a_plot_of_repetitions(data_dir, tmp_path):
+def test_the_command_writes_the_repetitions_as_csv(data_dir, routine_path, tmp_path):
+    out = tmp_path / "reps.csv"
+    shown = run_cli("compare", data_dir / WAVE, routine_path, "--repetitions", "-o", out)
+    assert shown.returncode == 0, shown.stderr
+    rows = list(csv.DictReader(out.read_text().splitlines()))
+    found = motionscope.repetitions(motionscope.load(data_dir / WAVE), motionscope.load(routine_path))
+    assert [(int(r["start_frame"]), int(r["end_frame"])) for r in rows] == [(f.start_frame, f.end_frame) for f in found]
+    assert [float(r["score"]) for r in rows] == pytest.approx([f.score for f in found], abs=1e-6)
+    assert list(rows[0]) == ["start_frame", "end_frame", "start_s", "end_s", "distance", "score"]
+
+
+def test_the_command_refuses_a_plot_or_more_references_with_repetitions(data_dir, tmp_path):
     shown = run_cli("compare", data_dir / WAVE, data_dir / WAVE, "--repetitions", "--plot", tmp_path / "out.png")
     assert "--plot draws one comparison" in one_line_error(shown)
     assert not (tmp_path / "out.png").exists()
+    shown = run_cli("compare", data_dir / WAVE, data_dir / WAVE, "--repetitions", "--reference", data_dir / WAVE)
+    assert "--repetitions searches for one reference" in one_line_error(shown)
 
 
 EXERCISE_PAIRS = [("14_14", "14_20"), ("14_20", "14_14"), ("13_29", "13_31"), ("13_30", "13_29")]
