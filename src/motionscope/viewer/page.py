@@ -75,9 +75,16 @@ def script_order(headers: list[ScriptHeader]) -> list[ScriptHeader]:
     return ordered
 
 
-def scripts() -> list[ScriptHeader]:
-    """The page's scripts (every ``assets/*.js``), in the order their headers require."""
-    names = sorted(entry.name for entry in ASSETS.iterdir() if entry.name.endswith(".js"))
+PAGES = {"viewer": ("viewer.html", "app.js"), "comparison": ("compare.html", "compare.js")}
+"""Page kind -> (its template, its entry script): the script that builds that page. Every other
+``assets/*.js`` is shared by the pages."""
+
+
+def scripts(kind: str = "viewer") -> list[ScriptHeader]:
+    """The scripts of the ``kind`` page (the shared ``assets/*.js`` and its entry, not the other
+    pages' entries), in the order their headers require."""
+    others = {entry for page, (_, entry) in PAGES.items() if page != kind}
+    names = sorted(entry.name for entry in ASSETS.iterdir() if entry.name.endswith(".js") and entry.name not in others)
     return script_order([script_header(name, _asset(name)) for name in names])
 
 
@@ -92,9 +99,10 @@ def _script_safe_json(payload: dict) -> str:
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
-def viewer_html(payload: dict) -> str:
-    """The page for ``payload`` (see ``payload.viewer_payload``)."""
-    script = "\n".join(f"// ---- {header.name}\n{_asset(header.name)}" for header in scripts())
+def viewer_html(payload: dict, kind: str = "viewer") -> str:
+    """The ``kind`` page (``PAGES``) for ``payload`` (``payload.viewer_payload``, or
+    ``comparison.comparison_payload`` for ``"comparison"``)."""
+    script = "\n".join(f"// ---- {header.name}\n{_asset(header.name)}" for header in scripts(kind))
     if "</script" in script.lower():
         raise AssertionError("a viewer script contains '</script'")  # would end the element early
     parts = {
@@ -104,4 +112,4 @@ def viewer_html(payload: dict) -> str:
         "script": f'"use strict";\n(() => {{\n{script}\n}})();',
     }
     # One pass over the template: a part holding "{{...}}" (a file named so) stays as it is.
-    return re.sub(r"\{\{(title|style|payload|script)\}\}", lambda match: parts[match.group(1)], _asset("viewer.html"))
+    return re.sub(r"\{\{(title|style|payload|script)\}\}", lambda match: parts[match.group(1)], _asset(PAGES[kind][0]))

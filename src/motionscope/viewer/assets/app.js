@@ -1,24 +1,14 @@
 // The page: the header, the controls and keyboard, every panel drawn for the current frame,
 // and window.motionscope for scripts and tests.
-// provides: take, $, colours, facing, fact, signed, fillHeader, camera, frontal, figureScreen,
-//   player, timeline, strip, homeView, render, bold, readout, keyframeFrom, loopSegment,
-//   setFacing, stepSpeed, ownKey, onKey, wire
-// uses: FrontalPlot, KeyframeStrip, OrbitCamera, Player, SPEEDS, TRAIL_S, Timeline,
-//   attachOrbitControls, drawFigure, drawSphere, fitCanvas, framingDistance, jointAt, loadTake,
-//   nearestJoint, readColours, vectorAt
+// provides: take, colours, facing, fillHeader, camera, frontal, figureScreen, player, timeline,
+//   strip, homeView, render, keyframeFrom, loopSegment, setFacing, onKey, wire
+// uses: $, FrontalPlot, KeyframeStrip, OrbitCamera, Player, TRAIL_S, Timeline,
+//   attachOrbitControls, bold, drawFigure, drawSphere, fact, fitCanvas, framingDistance, jointAt,
+//   keyHandler, loadTake, nearestJoint, playerKeys, readColours, readout, signed, vectorAt
 
 const take = loadTake(JSON.parse(document.getElementById("motionscope-data").textContent));
-const $ = (id) => document.getElementById(id);
 let colours = readColours();
 let facing = false;
-
-function fact(list, name, value) {
-  const item = document.createElement("div"), term = document.createElement("dt"), detail = document.createElement("dd");
-  term.textContent = name; detail.textContent = value;
-  item.append(term, detail); list.append(item);
-}
-
-const signed = (value, digits) => `${value >= 0 ? "+" : "−"}${Math.abs(value).toFixed(digits)}`;
 
 function fillHeader() {
   $("file-name").textContent = take.name;
@@ -96,18 +86,6 @@ function render() {
   $("speed").value = String(player.speed);
 }
 
-function bold(text) {
-  const element = document.createElement("b");
-  element.textContent = text;
-  return element;
-}
-
-function readout(label, value) {
-  const fragment = document.createDocumentFragment();
-  fragment.append(label, bold(value));
-  return fragment;
-}
-
 /** The keyframe after (direction +1) or before (-1) the current frame. */
 function keyframeFrom(direction) {
   const frames = take.keyframes.map((k) => k.frame);
@@ -138,40 +116,13 @@ function setFacing(value) {
   render();
 }
 
-function stepSpeed(direction) {
-  const next = SPEEDS[SPEEDS.indexOf(player.speed) + direction];
-  if (next !== undefined) player.setSpeed(next);
-}
-
-/** Whether `key` on the focused `target` is its own (a button's Space, a menu's arrows). */
-function ownKey(target, key) {
-  if (target instanceof HTMLSelectElement) return true;
-  const pressable = target instanceof HTMLButtonElement || target instanceof HTMLInputElement || target instanceof HTMLElement && target.tagName === "SUMMARY";
-  return pressable && (key === " " || key === "Enter");
-}
-
-function onKey(event) {
-  const altGr = event.ctrlKey && event.altKey;  // how Windows reports AltGr, which types [ ] on many layouts
-  if (ownKey(event.target, event.key) || event.metaKey || ((event.ctrlKey || event.altKey) && !altGr)) return;
-  const second = Math.max(1, Math.round(take.fps));
-  const actions = {
-    " ": () => player.toggle(),
-    ArrowRight: () => player.step(event.shiftKey ? second : 1),
-    ArrowLeft: () => player.step(event.shiftKey ? -second : -1),
-    Home: () => player.seek(0),
-    End: () => player.seek(take.frames - 1),
-    "]": () => keyframeFrom(1), PageDown: () => keyframeFrom(1),
-    "[": () => keyframeFrom(-1), PageUp: () => keyframeFrom(-1),
-    l: loopSegment, L: loopSegment,
-    Escape: () => player.setLoop(null),
-    f: () => setFacing(!facing), F: () => setFacing(!facing),
-    "-": () => stepSpeed(-1), "+": () => stepSpeed(1), "=": () => stepSpeed(1),
-  };
-  const action = actions[event.key];
-  if (!action) return;
-  event.preventDefault();
-  action();
-}
+const onKey = keyHandler((event) => ({
+  ...playerKeys(event, player),
+  "]": () => keyframeFrom(1), PageDown: () => keyframeFrom(1),
+  "[": () => keyframeFrom(-1), PageUp: () => keyframeFrom(-1),
+  l: loopSegment, L: loopSegment,
+  f: () => setFacing(!facing), F: () => setFacing(!facing),
+}));
 
 function wire() {
   $("play").addEventListener("click", () => player.toggle());

@@ -1,7 +1,7 @@
 // The 3-D view: the stick figure on a floor grid, the hands' pointing directions (red right,
 // green left) and the body front (blue), seen through the orbit camera.
-// provides: GRID_STEP_M, GRID_HALF_M, SHADOW_WIDTH_PX, SHADOW_BLUR_PX, ARROW_HEIGHTS, figureSpan,
-//   figureTarget, framingDistance, drawFloor, drawFigure, nearestJoint
+// provides: GRID_STEP_M, GRID_HALF_M, SHADOW_WIDTH_PX, SHADOW_BLUR_PX, ARROW_HEIGHTS, GHOST_ALPHA,
+//   figureSpan, figureTarget, framingDistance, drawFloor, drawBody, drawFigure, nearestJoint
 // uses: drawArrow, jointAt, vectorAt
 
 const GRID_STEP_M = 0.5;
@@ -10,6 +10,7 @@ const SHADOW_WIDTH_PX = 9;
 const SHADOW_BLUR_PX = 3;
 
 const ARROW_HEIGHTS = 0.28;  // the direction arrows' length, in body heights
+const GHOST_ALPHA = 0.28;  // the opacity of a body drawn beneath another (the instructor's)
 
 /** Metres from the floor to the highest a joint or an arrow's tip reaches in the take. */
 function figureSpan(take) {
@@ -49,15 +50,10 @@ function drawFloor(ctx, project, centre, floorZ, colours) {
   ctx.stroke();
 }
 
-/** Draw frame f; returns the joints' screen points [x, y, depth] (or null) for hit-testing. */
-function drawFigure({ ctx, width, height, take, frame, faced, camera, colours }) {
-  const positions = faced ? take.positions.faced : take.positions.world;
-  const directions = faced ? take.directions.faced : take.directions.world;
-  const target = figureTarget(take, positions, frame);
-  const project = camera.projector(width, height, target);
-  ctx.clearRect(0, 0, width, height);
-  drawFloor(ctx, project, target, take.floorZ, colours);
-
+/** The body at `frame` seen through `project`: its shadow on the floor, its bones (each in
+ * `boneColours[b]` if given and set, else the theme's bone colour) and its head; returns the
+ * joints' screen points. */
+function drawBody(ctx, project, take, positions, frame, colours, boneColours = null) {
   const screen = [];
   for (let j = 0; j < take.joints; j++) screen.push(project(jointAt(positions, take.joints, frame, j)));
   // The shadow on the floor, then the bones. The shadow is a soft, faint smudge (wide, blurred,
@@ -73,19 +69,47 @@ function drawFigure({ ctx, width, height, take, frame, faced, camera, colours })
   }
   ctx.stroke();
   ctx.restore();
-  ctx.strokeStyle = colours.bone; ctx.lineWidth = 3.5; ctx.lineCap = "round";
-  ctx.beginPath();
-  for (const [parent, child] of take.bones) {
-    const a = screen[parent], b = screen[child];
-    if (a && b) { ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); }
+  ctx.lineWidth = 3.5; ctx.lineCap = "round";
+  const stroke = (colour, only) => {
+    ctx.strokeStyle = colour;
+    ctx.beginPath();
+    take.bones.forEach(([parent, child], b) => {
+      const a = screen[parent], c = screen[child];
+      if (a && c && only(b)) { ctx.moveTo(a[0], a[1]); ctx.lineTo(c[0], c[1]); }
+    });
+    ctx.stroke();
+  };
+  stroke(colours.bone, (b) => !(boneColours && boneColours[b]));
+  if (boneColours) {
+    ctx.lineWidth = 5;
+    for (const colour of new Set(boneColours.filter(Boolean))) stroke(colour, (b) => boneColours[b] === colour);
   }
-  ctx.stroke();
   const head = screen[take.roles.head];
   if (head) {
     ctx.fillStyle = colours.bone;
     ctx.beginPath(); ctx.arc(head[0], head[1], Math.max(3, project.focal * 0.05 * take.heightM / head[2]), 0, 2 * Math.PI); ctx.fill();
   }
+  return screen;
+}
 
+/** Draw frame f; returns the joints' screen points [x, y, depth] (or null) for hit-testing.
+ * `ghost` ({take, frame}): another body drawn faintly beneath, through the same camera;
+ * `boneColours`: as drawBody's; `arrows`: the hands' directions and the body front. */
+function drawFigure({ ctx, width, height, take, frame, faced, camera, colours, ghost = null, boneColours = null, arrows = true }) {
+  const positions = faced ? take.positions.faced : take.positions.world;
+  const directions = faced ? take.directions.faced : take.directions.world;
+  const target = figureTarget(take, positions, frame);
+  const project = camera.projector(width, height, target);
+  ctx.clearRect(0, 0, width, height);
+  drawFloor(ctx, project, target, take.floorZ, colours);
+  if (ghost) {
+    ctx.save();
+    ctx.globalAlpha = GHOST_ALPHA;
+    drawBody(ctx, project, ghost.take, faced ? ghost.take.positions.faced : ghost.take.positions.world, ghost.frame, colours);
+    ctx.restore();
+  }
+  const screen = drawBody(ctx, project, take, positions, frame, colours, boneColours);
+  if (!arrows) return screen;
   const length = ARROW_HEIGHTS * take.heightM;
   const arrow = (from, vector, colour) => {
     const a = project(from);

@@ -51,6 +51,12 @@ class Player {
     this.render();
   }
 
+  /** The next speed of SPEEDS up (direction +1) or down (-1), if there is one. */
+  stepSpeed(direction) {
+    const next = SPEEDS[SPEEDS.indexOf(this.speed) + direction];
+    if (next !== undefined) this.setSpeed(next);
+  }
+
   /** Loop frames start..end (inclusive), or null for none. */
   setLoop(span) {
     if (span === null) { this.loop = null; this.render(); return; }

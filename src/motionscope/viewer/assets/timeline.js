@@ -1,15 +1,51 @@
 // The timeline: the pose speed curve (deg/s) with the keyframes marked, the playhead and the
 // loop. Click or drag to seek; shift-drag to loop a span; the markers are buttons that seek
 // to their keyframe.
-// provides: KIND_SYMBOL, TIMELINE_MARGIN, Timeline, CurrentMark
+// provides: KIND_SYMBOL, TIMELINE_MARGIN, frameX, frameAtX, attachScrubbing, Timeline, CurrentMark
 // uses:
 
 const KIND_SYMBOL = { static: "▼", action: "▲", shape: "•" };
 const TIMELINE_MARGIN = { left: 46, right: 12, top: 18, bottom: 18 };
 
+/** The x (CSS px) of `frame` of a take of `frames` frames on a plot `width` wide inside `margin`. */
+function frameX(frames, frame, width, margin) {
+  const plot = width - margin.left - margin.right;
+  return margin.left + (frames > 1 ? (plot * frame) / (frames - 1) : 0);
+}
+
+/** The frame under `clientX` on `canvas` (the inverse of frameX), clamped to the take. */
+function frameAtX(frames, canvas, clientX, margin) {
+  const box = canvas.getBoundingClientRect();
+  const plot = box.width - margin.left - margin.right;
+  const t = (clientX - box.left - margin.left) / plot;
+  return Math.max(0, Math.min(frames - 1, Math.round(t * (frames - 1))));
+}
+
+/** Click or drag on `canvas` seeks `player` to `frameAt(clientX)`; shift-drag loops the span. */
+function attachScrubbing(canvas, frameAt, player) {
+  let drag = null;  // {loopFrom} when shift-dragging a loop, {} when seeking
+  canvas.addEventListener("pointerdown", (event) => {
+    canvas.setPointerCapture(event.pointerId);
+    const frame = frameAt(event.clientX);
+    drag = event.shiftKey ? { loopFrom: frame } : {};
+    if (drag.loopFrom === undefined) player.seek(frame);
+  });
+  canvas.addEventListener("pointermove", (event) => {
+    if (!drag) return;
+    const frame = frameAt(event.clientX);
+    if (drag.loopFrom === undefined) player.seek(frame);
+    else if (frame !== drag.loopFrom) player.setLoop([Math.min(frame, drag.loopFrom), Math.max(frame, drag.loopFrom)]);
+  });
+  const end = () => { drag = null; };
+  canvas.addEventListener("pointerup", end);
+  canvas.addEventListener("pointercancel", end);
+}
+
 class Timeline {
-  constructor(take, canvas, markers, player) {
-    this.take = take; this.canvas = canvas; this.player = player; this.cache = null;
+  /** `player`: what seeks and loops, in `take`'s frames (seek, setLoop, loop); `margin`: the
+   * plot's, in CSS px. */
+  constructor(take, canvas, markers, player, margin = TIMELINE_MARGIN) {
+    this.take = take; this.canvas = canvas; this.player = player; this.cache = null; this.margin = margin;
     const sorted = Array.from(take.poseSpeed).sort((a, b) => a - b);
     this.top = Math.max(1, 1.1 * (sorted[Math.floor(0.995 * (sorted.length - 1))] || 1));
     this.markers = take.keyframes.map(({ frame, kind }) => {
@@ -26,41 +62,14 @@ class Timeline {
       return button;
     });
     this.mark = new CurrentMark(this.markers);
-    markers.style.left = `${TIMELINE_MARGIN.left}px`;
-    markers.style.right = `${TIMELINE_MARGIN.right}px`;
+    markers.style.left = `${this.margin.left}px`;
+    markers.style.right = `${this.margin.right}px`;
     this.attach();
   }
 
-  xOf(frame, width) {
-    const plot = width - TIMELINE_MARGIN.left - TIMELINE_MARGIN.right;
-    return TIMELINE_MARGIN.left + (this.take.frames > 1 ? (plot * frame) / (this.take.frames - 1) : 0);
-  }
+  xOf(frame, width) { return frameX(this.take.frames, frame, width, this.margin); }
 
-  frameAt(clientX) {
-    const box = this.canvas.getBoundingClientRect();
-    const plot = box.width - TIMELINE_MARGIN.left - TIMELINE_MARGIN.right;
-    const t = (clientX - box.left - TIMELINE_MARGIN.left) / plot;
-    return Math.max(0, Math.min(this.take.frames - 1, Math.round(t * (this.take.frames - 1))));
-  }
-
-  attach() {
-    let drag = null;  // {loopFrom} when shift-dragging a loop, {} when seeking
-    this.canvas.addEventListener("pointerdown", (event) => {
-      this.canvas.setPointerCapture(event.pointerId);
-      const frame = this.frameAt(event.clientX);
-      drag = event.shiftKey ? { loopFrom: frame } : {};
-      if (drag.loopFrom === undefined) this.player.seek(frame);
-    });
-    this.canvas.addEventListener("pointermove", (event) => {
-      if (!drag) return;
-      const frame = this.frameAt(event.clientX);
-      if (drag.loopFrom === undefined) this.player.seek(frame);
-      else if (frame !== drag.loopFrom) this.player.setLoop([Math.min(frame, drag.loopFrom), Math.max(frame, drag.loopFrom)]);
-    });
-    const end = () => { drag = null; };
-    this.canvas.addEventListener("pointerup", end);
-    this.canvas.addEventListener("pointercancel", end);
-  }
+  attach() { attachScrubbing(this.canvas, (x) => frameAtX(this.take.frames, this.canvas, x, this.margin), this.player); }
 
   background(width, height, colours) {
     const key = `${width}x${height}x${window.devicePixelRatio}x${colours.fg}`;
@@ -69,10 +78,10 @@ class Timeline {
     canvas.width = Math.round(width * ratio); canvas.height = Math.round(height * ratio);
     const ctx = canvas.getContext("2d");
     ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
-    const { top, bottom, left } = TIMELINE_MARGIN, take = this.take;
+    const { top, bottom, left } = this.margin, take = this.take;
     const yOf = (value) => height - bottom - (Math.min(value, this.top) / this.top) * (height - top - bottom);
     ctx.font = "10px system-ui, sans-serif"; ctx.fillStyle = colours.muted; ctx.strokeStyle = colours.grid; ctx.lineWidth = 1;
-    const plot = width - left - TIMELINE_MARGIN.right;
+    const plot = width - left - this.margin.right;
     const step = [0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 30, 60, 120, 300, 600].find((s) => (s * take.fps * plot) / Math.max(1, take.frames - 1) >= 64) || 600;
     ctx.textAlign = "center";
     for (let t = 0; t <= take.durationS + 1e-9; t += step) {
@@ -84,7 +93,7 @@ class Timeline {
     ctx.textAlign = "right";
     for (let v = 0; v <= this.top; v += valueStep) {
       const y = yOf(v);
-      ctx.beginPath(); ctx.moveTo(left, y); ctx.lineTo(width - TIMELINE_MARGIN.right, y); ctx.stroke();
+      ctx.beginPath(); ctx.moveTo(left, y); ctx.lineTo(width - this.margin.right, y); ctx.stroke();
       ctx.fillText(`${v}`, left - 4, y + 3);
     }
     ctx.save(); ctx.translate(10, height - bottom); ctx.rotate(-Math.PI / 2); ctx.textAlign = "left";
@@ -124,12 +133,12 @@ class Timeline {
     if (loop) {
       ctx.fillStyle = colours.loop;
       const a = this.xOf(loop[0], width), b = this.xOf(loop[1], width);
-      ctx.fillRect(a, TIMELINE_MARGIN.top, Math.max(2, b - a), height - TIMELINE_MARGIN.top - TIMELINE_MARGIN.bottom);
+      ctx.fillRect(a, this.margin.top, Math.max(2, b - a), height - this.margin.top - this.margin.bottom);
     }
     ctx.drawImage(this.background(width, height, colours), 0, 0, width, height);
     const x = this.xOf(frame, width);
     ctx.strokeStyle = colours.fg; ctx.lineWidth = 2;
-    ctx.beginPath(); ctx.moveTo(x, TIMELINE_MARGIN.top - 2); ctx.lineTo(x, height - TIMELINE_MARGIN.bottom); ctx.stroke();
+    ctx.beginPath(); ctx.moveTo(x, this.margin.top - 2); ctx.lineTo(x, height - this.margin.bottom); ctx.stroke();
   }
 
 }
