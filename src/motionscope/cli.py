@@ -439,6 +439,10 @@ def compare(
         Path | None, typer.Option("-o", "--output", help="Write OUT.json (as --json) or OUT.csv (one row per matched pair).")
     ] = None,
     plot_path: Annotated[Path | None, typer.Option("--plot", help="Draw the comparison to OUT.png, .svg or .pdf.")] = None,
+    html_path: Annotated[
+        Path | None, typer.Option("--html", help="Write the comparison page OUT.html: both figures in step, the findings to click.")
+    ] = None,
+    open_page: Annotated[bool, typer.Option("--open", help="Open the --html page in the default browser.")] = False,
     mirror: Annotated[bool, typer.Option("--mirror", help="Swap the reference's left and right.")] = False,
     parts: Annotated[str, typer.Option("--parts", help="arms, legs or all")] = "all",
     more_references: Annotated[
@@ -463,6 +467,12 @@ def compare(
 
     if repetitions and plot_path is not None:
         raise OptionError("--plot draws one comparison, not --repetitions: compare one repetition's frames to draw it")
+    if repetitions and html_path is not None:
+        raise OptionError("--html shows one comparison, not --repetitions: compare one repetition's frames to see it")
+    if open_page and html_path is None:
+        raise OptionError("--open opens the --html page: give --html OUT.html")
+    if html_path is not None and html_path.suffix.lower() not in (".html", ".htm"):
+        raise OptionError(f"--html {html_path}: expected a page ending in .html")
     if plot_path is not None:  # matplotlib is imported only when a figure is asked for
         from motionscope.figures import FORMATS, compare_figure, save_figure
 
@@ -489,10 +499,17 @@ def compare(
         if plot_path is not None:
             save_figure(compare_figure(result), plot_path)
             typer.echo(f"wrote {plot_path}", err=as_json)
+        if html_path is not None:
+            from motionscope.view import write_comparison
+
+            write_comparison(result, html_path)
+            typer.echo(f"wrote {html_path}", err=as_json)
     if as_json:
         typer.echo(json_text(result.as_dict(), indent=2))
         return
     print_comparison(result, references[0], take_motion, Console())
+    if html_path is not None:
+        show(html_path, open_page)
 
 
 def _load_side(side: str, path: Path, options: Mapping[str, Any]) -> Motion:
