@@ -716,10 +716,12 @@ def js_read(code: str) -> set[str]:
     return names
 
 
-def test_each_script_declares_what_it_provides_and_uses():
-    headers = {header.name: header for header in page.scripts()}
+@pytest.mark.parametrize("kind", sorted(page.PAGES))
+def test_each_script_declares_what_it_provides_and_uses(kind):
+    headers = {header.name: header for header in page.scripts(kind)}
     texts = {name: (page.ASSETS / name).read_text(encoding="utf-8") for name in headers}
-    assert set(headers) == {entry.name for entry in page.ASSETS.iterdir() if entry.name.endswith(".js")}
+    entries = {entry for _, entry in page.PAGES.values()}
+    assert set(headers) == {entry.name for entry in page.ASSETS.iterdir() if entry.name.endswith(".js")} - entries | {page.PAGES[kind][1]}
     provided_by = {name: script for script, header in headers.items() for name in header.provides}
     for name, header in headers.items():
         assert list(header.provides) == js_top_level(texts[name]), f"{name}: provides"
@@ -727,10 +729,10 @@ def test_each_script_declares_what_it_provides_and_uses():
         others = set(provided_by) - set(header.provides)
         assert sorted(header.uses) == sorted((js_read(code) - js_bound(code)) & others), f"{name}: uses"
     seen: set[str] = set()
-    for header in page.scripts():  # every used name provided by a script earlier on the page
+    for header in page.scripts(kind):  # every used name provided by a script earlier on the page
         assert set(header.uses) <= seen, (header.name, set(header.uses) - seen)
         seen |= set(header.provides)
-    assert page.scripts()[-1].name == "app.js"
+    assert page.scripts(kind)[-1].name == page.PAGES[kind][1]
 
 
 def test_the_script_order_comes_from_the_declarations():

@@ -1,0 +1,245 @@
+"""The comparison page (``compare --html``, ``motionscope.view.write_comparison``) in headless
+Chromium (the ``browser`` and ``page_for`` fixtures of ``conftest.py``): a Bandai take against a
+copy of it with the left forearm 30 deg lower around 4 s and replayed slower then faster, so the
+alignment and the findings are known; and two HDM05 actors' kicks, a real pair.
+
+What a test relies on is the page's contract: ``window.motionscope`` (``ready``, ``frame`` and
+``referenceFrame``, ``frames``, ``referenceFrames``, ``takeFrameAt``, ``referenceFrameAt``,
+``playing``, ``speed``, ``inStep``, ``overlay``, ``loop``, ``seek``, ``seekReference``, ``play``,
+``pause``, ``findings``, ``showFinding``, ``score``), the canvases ``#reference-figure``,
+``#take-figure``, ``#heat``, ``#timeline-canvas``, the buttons ``#findings button.finding``,
+the table ``#parts`` and the texts ``#take-name``, ``#reference-name``.
+"""
+
+from __future__ import annotations
+
+import shutil
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import motionscope
+from motionscope.view import write_comparison
+from tests.command import motionscope as run_cli
+from tests.command import one_line_error
+from tests.retiming import retimed
+from tests.test_compare import RAISE, with_bone_lowered
+from tests.test_compare_figure import KICKS
+from tests.test_viewer import CANVAS_STATS, HOSTILE_FILE, HOSTILE_JOINT, assert_clean, assert_drawn, payload_of, unpacked
+
+KEYFRAME_SLACK = 3
+"""Frames the learner may be from a keyframe's match when the instructor's clock reaches it
+while playing at 2x (a drawn frame every 1/60 s skips up to 2 of the 30 fps take's frames, and
+the matched take frame is one of several paired with the keyframe where the path is vertical)."""
+FIGURES = ("#reference-figure", "#take-figure", "#heat", "#timeline-canvas")
+
+
+def paired(comparison) -> tuple[dict[int, set[int]], dict[int, set[int]]]:
+    """From the alignment computed in Python: reference frame -> the take's own frames matched
+    with it, and take frame -> the reference frames matched with it."""
+    path = comparison.alignment
+    own = np.rint(path.take / comparison.reference_fps * comparison.take_fps).astype(int)
+    takes_of, references_of = defaultdict(set), defaultdict(set)
+    for r, t in zip(path.reference.tolist(), own.tolist()):
+        takes_of[r].add(t)
+        references_of[t].add(r)
+    return takes_of, references_of
+
+
+@pytest.fixture(scope="module")
+def lowered(data_dir: Path):
+    """The comparison of the Bandai take with its changed copy: the forearm lowered, the first
+    3 s taking 2 s of the reference's movement (late), the next 3 s taking 4 s (catching up)."""
+    original, changed = with_bone_lowered(data_dir / RAISE, "left_elbow", "left_wrist", 30.0, 4.0)
+    take = retimed(changed, [0.0, 3.0, 6.0], [0.0, 2.0, 6.0])
+    return motionscope.compare(original, take)
+
+
+@pytest.fixture(scope="module")
+def lowered_html(lowered, tmp_path_factory) -> Path:
+    return write_comparison(lowered, tmp_path_factory.mktemp("compare") / "lowered.html")
+
+
+@pytest.fixture
+def lowered_page(page_for, lowered_html):
+    return page_for(lowered_html, viewport=(1280, 800))
+
+
+def shown(viewer) -> tuple[int, int]:
+    return tuple(viewer.evaluate("() => [motionscope.referenceFrame, motionscope.frame]"))
+
+
+def test_the_page_loads_cleanly_and_draws_side_by_side_and_overlaid(lowered_page):
+    for selector in FIGURES:
+        assert_drawn(lowered_page, selector)
+    side_by_side = lowered_page.evaluate(CANVAS_STATS, "#take-figure")
+    lowered_page.evaluate("() => { motionscope.overlay = true; }")
+    assert lowered_page.page.locator("#reference-side").is_hidden()
+    assert_drawn(lowered_page, "#take-figure")
+    overlaid = lowered_page.evaluate(CANVAS_STATS, "#take-figure")
+    # the overlay adds the faint instructor beneath the learner: more pixels off the background
+    assert overlaid["nonBackground"] > side_by_side["nonBackground"], (side_by_side, overlaid)
+    lowered_page.evaluate("() => { motionscope.overlay = false; }")
+    assert lowered_page.page.locator("#reference-side").is_visible()
+    assert_drawn(lowered_page, "#reference-figure")
+    assert_clean(lowered_page)
+
+
+def test_seeking_one_take_moves_the_other_to_its_aligned_frame(lowered, lowered_page):
+    takes_of, references_of = paired(lowered)
+    frames = lowered.take_motion.n_frames
+    for frame in np.linspace(0, frames - 1, 17).round().astype(int).tolist():
+        lowered_page.evaluate("(f) => motionscope.seek(f)", frame)
+        reference, take = shown(lowered_page)
+        assert take == frame
+        assert reference in references_of[frame], (frame, reference, sorted(references_of[frame]))
+    for frame in np.linspace(0, lowered.reference_motion.n_frames - 1, 17).round().astype(int).tolist():
+        lowered_page.evaluate("(f) => motionscope.seekReference(f)", frame)
+        reference, take = shown(lowered_page)
+        assert reference == frame
+        assert take in takes_of[frame], (frame, take, sorted(takes_of[frame]))
+    assert_clean(lowered_page)
+
+
+def test_a_click_on_a_finding_seeks_both_to_it_and_loops_its_span(lowered, lowered_page):
+    _, references_of = paired(lowered)
+    buttons = lowered_page.page.locator("#findings button.finding")
+    assert buttons.count() == len(lowered.findings)
+    assert buttons.all_inner_texts() == [finding.sentence for finding in lowered.findings]  # compare's order and words
+    for index, finding in enumerate(lowered.findings):
+        lowered_page.evaluate("() => motionscope.seek(0)")
+        buttons.nth(index).click()
+        reference, take = shown(lowered_page)
+        assert take == finding.frame
+        assert reference in references_of[take]
+        loop = lowered_page.evaluate("() => motionscope.loop")
+        assert loop[0] <= finding.frame <= loop[1] and loop[1] > loop[0], (finding.sentence, loop)
+        if hasattr(finding, "end_frame"):  # a timing finding loops its span
+            assert abs(loop[0] - finding.frame) <= 2 and abs(loop[1] - finding.end_frame) <= 2, (loop, finding)
+    top = lowered.findings[0]
+    assert top.part == "left forearm"
+    # the pose finding's loop covers the lowered forearm's bump: 0.7 s centred on 4 s of the reference
+    buttons.nth(0).click()
+    loop = lowered_page.evaluate("() => motionscope.loop")
+    assert (loop[1] - loop[0]) / lowered.take_fps > 0.3
+    assert_clean(lowered_page)
+
+
+def played(viewer, in_step: bool) -> list[tuple[int, int]]:
+    """Play the whole take at 2x and return every (reference, take) frame pair drawn."""
+    return [tuple(pair) for pair in viewer.page.evaluate(
+        """(inStep) => new Promise((done) => {
+            motionscope.pause(); motionscope.loop = null; motionscope.inStep = inStep;
+            motionscope.seek(0); motionscope.speed = 2;
+            const seen = [];
+            const sample = () => {
+                seen.push([motionscope.referenceFrame, motionscope.frame]);
+                if (motionscope.playing) requestAnimationFrame(sample); else done(seen);
+            };
+            motionscope.play();
+            requestAnimationFrame(sample);
+        })""", in_step)]
+
+
+def test_play_in_step_keeps_the_keyframes_together(lowered, lowered_page):
+    takes_of, _ = paired(lowered)
+    seen = played(lowered_page, True)
+    assert len(seen) > 30
+    off = [(r, t) for r, t in seen if t not in takes_of[r]]
+    assert not off, f"frames drawn off the alignment: {off[:5]}"
+    references = [r for r, _ in seen]
+    assert references == sorted(references) and references[-1] == lowered.reference_motion.n_frames - 1
+    # Both reach each of the reference's keyframes together: when the instructor's clock reached
+    # a keyframe, the learner stood at the take frame the comparison matched with it.
+    for match in lowered.keyframes:
+        reached = next((t for r, t in seen if r >= match.reference_frame), None)
+        assert reached is not None and abs(reached - match.take_frame) <= KEYFRAME_SLACK, (match.label, reached, match.take_frame)
+    assert_clean(lowered_page)
+
+
+def test_play_in_the_learners_own_time_runs_its_clock(lowered, lowered_page):
+    _, references_of = paired(lowered)
+    seen = played(lowered_page, False)
+    takes = [t for _, t in seen]
+    assert takes == sorted(takes) and takes[-1] == lowered.take_motion.n_frames - 1
+    assert all(r in references_of[t] for r, t in seen)
+    assert lowered_page.evaluate("() => motionscope.inStep") is False
+    assert_clean(lowered_page)
+
+
+def test_the_payload_carries_the_differences_at_each_take_frame(lowered, lowered_html):
+    payload = payload_of(lowered_html.read_text())
+    pair_at_take = unpacked(payload["alignment"]["pair_at_take"]).astype(int)
+    own = unpacked(payload["alignment"]["take"]).astype(int)
+    assert np.all(own[pair_at_take] == np.arange(lowered.take_motion.n_frames))
+    for name, values in lowered.differences_deg.items():
+        np.testing.assert_allclose(unpacked(payload["differences_deg"][name]), values[pair_at_take], atol=0.006)
+    assert payload["score"] == lowered.score
+    assert [f["text"] for f in payload["findings"]] == [f.sentence for f in lowered.findings]
+    assert all(payload["part_bones"][name] for name in ("left forearm", "right upper arm", "left thigh"))
+
+
+def test_the_lowered_forearm_is_coloured_on_the_learner(lowered, lowered_page):
+    top = lowered.findings[0]
+    lowered_page.evaluate("(f) => motionscope.seek(f)", top.frame)
+    colours = lowered_page.evaluate("""() => {
+        const c = document.getElementById('take-figure'), d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let warm = 0;
+        for (let i = 0; i < d.length; i += 4) if (d[i] > 150 && d[i + 2] < 90 && d[i] - d[i + 1] > 60) warm++;
+        return warm;
+    }""")
+    assert colours > 30, "no part drawn in the difference colours at the forearm's finding"
+    lowered_page.evaluate("() => motionscope.seek(0)")  # the start: nothing differs by 5 deg
+    assert lowered_page.evaluate("""() => {
+        const c = document.getElementById('take-figure'), d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let warm = 0;
+        for (let i = 0; i < d.length; i += 4) if (d[i] > 150 && d[i + 2] < 90 && d[i] - d[i + 1] > 60) warm++;
+        return warm;
+    }""") < colours / 3
+
+
+def test_hostile_names_stay_text(lowered, page_for, tmp_path):
+    html = write_comparison(lowered, tmp_path / "<b>bold<b> page.html", names=(HOSTILE_JOINT, HOSTILE_FILE))
+    viewer = page_for(html)
+    viewer.page.wait_for_timeout(300)  # an injected <img src=x> would fail to load and fire onerror
+    assert viewer.page.locator("#reference-name").inner_text() == HOSTILE_JOINT
+    assert viewer.page.locator("#take-name").inner_text() == HOSTILE_FILE
+    assert viewer.page.locator("img").count() == 0 and viewer.page.locator("h1 b").count() == 0
+    assert_clean(viewer, "the hostile comparison page")
+
+
+def test_the_compare_command_writes_the_page(data_dir, tmp_path, page_for):
+    reference = tmp_path / HOSTILE_FILE
+    shutil.copy(data_dir / RAISE, reference)
+    out = tmp_path / "page.html"
+    result = run_cli("compare", str(reference), str(data_dir / RAISE), "--html", str(out))
+    assert result.returncode == 0, result.stderr
+    assert f"wrote {out}" in result.stdout
+    viewer = page_for(out)
+    assert viewer.page.locator("#reference-name").inner_text() == HOSTILE_FILE
+    assert viewer.evaluate("() => motionscope.score") == pytest.approx(100.0)
+    assert viewer.page.locator("#findings button.finding").count() == 0
+    assert_clean(viewer)
+    for args, message in (
+        (["--open"], "--open opens the --html page"),
+        (["--html", str(tmp_path / "page.txt")], "expected a page ending in .html"),
+        (["--html", str(out), "--repetitions"], "--html shows one comparison"),
+    ):
+        failed = run_cli("compare", str(reference), str(data_dir / RAISE), *args)
+        assert message in one_line_error(failed)
+
+
+def test_two_actors_kicks_compare_cleanly(data_dir, page_for, tmp_path):
+    reference, take = (motionscope.load(data_dir / name) for name in KICKS)
+    comparison = motionscope.compare(reference, take)
+    viewer = page_for(write_comparison(comparison, tmp_path / "kicks.html"))
+    for selector in FIGURES:
+        assert_drawn(viewer, selector)
+    takes_of, _ = paired(comparison)
+    for frame in (0, reference.n_frames // 3, reference.n_frames - 1):
+        viewer.evaluate("(f) => motionscope.seekReference(f)", frame)
+        assert shown(viewer)[1] in takes_of[frame]
+    assert viewer.page.locator("#parts tbody tr").count() == len(comparison.parts)
+    assert_clean(viewer)
