@@ -6,10 +6,11 @@
 // provides: data, reference, learner, alignment, differences, COMPARE_MARGIN, colours, overlay,
 //   ownTime, sameHeight, figures, takeAt, referenceAt, players, shown, leadSide, clampFrame, across,
 //   framesShown, seekSide, setLoop, loopShown, play, pause, learnerClock, setOwnTime, setOverlay,
-//   camera, timeline, heat, selected, boneColoursAt, clockText, render, showFinding, fillHeader, wire
-// uses: $, HeatStrip, OrbitCamera, Player, Timeline, attachOrbitControls, decodeArray, drawFigure,
-//   drawHeatLegend, fact, fitCanvas, framingDistance, heatColour, keyHandler, loadTake, playerKeys,
-//   readColours, readout
+//   scaledFrontal, frontal, camera, timeline, heat, selected, boneColoursAt, clockText, render,
+//   showFinding, fillHeader, wire
+// uses: $, FrontalPlot, HeatStrip, OrbitCamera, Player, Timeline, attachOrbitControls, decodeArray,
+//   drawFigure, drawHeatLegend, fact, fitCanvas, framingDistance, heatColour, keyHandler, loadTake,
+//   playerKeys, readColours, readout
 
 const data = JSON.parse($("motionscope-data").textContent);
 const reference = loadTake(data.reference);
@@ -115,6 +116,14 @@ function setOverlay(value) {
   render();
 }
 
+/** The instructor's back-to-hand vectors scaled to the learner's arm length, for the frontal plane. */
+function scaledFrontal() {
+  const factor = learner.frontal.armLengthM / reference.frontal.armLengthM;
+  const scaled = (vectors) => vectors.map((value) => value * factor);
+  return { right: scaled(reference.frontal.right), left: scaled(reference.frontal.left) };
+}
+
+const frontal = new FrontalPlot(learner, scaledFrontal());
 const camera = new OrbitCamera({ azimuth: -0.5, elevation: 0.15 });
 camera.home.distance = framingDistance(figures.reference, camera.fov);
 camera.reset();
@@ -153,6 +162,7 @@ function render() {
     drawFigure({ ...fitCanvas($("reference-figure")), ...common, take: figures.reference, frame: frames.reference });
     drawFigure({ ...fitCanvas($("take-figure")), ...common, take: figures.take, frame: frames.take, boneColours });
   }
+  frontal.draw({ ...fitCanvas($("frontal")), frame: frames.take, ghostFrame: frames.reference, colours });
   timeline.draw({ ...fitCanvas($("timeline-canvas")), frame: frames.take, colours });
   timeline.mark.set(frames.take);
   heat.draw({ ...fitCanvas($("heat")), frame: frames.take, colours });

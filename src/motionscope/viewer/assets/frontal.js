@@ -2,20 +2,23 @@
 // back-to-hand vector (Y across, + = the body's left; Z up; the back at the origin), the left
 // hand mirrored (-y, z) dashed so a mirror-symmetric movement lies on the right hand's trace.
 // The whole take is drawn faintly once (cached); each frame adds the trailing window and the
-// current points.
+// current points. A ghost (another take's vectors, the comparison's instructor) is drawn
+// fainter still, in the foreground colour, beneath.
 // provides: FrontalPlot
 // uses: TRAIL_S, drawLabel
 
 class FrontalPlot {
-  constructor(take) {
-    this.take = take;
+  /** `ghost`: null, or {right, left} another take's back-to-hand vectors (flat F*3, metres). */
+  constructor(take, ghost = null) {
+    this.take = take; this.ghost = ghost;
     this.cache = null;  // {canvas, key}
     let low = [Infinity, Infinity], high = [-Infinity, -Infinity];
-    const { right, left } = take.frontal;
-    for (let i = 0; i < right.length; i += 3) {
-      for (const [y, z] of [[right[i + 1], right[i + 2]], [left[i + 1], left[i + 2]], [-left[i + 1], left[i + 2]]]) {
-        low = [Math.min(low[0], y), Math.min(low[1], z)];
-        high = [Math.max(high[0], y), Math.max(high[1], z)];
+    for (const { right, left } of ghost ? [take.frontal, ghost] : [take.frontal]) {
+      for (let i = 0; i < right.length; i += 3) {
+        for (const [y, z] of [[right[i + 1], right[i + 2]], [left[i + 1], left[i + 2]], [-left[i + 1], left[i + 2]]]) {
+          low = [Math.min(low[0], y), Math.min(low[1], z)];
+          high = [Math.max(high[0], y), Math.max(high[1], z)];
+        }
       }
     }
     const pad = 0.08 * take.frontal.armLengthM;
@@ -71,6 +74,12 @@ class FrontalPlot {
     }
     ctx.textAlign = "right"; ctx.fillText("Y (m), + = body's left →", map.box.right, map.box.bottom + 23);
     const last = this.take.frames - 1, { right, left } = this.take.frontal;
+    if (this.ghost) {
+      const ghostLast = this.ghost.right.length / 3 - 1;
+      ctx.globalAlpha = 0.16; ctx.lineWidth = 1; ctx.strokeStyle = colours.fg;
+      this.trace(ctx, map, this.ghost.right, 0, ghostLast, 1);
+      this.trace(ctx, map, this.ghost.left, 0, ghostLast, 1);
+    }
     ctx.globalAlpha = 0.22; ctx.lineWidth = 1;
     ctx.strokeStyle = colours.right; this.trace(ctx, map, right, 0, last, 1);
     ctx.strokeStyle = colours.left; this.trace(ctx, map, left, 0, last, 1);
@@ -83,11 +92,23 @@ class FrontalPlot {
     return canvas;
   }
 
-  /** Draw frame f; returns {heightDiffM, mirrorDistanceM} there. */
-  draw({ ctx, width, height, frame, colours }) {
+  /** Draw frame f (and the ghost's `ghostFrame`); returns {heightDiffM, mirrorDistanceM} at f. */
+  draw({ ctx, width, height, frame, colours, ghostFrame = null }) {
     ctx.clearRect(0, 0, width, height);
     ctx.drawImage(this.drawBackground(width, height, colours), 0, 0, width, height);
     const map = this.mapping(width, height), { right, left } = this.take.frontal;
+    if (this.ghost && ghostFrame !== null) {
+      const trail = Math.round(TRAIL_S * this.take.fps), first = Math.max(0, ghostFrame - trail);
+      ctx.save();
+      ctx.globalAlpha = 0.45; ctx.strokeStyle = colours.muted; ctx.lineWidth = 2.5; ctx.lineCap = "round";
+      this.trace(ctx, map, this.ghost.right, first, ghostFrame, 1);
+      this.trace(ctx, map, this.ghost.left, first, ghostFrame, 1);
+      for (const vectors of [this.ghost.right, this.ghost.left]) {
+        const p = map(vectors[ghostFrame * 3 + 1], vectors[ghostFrame * 3 + 2]);
+        ctx.beginPath(); ctx.arc(p[0], p[1], 5, 0, 2 * Math.PI); ctx.lineWidth = 2; ctx.stroke();
+      }
+      ctx.restore();
+    }
     const first = Math.max(0, frame - Math.round(TRAIL_S * this.take.fps));
     ctx.lineWidth = 2.5; ctx.lineCap = "round"; ctx.lineJoin = "round";
     ctx.strokeStyle = colours.right; this.trace(ctx, map, right, first, frame, 1);
