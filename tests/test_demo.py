@@ -159,8 +159,9 @@ def test_fps_must_be_positive():
 
 
 def test_write_demo_builds_the_take_once_and_writes_everything_the_cli_shows(tmp_path, monkeypatch):
-    """The CLI's demo is ``write_demo``: one routine assembled (no second build, no reload of
-    the BVH written), and the BVH, the five figures and the viewer written from it."""
+    """The CLI's demo is ``write_demo``: the routine assembled once and the learner's take once
+    (no other build, no reload of a BVH written), the BVH, the five figures and the viewer
+    written from the routine, then the learner's BVH, its comparison and its page."""
     import importlib
 
     from typer.testing import CliRunner
@@ -182,9 +183,35 @@ def test_write_demo_builds_the_take_once_and_writes_everything_the_cli_shows(tmp
     monkeypatch.setattr(load_module, "assemble", counted(load_module.assemble))
     result = CliRunner().invoke(app, ["demo", "-o", str(tmp_path)])
     assert result.exit_code == 0, result.output
-    assert len(built) == 1
-    names = ["demo.bvh", *(f"demo-{kind}.png" for kind in ("directions", "facing", "frontal", "angles", "keyframes")), "demo.html"]
+    assert built == ["motionscope.assemble"] * 2
+    names = ["demo.bvh", *(f"demo-{kind}.png" for kind in ("directions", "facing", "frontal", "angles", "keyframes")), "demo.html",
+             "learner.bvh", "learner-compare.json", "learner-compare.html"]
     assert [line for line in result.stdout.splitlines() if line.startswith("wrote ")] == [f"wrote {tmp_path / n}" for n in names]
     files = write_demo(tmp_path / "again")
     assert [p.name for p in files.paths] == names and all(p.stat().st_size > 1000 for p in files.paths)
     assert files.motion.source.path == str(files.bvh)
+
+
+def test_the_learners_take_has_its_three_differences_and_compare_finds_them():
+    """``learner_routine``: the left arm 30 deg low at the first side swing, the third stretch's
+    raise 0.5 s late, the bend to the left held 0.2 s instead of 0.6 s; compare says each."""
+    from motionscope.demo import LEARNER, LEARNER_LATE_S, LEARNER_LOWER_DEG, LEARNER_SHORT_HOLD_S, learner_routine
+
+    reference, truth = routine()
+    learner, learned = learner_routine()
+    fps = reference.fps
+    assert learner.n_frames - reference.n_frames == round((LEARNER_LATE_S - (0.6 - LEARNER_SHORT_HOLD_S)) * fps)
+    comparison = motionscope.compare(reference, learner)
+    held_low = learned.holds[LEARNER["lower_arm"] + 1]  # the hold after the swing out
+    lower = [f for f in comparison.findings if f.part == "left upper arm" and f.direction == "lower"]
+    assert lower, [f.sentence for f in comparison.findings]
+    assert learned.movements[LEARNER["lower_arm"]].start <= lower[0].frame < held_low.stop
+    assert lower[0].value == pytest.approx(LEARNER_LOWER_DEG, abs=3)
+    timing = [f for f in comparison.findings if f.quantity == "timing"]
+    late = [f for f in timing if f.direction == "late"]
+    started = learned.movements[LEARNER["late"]].start
+    assert any(f.frame <= started <= f.end_frame and f.value == pytest.approx(LEARNER_LATE_S, abs=0.15) for f in late), timing
+    short = learned.holds[LEARNER["short_hold"] + 1]
+    early = [f for f in timing if f.direction == "early"]
+    assert any(f.frame <= short.frame <= f.end_frame for f in early), timing
+    assert truth.movements[LEARNER["late"]].start + round(LEARNER_LATE_S * fps) == started

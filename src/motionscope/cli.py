@@ -601,13 +601,21 @@ def demo(
     output: Annotated[Path, typer.Option("-o", "--output", help="Folder to write the demo into.")] = Path("motionscope-demo"),
     open_page: Annotated[bool, typer.Option("--open", help="Open the viewer in the default browser.")] = False,
 ) -> None:
-    """Write the built-in demo routine (a radio-calisthenics-like take), its figures and viewer."""
+    """Write the built-in demo routine (a radio-calisthenics-like take), its figures and viewer, and a
+    learner's take of it compared with it: the comparison as JSON and its page (learner-compare.html)."""
     from motionscope.demo import write_demo
 
     written = write_demo(output)
     for written_path in written.paths:
         typer.echo(f"wrote {written_path}")
     print_info(motion_info(written.motion), Console())
+    if written.comparison is not None:
+        typer.echo(f"the learner's take ({written.comparison_page}) against the demo routine:")
+        for finding in written.comparison.findings:
+            typer.echo(f"  {finding.sentence}")
+        typer.echo(f"  score {written.comparison.score:.1f} / 100")
+    else:
+        typer.echo(f"note: {written.comparison_note}")
     show(written.viewer, open_page)
 
 

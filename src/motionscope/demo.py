@@ -2,8 +2,11 @@
 
 ``routine()`` returns the routine as a ``Motion`` together with a ``DemoTruth``: the frames of
 every hold (static state), every movement's peak (action state) and which repetitions are
-deliberately lopsided. ``write_demo(directory)`` builds it once and writes it as ``demo.bvh``
-with its figures and its viewer beside it; it is the function behind ``motionscope demo [-o DIR]``.
+deliberately lopsided. ``learner_routine()`` is the routine as a learner performs it, with three
+known differences (``LEARNER``). ``write_demo(directory)`` builds the routine once and writes it
+as ``demo.bvh`` with its figures and its viewer beside it, then the learner's take, its
+comparison with the routine and the comparison page; it is the function behind ``motionscope
+demo [-o DIR]``.
 
 The body. A humanoid in BVH's conventions: Y up, centimetres, facing +Z (so its left is +X),
 CMU-like joint names (``Hips`` root with ``Xposition Yposition Zposition Zrotation Xrotation
@@ -52,6 +55,8 @@ from pathlib import Path
 import numpy as np
 
 from motionscope.assemble import assemble
+from motionscope.comparison import Comparison, compare
+from motionscope.comparison.align import dtw_module
 from motionscope.errors import OptionError
 from motionscope.figures import KINDS, plot, save_figure
 from motionscope.io import save
@@ -60,6 +65,7 @@ from motionscope.motion import Decided, Motion
 from motionscope.raw import RawMotion
 from motionscope.skeleton import POSITION_CHANNELS, Skeleton
 from motionscope.viewer import write_viewer
+from motionscope.viewer.comparison import write_comparison
 
 DEFAULT_FPS = 30.0
 JOINT_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")
@@ -179,6 +185,9 @@ def _arms(left: Angles, right: Angles | None = None) -> dict[str, Angles]:
     return {"LeftArm": left, "RightArm": _mirrored(left) if right is None else right}
 
 
+LEARNER_LOWER_DEG = 30.0
+"""How far below the horizontal the demo's learner holds the left arm at the first side swing."""
+
 # Arm channels from the T rest pose: Zrotation -85 lowers the left arm to the side of the body,
 # then Yrotation turns it forward and up about a fixed axis (-90 in front, -180 overhead).
 _ARMS_DOWN = (-85.0, 0.0, 0.0)
@@ -190,6 +199,7 @@ _KEY_POSES: dict[str, dict[str, Angles]] = {
     "overhead": _arms(_ARMS_OVERHEAD),
     "overhead_left_short": _arms((-85.0, 0.0, -135.0), _mirrored(_ARMS_OVERHEAD)),
     "arms_sideways": _arms((0.0, 0.0, 0.0)),
+    "arms_sideways_left_low": _arms((-LEARNER_LOWER_DEG, 0.0, 0.0), _mirrored((0.0, 0.0, 0.0))),
     "bent_left": {**_arms(_ARMS_OVERHEAD), "Spine": _BENT_LEFT, "Spine1": _BENT_LEFT},
     "bent_right": {
         **_arms(_ARMS_OVERHEAD), "Spine": _mirrored(_BENT_LEFT), "Spine1": _mirrored(_BENT_LEFT)
@@ -198,8 +208,9 @@ _KEY_POSES: dict[str, dict[str, Angles]] = {
 """Key poses: joint -> channels; joints not listed keep their rest (T-pose) rotation."""
 
 
-def _script() -> tuple[_Step, ...]:
-    """The routine movement by movement, each followed by its hold; it begins with a hold at rest."""
+def _script(learner: bool = False) -> tuple[_Step, ...]:
+    """The routine movement by movement, each followed by its hold; it begins with a hold at
+    rest. ``learner``: as the demo's learner performs it (``LEARNER``)."""
     steps = []
     for rep in range(3):
         lopsided = rep == 1
@@ -221,7 +232,22 @@ def _script() -> tuple[_Step, ...]:
             _Step("side_bend", rep, "lower_arms", "rest", 1.2, 0.6),
         ]
     steps[-1] = replace(steps[-1], hold_s=END_HOLD_S)
+    if learner:
+        low, late, short = LEARNER["lower_arm"], LEARNER["late"], LEARNER["short_hold"]
+        steps[low] = replace(steps[low], pose="arms_sideways_left_low")
+        steps[late - 1] = replace(steps[late - 1], hold_s=steps[late - 1].hold_s + LEARNER_LATE_S)
+        steps[short] = replace(steps[short], hold_s=LEARNER_SHORT_HOLD_S)
     return tuple(steps)
+
+
+LEARNER_LATE_S = 0.5
+LEARNER_SHORT_HOLD_S = 0.2
+LEARNER = {"lower_arm": 6, "late": 4, "short_hold": 11}
+"""The demo's learner (``learner_routine``) performs the routine with three differences, each
+at a movement of ``_script()`` (0-based): ``lower_arm``, the first side swing out, with the left
+arm ``LEARNER_LOWER_DEG`` below the horizontal (the right as the instructor's); ``late``, the
+third stretch's raise, started ``LEARNER_LATE_S`` late (the hold before it that much longer);
+``short_hold``, the bend to the left, held ``LEARNER_SHORT_HOLD_S`` instead of 0.6 s."""
 
 
 def _right_side(left: tuple) -> tuple:
@@ -268,8 +294,8 @@ def _pose_row(body: Skeleton, pose: dict[str, Angles]) -> np.ndarray:
     return row
 
 
-def _timeline(fps: float) -> DemoTruth:
-    """The frames of every hold and movement at ``fps``."""
+def _timeline(fps: float, learner: bool = False) -> DemoTruth:
+    """The frames of every hold and movement at ``fps`` (``learner``: of the learner's routine)."""
 
     def steps(seconds: float, even: bool = False) -> int:
         """Frame steps (frame count - 1) lasting about ``seconds``."""
@@ -279,7 +305,7 @@ def _timeline(fps: float) -> DemoTruth:
 
     holds = [Hold("rest", 0, steps(END_HOLD_S) + 1)]
     movements = []
-    for step in _script():
+    for step in _script(learner):
         moving = steps(step.move_s, even=True)  # from the last frame of a hold to the next's first
         start = holds[-1].stop
         stop = start - 1 + moving
@@ -305,12 +331,14 @@ def _channel_values(body: Skeleton, truth: DemoTruth) -> np.ndarray:
     return key_poses[before] + s[:, None] * (key_poses[before + 1] - key_poses[before])
 
 
-def routine(fps: float = DEFAULT_FPS) -> tuple[Motion, DemoTruth]:
-    """The demo routine at ``fps`` frames per second and its ground truth (0-based frames)."""
+def routine(fps: float = DEFAULT_FPS, learner: bool = False) -> tuple[Motion, DemoTruth]:
+    """The demo routine at ``fps`` frames per second and its ground truth (0-based frames);
+    ``learner``: as the demo's learner performs it (``LEARNER``: an arm lower, a raise late, a
+    hold shortened), the instructor's being the routine itself."""
     if not fps > 0:
         raise OptionError(f"fps must be positive, got {fps}")
     body = skeleton()
-    truth = _timeline(fps)
+    truth = _timeline(fps, learner)
     raw = RawMotion(
         skeleton=body,
         channel_values=_channel_values(body, truth),
@@ -321,27 +349,45 @@ def routine(fps: float = DEFAULT_FPS) -> tuple[Motion, DemoTruth]:
     return assemble(raw), truth
 
 
+def learner_routine(fps: float = DEFAULT_FPS) -> tuple[Motion, DemoTruth]:
+    """The demo's learner's take: ``routine(fps, learner=True)``."""
+    return routine(fps, learner=True)
+
+
 @dataclass(frozen=True)
 class DemoFiles:
     """What ``write_demo`` wrote: the routine as BVH, its figures (kind -> path) and its viewer,
-    with the routine itself (``motion``, its ``source.path`` the BVH) and its ground truth."""
+    with the routine itself (``motion``, its ``source.path`` the BVH) and its ground truth; the
+    learner's take as BVH (``learner_bvh``), its comparison with the routine as JSON
+    (``comparison_json``) and as a page (``comparison_page``), and the ``comparison`` itself
+    (these four None when the comparison cannot be made: ``comparison_note`` says why)."""
 
     bvh: Path
     figures: dict[str, Path]
     viewer: Path
     motion: Motion = field(repr=False)
     truth: DemoTruth = field(repr=False)
+    learner_bvh: Path | None = None
+    comparison_json: Path | None = None
+    comparison_page: Path | None = None
+    comparison: Comparison | None = field(default=None, repr=False)
+    comparison_note: str = ""
 
     @property
     def paths(self) -> list[Path]:
         """Every file written, in the order written."""
-        return [self.bvh, *self.figures.values(), self.viewer]
+        learner = [path for path in (self.learner_bvh, self.comparison_json, self.comparison_page) if path is not None]
+        return [self.bvh, *self.figures.values(), self.viewer, *learner]
 
 
 def write_demo(directory: str | os.PathLike[str] = "motionscope-demo", fps: float = DEFAULT_FPS) -> DemoFiles:
     """Build the demo routine once and write it into ``directory`` (created if missing):
     ``demo.bvh``, ``demo-<kind>.png`` for every figure kind (the directions and facing figures
-    over the first raise and lowering) and the viewer ``demo.html``, each atomically."""
+    over the first raise and lowering) and the viewer ``demo.html``; then the learner's take
+    (``learner_routine``) as ``learner.bvh``, its comparison with the routine as
+    ``learner-compare.json`` and its comparison page ``learner-compare.html``; each atomically.
+    Without dtaidistance (``motionscope[compare]``) the learner's files are left out, and
+    ``comparison_note`` says so."""
     motion, truth = routine(fps)
     directory = Path(directory)
     bvh = save(motion, directory / "demo.bvh")
@@ -354,4 +400,15 @@ def write_demo(directory: str | os.PathLike[str] = "motionscope-demo", fps: floa
         for kind in KINDS
     }
     viewer = write_viewer(motion, directory / "demo.html", found, name=bvh.name)
-    return DemoFiles(bvh, figures, viewer, motion, truth)
+    try:
+        dtw_module()
+    except OptionError as error:
+        return DemoFiles(bvh, figures, viewer, motion, truth, comparison_note=f"no learner's comparison: {error}")
+    learner, _ = learner_routine(fps)
+    learner_bvh = save(learner, directory / "learner.bvh")
+    learner = replace(learner, source=replace(learner.source, path=str(learner_bvh)))
+    comparison = compare(motion, learner)
+    comparison_json = directory / "learner-compare.json"
+    comparison.write(comparison_json)
+    page = write_comparison(comparison, directory / "learner-compare.html")
+    return DemoFiles(bvh, figures, viewer, motion, truth, learner_bvh, comparison_json, page, comparison)
