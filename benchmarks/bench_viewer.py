@@ -54,10 +54,10 @@ NAVIGATION = """() => {
     const [entry] = performance.getEntriesByType("navigation");
     return entry ? {dom_content_loaded_ms: entry.domContentLoadedEventEnd, load_ms: entry.loadEventEnd} : {};
 }"""
-DRAWS = """([count, faced]) => {
+DRAWS = """([count, view, on]) => {
     const ms = window.motionscope;
     ms.pause();
-    ms.facing = faced;
+    ms[view] = on;
     const frames = ms.frames, times = [];
     ms.seek(0);
     for (let k = 0; k < count; k++) {
@@ -67,10 +67,10 @@ DRAWS = """([count, faced]) => {
         times.push(performance.now() - start);
         if (ms.frame !== frame) throw new Error(`seek(${frame}) left the frame at ${ms.frame}`);
     }
-    ms.facing = false;
+    ms[view] = false;
     return times;
 }"""
-FIGURE_PX = "() => { const c = document.getElementById('figure'); return [c.clientWidth, c.clientHeight]; }"
+FIGURE_PX = "() => { const c = document.querySelector('#figure, #take-figure'); return [c.clientWidth, c.clientHeight]; }"
 
 # pybvh's page: matplotlib's jshtml player, a global ``anim<id>`` made in a setTimeout after
 # the page's script, showing base64 PNG frames in ``<img id="_anim_img<id>">``.
@@ -110,9 +110,13 @@ def external(url: str) -> bool:
     return not url.startswith(("file:", "data:"))
 
 
-def browser_measures(html: Path, runs: int, draws: int, offline: bool = False) -> dict:
-    """Page loads to ``motionscope.ready`` and ``seek`` draws; ``offline``: contexts with the
-    network cut off (Playwright's ``offline``), so that a request out fails at once."""
+VIEWS = {"plain": ("facing", False), "facing": ("facing", True)}
+"""The views whose draws are timed: name -> (the ``window.motionscope`` switch, its value)."""
+
+
+def browser_measures(html: Path, runs: int, draws: int, offline: bool = False, views: dict = VIEWS) -> dict:
+    """Page loads to ``motionscope.ready`` and ``seek`` draws in each of ``views``; ``offline``:
+    contexts with the network cut off (Playwright's ``offline``), so that a request out fails at once."""
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as playwright:
@@ -132,9 +136,8 @@ def browser_measures(html: Path, runs: int, draws: int, offline: bool = False) -
                 navigation.append(page.evaluate(NAVIGATION))
             if run < runs:
                 context.close()
-        page.evaluate(DRAWS, [min(draws, 60), False])  # warm-up: the JIT, the canvases' first use
-        plain = page.evaluate(DRAWS, [draws, False])
-        faced = page.evaluate(DRAWS, [draws, True])
+        page.evaluate(DRAWS, [min(draws, 60), *next(iter(views.values()))])  # warm-up: the JIT, the canvases' first use
+        timed = {name: page.evaluate(DRAWS, [draws, *view]) for name, view in views.items()}
         frames = page.evaluate("() => motionscope.frames")
         figure_px = page.evaluate(FIGURE_PX)
         context.close()
@@ -143,7 +146,7 @@ def browser_measures(html: Path, runs: int, draws: int, offline: bool = False) -
         "chromium": version,
         "interactive_ms": interactive,
         "navigation": navigation,
-        "draw_ms": {"plain": plain, "facing": faced},
+        "draw_ms": timed,
         "frames": frames,
         "errors": errors,
         "requests": sorted(requests),

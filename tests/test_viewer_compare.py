@@ -169,16 +169,24 @@ def test_play_in_the_learners_own_time_runs_its_clock(lowered, lowered_page):
     assert_clean(lowered_page)
 
 
-def test_the_payload_carries_the_differences_at_each_take_frame(lowered, lowered_html):
+def test_the_payload_carries_the_alignment_and_the_differences_at_each_take_frame(lowered, lowered_html):
     payload = payload_of(lowered_html.read_text())
-    pair_at_take = unpacked(payload["alignment"]["pair_at_take"]).astype(int)
-    own = unpacked(payload["alignment"]["take"]).astype(int)
-    assert np.all(own[pair_at_take] == np.arange(lowered.take_motion.n_frames))
-    for name, values in lowered.differences_deg.items():
-        np.testing.assert_allclose(unpacked(payload["differences_deg"][name]), values[pair_at_take], atol=0.006)
+    takes_of, references_of = paired(lowered)
+    take_at_reference = unpacked(payload["alignment"]["take_at_reference"]).astype(int)
+    reference_at_take = unpacked(payload["alignment"]["reference_at_take"]).astype(int)
+    assert all(t in takes_of[r] for r, t in enumerate(take_at_reference.tolist()))
+    assert all(r in references_of[t] for t, r in enumerate(reference_at_take.tolist()))
+    path = lowered.alignment
+    for name, values in lowered.differences_deg.items():  # at each take frame, one of the pairs holding it
+        shown = unpacked(payload["differences_deg"][name])
+        assert len(shown) == lowered.take_motion.n_frames
+        for frame in range(0, len(shown), 7):
+            held = values[(path.take == frame) & np.isin(path.reference, sorted(references_of[frame]))]
+            assert np.min(np.abs(held - shown[frame])) <= 0.006, (name, frame)
     assert payload["score"] == lowered.score
     assert [f["text"] for f in payload["findings"]] == [f.sentence for f in lowered.findings]
     assert all(payload["part_bones"][name] for name in ("left forearm", "right upper arm", "left thigh"))
+    assert "directions" not in payload["take"]  # the page draws no arrows
 
 
 def test_the_lowered_forearm_is_coloured_on_the_learner(lowered, lowered_page):

@@ -90,10 +90,11 @@ def finding_span(comparison: Comparison, finding: Finding, own: np.ndarray, pair
 def comparison_payload(comparison: Comparison, names: tuple[str, str] | None = None) -> dict:
     """Everything the comparison page needs, JSON-ready.
 
-    Keys: ``version``; ``name`` (the title: take against reference); ``reference`` and ``take`` (each a ``viewer_payload``, with its robust
-    keyframes); ``alignment`` with ``reference`` and ``take`` ``(P,)`` each pair's frames (the
-    take's its own) and ``pair_at_reference`` ``(N,)``, ``pair_at_take`` ``(M,)`` the pair each
-    frame is shown with (float32 arrays); ``differences_deg`` reported part -> ``(M,)`` its
+    Keys: ``version``; ``name`` (the title: take against reference); ``reference`` and ``take``
+    (each a ``viewer_payload`` without directions, with its robust keyframes); ``alignment``
+    with ``take_at_reference`` ``(N,)``, the take's own frame shown with each reference frame,
+    and ``reference_at_take`` ``(M,)``, the reference frame shown with each take frame (float32;
+    each the middle of the pairs holding the frame); ``differences_deg`` reported part -> ``(M,)`` its
     difference at each take frame (int16 hundredths); ``finding_deg``; ``part_bones`` part ->
     the take's bones to colour; ``findings`` (``Finding.as_dict()`` in compare's order, with
     ``span`` ``[first, last]`` take frames and ``end_frame`` for timing ones); ``keyframes``
@@ -116,13 +117,11 @@ def comparison_payload(comparison: Comparison, names: tuple[str, str] | None = N
     return {
         "version": VERSION,
         "name": f"{names[1]} against {names[0]}",
-        "reference": viewer_payload(reference, extract_keyframes(reference, "robust"), names[0]),
-        "take": viewer_payload(take, extract_keyframes(take, "robust"), names[1]),
+        "reference": viewer_payload(reference, extract_keyframes(reference, "robust"), names[0], directions=False),
+        "take": viewer_payload(take, extract_keyframes(take, "robust"), names[1], directions=False),
         "alignment": {
-            "reference": packed(comparison.alignment.reference, "float32"),
-            "take": packed(own, "float32"),
-            "pair_at_reference": packed(middle_pairs(comparison.alignment.reference, reference.n_frames), "float32"),
-            "pair_at_take": packed(pair_at_take, "float32"),
+            "take_at_reference": packed(own[middle_pairs(comparison.alignment.reference, reference.n_frames)], "float32"),
+            "reference_at_take": packed(comparison.alignment.reference[pair_at_take], "float32"),
         },
         "differences_deg": {
             name: packed(values[pair_at_take], "int16", DIFFERENCE_STEP_DEG) for name, values in comparison.differences_deg.items()

@@ -63,7 +63,7 @@ def packed_units(vectors: np.ndarray) -> dict:
     return packed(vectors, "int16", 1.0 / INT16_MAX)
 
 
-def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None) -> dict:
+def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None, directions: bool = True) -> dict:
     """Everything the page needs, JSON-ready.
 
     Keys: ``version``; ``name`` (the file name), ``format``, ``frames``, ``fps``,
@@ -73,7 +73,8 @@ def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None
     ``front`` (F, 3) unit vectors; ``frontal`` with ``right`` and ``left`` back-to-hand vectors
     (F, 3) m in the facing frame and ``arm_length_m``; ``pose_speed_deg_s`` (F,) (3 Hz smoothing,
     as the keyframe figure); ``keyframes`` (``method``, ``frames``, ``kinds``); ``symmetry``
-    (``symmetry_summary`` of the whole take).
+    (``symmetry_summary`` of the whole take). ``directions=False`` leaves ``directions`` out (the
+    comparison page draws no arrows and no sphere).
     """
     plane = frontal_plane(motion)
     source = motion.source
@@ -90,11 +91,11 @@ def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None
         "bones": body_bones(motion).tolist(),
         "positions": packed_positions(motion.positions),
         "heading_rad": packed(facing_heading(motion, "per_frame"), "float32"),
-        "directions": {
+        **({"directions": {
             "right": packed_units(hand_direction(motion, "right")),
             "left": packed_units(hand_direction(motion, "left")),
             "front": packed_units(body_front(motion)),
-        },
+        }} if directions else {}),
         "frontal": {
             "right": packed_positions(plane.right),
             "left": packed_positions(plane.left),

@@ -16,7 +16,7 @@ const data = JSON.parse($("motionscope-data").textContent);
 const reference = loadTake(data.reference);
 const learner = loadTake(data.take);
 const alignment = {};
-for (const key of ["reference", "take", "pair_at_reference", "pair_at_take"]) alignment[key] = decodeArray(data.alignment[key]);
+for (const key of ["take_at_reference", "reference_at_take"]) alignment[key] = decodeArray(data.alignment[key]);
 const differences = Object.keys(data.differences_deg).map((name) => ({ name, values: decodeArray(data.differences_deg[name]) }));
 const COMPARE_MARGIN = { left: 104, right: 12, top: 18, bottom: 18 };
 let colours = readColours();
@@ -33,8 +33,8 @@ function sameHeight(take, factor) {
 }
 
 const figures = { reference: sameHeight(reference, 1), take: sameHeight(learner, reference.heightM / learner.heightM) };
-const takeAt = (r) => alignment.take[alignment.pair_at_reference[r]];
-const referenceAt = (k) => alignment.reference[alignment.pair_at_take[k]];
+const takeAt = (r) => alignment.take_at_reference[r];
+const referenceAt = (k) => alignment.reference_at_take[k];
 const players = { reference: new Player(reference, () => render()), take: new Player(learner, () => render()) };
 let shown = "take";  // the side whose player holds the frame shown; the other side follows it
 const leadSide = () => (ownTime ? "take" : "reference");

@@ -11,8 +11,10 @@ function decodeArray(entry) {
   if (entry.dtype === "float32") return new Float32Array(bytes.buffer);
   const steps = new Int16Array(bytes.buffer);
   const out = new Float32Array(steps.length);
-  const width = entry.origin.length;
-  for (let i = 0; i < steps.length; i++) out[i] = entry.origin[i % width] + entry.step * steps[i];
+  const width = entry.origin.length, step = entry.step, origin = entry.origin;
+  for (let i = 0; i < steps.length; i += width) {
+    for (let k = 0; k < width; k++) out[i + k] = origin[k] + step * steps[i + k];
+  }
   return out;
 }
 
@@ -50,10 +52,11 @@ function loadTake(payload) {
   const heading = decodeArray(payload.heading_rad);
   const waist = payload.roles.waist;
   const waistAt = (f) => [world[(f * joints + waist) * 3], world[(f * joints + waist) * 3 + 1]];
-  const directions = {};
-  for (const name of ["right", "left", "front"]) directions[name] = normalized(decodeArray(payload.directions[name]));
-  const facedDirections = {};
-  for (const name of ["right", "left", "front"]) facedDirections[name] = turnedToFront(directions[name], heading, 1);
+  const directions = {}, facedDirections = {};  // none in a comparison's payload: its page draws no arrows
+  for (const name of payload.directions ? ["right", "left", "front"] : []) {
+    directions[name] = normalized(decodeArray(payload.directions[name]));
+    facedDirections[name] = turnedToFront(directions[name], heading, 1);
+  }
   let floor = Infinity, top = -Infinity;
   for (let i = 2; i < world.length; i += 3) { floor = Math.min(floor, world[i]); top = Math.max(top, world[i]); }
   const keyframes = payload.keyframes.frames.map((frame, i) => ({ frame, kind: payload.keyframes.kinds[i] }));
