@@ -251,3 +251,12 @@ def test_two_actors_kicks_compare_cleanly(data_dir, page_for, tmp_path):
         assert shown(viewer)[1] in takes_of[frame]
     assert viewer.page.locator("#parts tbody tr").count() == len(comparison.parts)
     assert_clean(viewer)
+
+
+def test_the_contract_names_are_reachable_from_the_package():
+    from motionscope.viewer import comparison, write_viewer
+
+    assert motionscope.view.write_comparison is comparison.write_comparison
+    assert motionscope.view.write_viewer is write_viewer
+    with pytest.raises(AttributeError):
+        motionscope.no_such_module  # noqa: B018

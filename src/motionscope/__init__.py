@@ -51,6 +51,16 @@ def compare(reference, take, **options):
     return run(reference, take, **options)
 
 
+def __getattr__(name: str):
+    """``motionscope.view`` (``write_viewer``, ``write_comparison``), imported when first used,
+    so that ``import motionscope`` stays light."""
+    if name == "view":
+        import importlib
+
+        return importlib.import_module("motionscope.view")
+    raise AttributeError(f"module 'motionscope' has no attribute {name!r}")
+
+
 def repetitions(reference, take, **options):
     """Every occurrence of a reference's movement in a longer take, in the order of time:
     ``motionscope.comparison.repetitions.repetitions`` (imported when first called;
