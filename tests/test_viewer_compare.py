@@ -13,6 +13,7 @@ the table ``#parts`` and the texts ``#take-name``, ``#reference-name``.
 
 from __future__ import annotations
 
+import re
 import shutil
 from collections import defaultdict
 from pathlib import Path
@@ -27,7 +28,10 @@ from tests.command import one_line_error
 from tests.retiming import retimed
 from tests.test_compare import RAISE, with_bone_lowered
 from tests.test_compare_figure import KICKS
+from motionscope.viewer import page
 from tests.test_viewer import CANVAS_STATS, HOSTILE_FILE, HOSTILE_JOINT, assert_clean, assert_drawn, payload_of, unpacked
+from tests.test_viewer import test_the_page_declares_a_content_security_policy_without_network_sources as check_policy
+from tests.test_viewer import test_the_page_fetches_nothing_from_the_network as check_fetches_nothing
 
 KEYFRAME_SLACK = 3
 """Frames the learner may be from a keyframe's match when the instructor's clock reaches it
@@ -69,6 +73,26 @@ def lowered_page(page_for, lowered_html):
 
 def shown(viewer) -> tuple[int, int]:
     return tuple(viewer.evaluate("() => [motionscope.referenceFrame, motionscope.frame]"))
+
+
+def test_the_file_fetches_nothing_and_has_the_viewers_policy(lowered_html):
+    check_fetches_nothing(lowered_html)
+    check_policy(lowered_html)
+    policy = re.compile(r"<meta http-equiv=\"Content-Security-Policy\"[^>]*>")
+    viewer, comparison = ((page.ASSETS / name).read_text(encoding="utf-8") for name in ("viewer.html", "compare.html"))
+    assert policy.findall(viewer) == policy.findall(comparison) != []
+
+
+def test_the_keyframe_keys_take_both_to_the_instructors_next_keyframe(lowered, lowered_page):
+    takes_of, _ = paired(lowered)
+    lowered_page.evaluate("() => motionscope.seekReference(0)")
+    for match in lowered.keyframes[:4]:
+        lowered_page.page.keyboard.press("]")
+        reference, take = shown(lowered_page)
+        assert reference == match.reference_frame and take in takes_of[reference], (match.label, reference, take)
+    lowered_page.page.keyboard.press("[")
+    assert shown(lowered_page)[0] == lowered.keyframes[2].reference_frame
+    assert_clean(lowered_page)
 
 
 def test_the_page_loads_cleanly_and_draws_side_by_side_and_overlaid(lowered_page):

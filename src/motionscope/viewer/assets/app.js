@@ -2,9 +2,9 @@
 // and window.motionscope for scripts and tests.
 // provides: take, colours, facing, fillHeader, camera, frontal, figureScreen, player, timeline,
 //   strip, homeView, render, keyframeFrom, loopSegment, setFacing, onKey, wire
-// uses: $, FrontalPlot, KeyframeStrip, OrbitCamera, Player, TRAIL_S, Timeline,
-//   attachOrbitControls, bold, drawFigure, drawSphere, fact, fitCanvas, framingDistance, jointAt,
-//   keyHandler, loadTake, nearestJoint, playerKeys, readColours, readout, signed, vectorAt
+// uses: $, FrontalPlot, KeyframeStrip, OrbitCamera, Player, TRAIL_S, Timeline, attachOrbitControls,
+//   bold, drawFigure, drawSphere, fact, fitCanvas, frameFrom, framingDistance, jointAt, keyHandler,
+//   loadTake, nearestJoint, playerKeys, readColours, readout, signed, vectorAt
 
 const take = loadTake(JSON.parse(document.getElementById("motionscope-data").textContent));
 let colours = readColours();
@@ -88,8 +88,7 @@ function render() {
 
 /** The keyframe after (direction +1) or before (-1) the current frame. */
 function keyframeFrom(direction) {
-  const frames = take.keyframes.map((k) => k.frame);
-  const found = direction > 0 ? frames.find((f) => f > player.frame) : frames.reverse().find((f) => f < player.frame);
+  const found = frameFrom(take.keyframes.map((k) => k.frame), player.frame, direction);
   if (found !== undefined) player.seek(found);
 }
 

@@ -5,12 +5,12 @@
 // findings to click; and window.motionscope for scripts and tests.
 // provides: data, reference, learner, alignment, differences, COMPARE_MARGIN, colours, overlay,
 //   ownTime, sameHeight, figures, takeAt, referenceAt, players, shown, leadSide, clampFrame, across,
-//   framesShown, seekSide, setLoop, loopShown, play, pause, learnerClock, setOwnTime, setOverlay,
-//   scaledFrontal, frontal, camera, timeline, heat, selected, boneColoursAt, clockText, render,
-//   showFinding, fillHeader, wire
+//   framesShown, seekSide, setLoop, loopShown, play, pause, learnerClock, keyframeFrom, setOwnTime,
+//   setOverlay, scaledFrontal, frontal, camera, timeline, heat, selected, boneColoursAt, clockText,
+//   render, showFinding, fillHeader, wire
 // uses: $, FrontalPlot, HeatStrip, OrbitCamera, Player, Timeline, attachOrbitControls, decodeArray,
-//   drawFigure, drawHeatLegend, fact, fitCanvas, framingDistance, heatColour, keyHandler, loadTake,
-//   playerKeys, readColours, readout
+//   drawFigure, drawHeatLegend, fact, fitCanvas, frameFrom, framingDistance, heatColour, keyHandler,
+//   loadTake, playerKeys, readColours, readout
 
 const data = JSON.parse($("motionscope-data").textContent);
 const reference = loadTake(data.reference);
@@ -23,13 +23,14 @@ let colours = readColours();
 let overlay = false;
 let ownTime = false;
 
-/** `take` faced front with its floor at 0, scaled by `factor` (across about the waist, up from the floor). */
+/** `take` faced front with its floor at 0, scaled by `factor` (across about the waist, up from
+ * the floor): its faced positions changed in place (the page shows no others). */
 function sameHeight(take, factor) {
-  const faced = take.positions.faced, out = new Float32Array(faced.length);
+  const faced = take.positions.faced;
   for (let i = 0; i < faced.length; i += 3) {
-    out[i] = faced[i] * factor; out[i + 1] = faced[i + 1] * factor; out[i + 2] = (faced[i + 2] - take.floorZ) * factor;
+    faced[i] *= factor; faced[i + 1] *= factor; faced[i + 2] = (faced[i + 2] - take.floorZ) * factor;
   }
-  return { ...take, positions: { world: out, faced: out }, heightM: take.heightM * factor, floorZ: 0, topZ: (take.topZ - take.floorZ) * factor };
+  return { ...take, positions: { world: faced, faced }, heightM: take.heightM * factor, floorZ: 0, topZ: (take.topZ - take.floorZ) * factor };
 }
 
 const figures = { reference: sameHeight(reference, 1), take: sameHeight(learner, reference.heightM / learner.heightM) };
@@ -93,6 +94,12 @@ const learnerClock = {
   setLoop,
   stepSpeed: (direction) => players[leadSide()].stepSpeed(direction),
 };
+
+/** The instructor at its next (direction +1) or previous (-1) keyframe, the learner at the frame aligned with it. */
+function keyframeFrom(direction) {
+  const found = frameFrom(data.keyframes.map((match) => match.reference_frame), framesShown().reference, direction);
+  if (found !== undefined) seekSide("reference", found);
+}
 
 /** Play in the learner's own time (true) or in step with the instructor (false). */
 function setOwnTime(value) {
@@ -234,6 +241,8 @@ function wire() {
   $("own-time").addEventListener("change", (event) => setOwnTime(event.target.checked));
   document.addEventListener("keydown", keyHandler((event) => ({
     ...playerKeys(event, learnerClock),
+    "]": () => keyframeFrom(1), PageDown: () => keyframeFrom(1),
+    "[": () => keyframeFrom(-1), PageUp: () => keyframeFrom(-1),
     o: () => setOverlay(!overlay), O: () => setOverlay(!overlay),
     t: () => setOwnTime(!ownTime), T: () => setOwnTime(!ownTime),
   })));
@@ -274,6 +283,8 @@ window.motionscope = Object.freeze({
   seek: (frame) => seekSide("take", frame),
   seekReference: (frame) => seekSide("reference", frame),
   step: (frames) => learnerClock.step(frames),
+  nextKeyframe: () => keyframeFrom(1),
+  previousKeyframe: () => keyframeFrom(-1),
   play,
   pause,
   score: data.score,

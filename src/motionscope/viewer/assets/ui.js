@@ -1,7 +1,7 @@
 // What both pages (one take, a comparison) share around their panels: elements by id, facts
 // and readouts as text (never markup), and the keyboard: the guard that leaves a control its
 // own keys, and the player's keys.
-// provides: $, fact, signed, bold, readout, ownKey, keyHandler, playerKeys
+// provides: $, fact, signed, bold, readout, frameFrom, ownKey, keyHandler, playerKeys
 // uses:
 
 const $ = (id) => document.getElementById(id);
@@ -24,6 +24,11 @@ function readout(label, value) {
   const fragment = document.createDocumentFragment();
   fragment.append(label, bold(value));
   return fragment;
+}
+
+/** The first of `frames` (in time order) after `frame` (direction +1), or the last before it (-1); undefined if none. */
+function frameFrom(frames, frame, direction) {
+  return direction > 0 ? frames.find((f) => f > frame) : frames.findLast((f) => f < frame);
 }
 
 /** Whether `key` on the focused `target` is its own (a button's Space, a menu's arrows). */
