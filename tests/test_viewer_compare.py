@@ -23,12 +23,12 @@ import pytest
 
 import motionscope
 from motionscope.view import write_comparison
+from motionscope.viewer import page
 from tests.command import motionscope as run_cli
 from tests.command import one_line_error
 from tests.retiming import retimed
 from tests.test_compare import RAISE, with_bone_lowered
 from tests.test_compare_figure import KICKS
-from motionscope.viewer import page
 from tests.test_viewer import CANVAS_STATS, HOSTILE_FILE, HOSTILE_JOINT, assert_clean, assert_drawn, payload_of, unpacked
 from tests.test_viewer import test_the_page_declares_a_content_security_policy_without_network_sources as check_policy
 from tests.test_viewer import test_the_page_fetches_nothing_from_the_network as check_fetches_nothing
