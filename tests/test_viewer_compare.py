@@ -34,9 +34,9 @@ from tests.test_viewer import test_the_page_declares_a_content_security_policy_w
 from tests.test_viewer import test_the_page_fetches_nothing_from_the_network as check_fetches_nothing
 
 KEYFRAME_SLACK = 3
-"""Frames the learner may be from a keyframe's match when the instructor's clock reaches it
-while playing at 2x (a drawn frame every 1/60 s skips up to 2 of the 30 fps take's frames, and
-the matched take frame is one of several paired with the keyframe where the path is vertical)."""
+"""Frames between the learner's frame shown with an instructor's keyframe (the middle of those
+matched with it) and the one compare reports (``KeyframeMatch.take_frame``, one of them) where
+the path is vertical there: at 30 fps, 0.1 s."""
 FIGURES = ("#reference-figure", "#take-figure", "#heat", "#timeline-canvas")
 
 
@@ -175,11 +175,12 @@ def test_play_in_step_keeps_the_keyframes_together(lowered, lowered_page):
     assert not off, f"frames drawn off the alignment: {off[:5]}"
     references = [r for r, _ in seen]
     assert references == sorted(references) and references[-1] == lowered.reference_motion.n_frames - 1
-    # Both reach each of the reference's keyframes together: when the instructor's clock reached
-    # a keyframe, the learner stood at the take frame the comparison matched with it.
+    # Both reach each of the reference's keyframes together: with the instructor at a keyframe
+    # the learner stands at a frame matched with it, as is the frame compare reports for it.
     for match in lowered.keyframes:
-        reached = next((t for r, t in seen if r >= match.reference_frame), None)
-        assert reached is not None and abs(reached - match.take_frame) <= KEYFRAME_SLACK, (match.label, reached, match.take_frame)
+        shown_with = lowered_page.evaluate("(f) => motionscope.takeFrameAt(f)", match.reference_frame)
+        assert {shown_with, match.take_frame} <= takes_of[match.reference_frame], (match.label, shown_with, match.take_frame)
+        assert abs(shown_with - match.take_frame) <= KEYFRAME_SLACK, (match.label, shown_with, match.take_frame)
     assert_clean(lowered_page)
 
 
