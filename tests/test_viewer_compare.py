@@ -13,6 +13,7 @@ the table ``#parts`` and the texts ``#take-name``, ``#reference-name``.
 
 from __future__ import annotations
 
+import json
 import re
 import shutil
 from collections import defaultdict
@@ -255,6 +256,9 @@ def test_the_compare_command_writes_the_page(data_dir, tmp_path, page_for):
     assert viewer.evaluate("() => motionscope.score") == pytest.approx(100.0)
     assert viewer.page.locator("#findings button.finding").count() == 0
     assert_clean(viewer)
+    as_json = run_cli("compare", str(reference), str(data_dir / RAISE), "--json", "--html", str(tmp_path / "json.html"))
+    assert as_json.returncode == 0 and json.loads(as_json.stdout)["score"] == pytest.approx(100.0)  # the page's lines on stderr
+    assert f"wrote {tmp_path / 'json.html'}" in as_json.stderr and (tmp_path / "json.html").is_file()
     for args, message in (
         (["--open"], "--open opens the --html page"),
         (["--html", str(tmp_path / "page.txt")], "expected a page ending in .html"),

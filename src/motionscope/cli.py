@@ -381,15 +381,15 @@ def view(
     show(page, open_page)
 
 
-def show(page: Path, open_page: bool) -> None:
-    """Open ``page`` in the default browser if asked, else say how to."""
+def show(page: Path, open_page: bool, err: bool = False) -> None:
+    """Open ``page`` in the default browser if asked, else say how to (on stderr if ``err``)."""
     if open_page:
         import webbrowser
 
         if webbrowser.open(page.resolve().as_uri()):
             return
-        typer.echo("no browser to open here; ", nl=False)
-    typer.echo(f"open {page.resolve().as_uri()} in a browser to see it")
+        typer.echo("no browser to open here; ", nl=False, err=err)
+    typer.echo(f"open {page.resolve().as_uri()} in a browser to see it", err=err)
 
 
 def parse_frames(text: str | None, option: str = "--frames") -> tuple[int | None, int | None] | None:
@@ -506,10 +506,10 @@ def compare(
             typer.echo(f"wrote {html_path}", err=as_json)
     if as_json:
         typer.echo(json_text(result.as_dict(), indent=2))
-        return
-    print_comparison(result, references[0], take_motion, Console())
+    else:
+        print_comparison(result, references[0], take_motion, Console())
     if html_path is not None:
-        show(html_path, open_page)
+        show(html_path, open_page, err=as_json)
 
 
 def _load_side(side: str, path: Path, options: Mapping[str, Any]) -> Motion:
