@@ -10,15 +10,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 import motionscope
-from motionscope.assemble import assemble
+from motionscope.comparison.findings import direction_word
 from motionscope.errors import MotionFormatError, OptionError
-from motionscope.features.facing import face_front
-from motionscope.io.bvh import read_bvh
+from motionscope.injected import bone_displacement, delayed, with_bone_turned
 from motionscope.motion import Motion
-from motionscope.raw import RawMotion
 from tests.command import motionscope as run_cli
 from tests.command import one_line_error
 
@@ -37,30 +34,10 @@ def raise_take(raise_path: Path) -> Motion:
 
 
 def with_bone_lowered(path: Path, role: str, child_role: str, degrees: float, middle_s: float, span_s: float = 0.7):
-    """The take read from ``path`` with the joint playing ``role`` turned so that its bone (to
-    ``child_role``) swings down by up to ``degrees``: a sin^2 bump over ``span_s`` seconds centred
-    on ``middle_s``, written into the joint's own rotation channels and assembled anew."""
-    raw = read_bvh(path)
-    motion = assemble(raw)
-    skeleton = motion.skeleton
-    joint = motion.roles.index(role)
-    bone = motion.position(child_role) - motion.position(role)
-    bone /= np.linalg.norm(bone, axis=1, keepdims=True)
-    axis = np.cross([0.0, 0.0, 1.0], bone)  # turning about it by +angle brings the bone down
-    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
-    orientation = motion.orientation(role)  # local axes in the canonical frame
-    local_axis = np.einsum("fji,fj->fi", orientation, axis)
-    times = motion.times
-    phase = np.clip((times - middle_s) / span_s + 0.5, 0.0, 1.0)
-    angle = np.radians(degrees) * np.sin(np.pi * phase) ** 2
-    order = skeleton.rotation_orders[joint].upper()
-    columns = [skeleton.channel_column(joint, f"{a}rotation") for a in order]
-    values = raw.channel_values.copy()
-    local = Rotation.from_euler(order, values[:, columns], degrees=True)
-    turned = local * Rotation.from_rotvec(local_axis * angle[:, None])
-    values[:, columns] = turned.as_euler(order, degrees=True)
-    changed = assemble(RawMotion(skeleton, values, raw.fps, raw.path, raw.format, raw.units, raw.metres_per_unit))
-    return motion, changed
+    """The take read from ``path`` and a copy with the bone ``role -> child_role`` turned down by
+    up to ``degrees`` (``motionscope.injected.with_bone_turned``)."""
+    motion = motionscope.load(path)
+    return motion, with_bone_turned(motion, role, child_role, degrees, middle_s, span_s, "lower")
 
 
 def bone_angle_deg(a: Motion, b: Motion, role: str, child_role: str, frame: int) -> float:
@@ -77,14 +54,6 @@ def test_a_take_against_itself_scores_100_with_no_findings(raise_take):
     assert result.findings == []
     assert result.tempo_ratio == pytest.approx(1.0)
     assert all(part.get("max_deg", 0.0) == 0.0 for part in result.parts.values())
-
-
-def displacement_word(before: np.ndarray, after: np.ndarray) -> str:
-    """The body-frame axis (x front, y left, z up) along which a left-side point moved most,
-    in the words of docs/compare.md."""
-    moved = after - before
-    axis = int(np.argmax(np.abs(moved)))
-    return [("forward", "back"), ("out", "in"), ("higher", "lower")][axis][0 if moved[axis] > 0 else 1]
 
 
 TAKES = [
@@ -106,11 +75,7 @@ def test_a_lowered_forearm_is_the_top_finding_with_its_time_size_and_direction(d
     # the change made is what was meant, measured on the positions: its size, and no other bone
     assert bone_angle_deg(original, changed, "left_elbow", "left_wrist", middle) == pytest.approx(degrees, abs=0.5)
     assert bone_angle_deg(original, changed, "left_shoulder", "left_elbow", middle) < 1e-6
-    before, after = (face_front(m) for m in (original, changed))
-    expected = displacement_word(
-        before.position("left_wrist")[middle] - before.position("left_elbow")[middle],
-        after.position("left_wrist")[middle] - after.position("left_elbow")[middle],
-    )
+    expected = direction_word("left forearm", bone_displacement(original, changed, "left_elbow", "left_wrist", middle))
 
     result = motionscope.compare(original, changed)
     top = result.findings[0]
@@ -232,16 +197,12 @@ def test_a_time_warp_across_a_jump_is_no_difference(data_dir):
 
 def test_still_time_before_the_movement_is_no_difference(raise_take):
     held = 15  # 0.5 s of the first pose before the movement starts
-    delayed = dataclasses.replace(
-        raise_take,
-        positions=np.concatenate([np.repeat(raise_take.positions[:1], held, axis=0), raise_take.positions]),
-        channel_values=np.concatenate([np.repeat(raise_take.channel_values[:1], held, axis=0), raise_take.channel_values]),
-    )
-    for reference, take in ((raise_take, delayed), (delayed, raise_take)):
+    later = delayed(raise_take, held / raise_take.fps)
+    for reference, take in ((raise_take, later), (later, raise_take)):
         result = motionscope.compare(reference, take)
         assert result.score >= 98 and result.findings == []
         assert max(part.get("max_deg", 0.0) for part in result.parts.values()) <= 3.0
-    assert motionscope.compare(raise_take, delayed).alignment.compact()[:2] == [[0, 0], [0, held]]
+    assert motionscope.compare(raise_take, later).alignment.compact()[:2] == [[0, 0], [0, held]]
 
 
 def test_the_nearest_direction_is_found_on_the_arcs():
