@@ -15,6 +15,13 @@ import numpy as np
 SAME_COSINE = 1e-12
 """A direction nearer than frame ``i``'s by less than this in cosine (under 0.0001 deg) is not
 taken, so that a take against itself differs by exactly 0."""
+BRIDGE_S = 0.25
+"""An episode's tempo is the path's this many seconds (of the take) before and after it."""
+BRIDGE_DETOUR_S = 0.08
+"""A path straying further than this (seconds of the reference) from the line across an
+episode is a change of tempo, not a detour, and is not bridged: a pose difference turned into
+a timing one bends the path by a frame or a few (up to 0.04 s measured), the end of a held pose
+by 0.13 s and more."""
 
 
 def nearest_on_path(track: np.ndarray, frames: np.ndarray, query: np.ndarray) -> np.ndarray:
@@ -83,6 +90,79 @@ def angles_deg(reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray, 
     nearest = nearest_direction_on_path(reference, ref_frames, query)
     sine = np.linalg.norm(np.cross(nearest, query), axis=1)
     return np.degrees(np.arctan2(sine, np.einsum("pk,pk->p", nearest, query)))
+
+
+def swung(vectors: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """``(P, 3)`` ``vectors`` turned by the least rotation that takes the unit ``start`` to the
+    unit ``end`` (about ``start x end``; Rodrigues' formula), all ``(P, 3)``; unturned where
+    ``start`` and ``end`` are parallel."""
+    axis = np.cross(start, end)  # sin(angle) times the unit axis
+    sine2 = np.einsum("pk,pk->p", axis, axis)
+    cosine = np.einsum("pk,pk->p", start, end)
+    share = np.where(sine2 > 1e-24, (1.0 - cosine) / np.where(sine2 > 1e-24, sine2, 1.0), 0.0)
+    turned = (
+        vectors * cosine[:, None] + np.cross(axis, vectors) + axis * (share * np.einsum("pk,pk->p", axis, vectors))[:, None]
+    )
+    return np.where((sine2 > 1e-24)[:, None], turned, vectors)
+
+
+def carried_angles_deg(
+    reference: np.ndarray, take: np.ndarray, reference_parent: np.ndarray, take_parent: np.ndarray,
+    ref_frames: np.ndarray, take_frames: np.ndarray,
+) -> np.ndarray:
+    """``(P,)`` degrees a part differs by once its parent part's difference is undone: the
+    take's direction turned back by the least rotation from the take's parent direction to the
+    reference's, against the reference's nearest (as ``angles_deg``). A forearm that differs only
+    because the upper arm above it does (the arm turned at the shoulder) differs by 0 here.
+
+    All tracks ``(N, 3)`` / ``(M, 3)`` unit directions; ``ref_frames``, ``take_frames`` ``(P,)``.
+    """
+    back = swung(take[take_frames], take_parent[take_frames], reference_parent[ref_frames])
+    return angles_deg(reference, back, ref_frames, np.arange(len(ref_frames)))
+
+
+def reference_times(ref_frames: np.ndarray, take_frames: np.ndarray) -> np.ndarray:
+    """``(M,)`` for each take frame, the mean reference frame the path matches it with
+    (fractional; every take frame is on the path)."""
+    weights = take_frames.astype(np.intp)
+    return np.bincount(weights, weights=ref_frames.astype(float)) / np.bincount(weights)
+
+
+def bridged(
+    reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray, take_frames: np.ndarray,
+    start: int, stop: int, margin: int, max_detour: float,
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """A part's difference over the pairs ``start:stop`` of an episode with the path's detours
+    bridged: ``(L,)`` degrees and ``(L, 3)`` offsets (take minus reference) of the take's
+    directions from the reference's at the time the path gives ``margin`` take frames before
+    and after the episode, interpolated linearly between them (the reference's direction
+    there interpolated between its frames and renormalized).
+
+    Within an episode the warping path bends to match the take's wrong pose with a reference
+    frame that passes near it, and the nearest-on-path tolerance takes off up to a frame of
+    motion: both shrink a pose difference and turn its direction. Across the episode the tempo
+    is taken as the path's around it. None where the path strays more than ``max_detour``
+    reference frames from that line (the tempo changes there: a held pose ends, say) or the
+    episode spans the whole take. ``reference`` ``(N, 3)``, ``take`` ``(M, 3)`` unit
+    directions; ``ref_frames``, ``take_frames`` ``(P,)`` the path.
+    """
+    times = reference_times(ref_frames, take_frames)
+    first = max(int(take_frames[start]) - margin, 0)
+    last = min(int(take_frames[stop - 1]) + margin, len(times) - 1)
+    if last <= first:
+        return None
+    slope = (times[last] - times[first]) / (last - first)
+    if np.max(np.abs(times[first] + np.arange(last - first + 1) * slope - times[first : last + 1])) > max_detour:
+        return None
+    at = times[first] + (take_frames[start:stop] - first) * slope
+    below = np.clip(np.floor(at).astype(np.intp), 0, len(reference) - 1)
+    above = np.minimum(below + 1, len(reference) - 1)
+    share = (at - below)[:, None]
+    between = (1.0 - share) * reference[below] + share * reference[above]
+    between /= np.linalg.norm(between, axis=1, keepdims=True)
+    query = take[take_frames[start:stop]]
+    sine = np.linalg.norm(np.cross(between, query), axis=1)
+    return np.degrees(np.arctan2(sine, np.einsum("pk,pk->p", between, query))), query - between
 
 
 def offsets(reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray, take_frames: np.ndarray) -> np.ndarray:

@@ -2,7 +2,10 @@
 
 An *episode* is a run of matched pairs where a part's angular difference exceeds
 ``FINDING_DEG``; its finding is the episode's peak: when (in the take's time), which part, by
-how many degrees and in which direction. The direction is the body-frame axis along which the
+how many degrees and in which direction. Within an episode the difference is measured with the
+path's detour bridged (``differences.bridged``), and a part that differs only because the part
+it hangs from does (``parts.PARENTS``: the arm turned at the shoulder turns the forearm too) is
+left to its parent's finding. The direction is the body-frame axis along which the
 take's bone end is displaced most from the reference's: higher/lower (z), forward/back (x), out
 /in (y, away from or toward the midline, for a sided part), or left/right (trunk and head).
 """
@@ -12,6 +15,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from motionscope.comparison.differences import BRIDGE_DETOUR_S, BRIDGE_S, bridged, carried_angles_deg, offsets
 
 FINDING_DEG = 5.0
 """A part differing by less than this (degrees) is not told to change."""
@@ -73,3 +78,36 @@ def episodes(values: np.ndarray, threshold: float) -> list[tuple[int, int]]:
     above = np.concatenate(([False], values > threshold, [False]))
     edges = np.flatnonzero(np.diff(above.astype(np.int8)))
     return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+
+
+def part_peaks(
+    part: str, angle: np.ndarray, reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray,
+    take_frames: np.ndarray, fps: float, parent: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+) -> tuple[np.ndarray, list[tuple[int, float, str]]]:
+    """``part``'s differences with its episodes bridged, ``(P,)`` degrees, and each episode's
+    peak as ``(pair, degrees, direction word)``.
+
+    ``angle`` ``(P,)`` the part's differences along the path (``differences.angles_deg``);
+    ``reference`` ``(N, 3)`` and ``take`` ``(M, 3)`` its directions; ``ref_frames`` and
+    ``take_frames`` ``(P,)`` the path, at ``fps``. ``parent``: the part it hangs from, as its
+    ``(P,)`` differences and its two direction tracks; an episode whose peak differs by less
+    than ``FINDING_DEG`` once the parent's turn is undone, while the parent differs by more,
+    gives no peak (the parent's says it).
+    """
+    angle = angle.copy()
+    margin, detour = int(round(BRIDGE_S * fps)), BRIDGE_DETOUR_S * fps
+    carried = None if parent is None else carried_angles_deg(reference, take, parent[1], parent[2], ref_frames, take_frames)
+    peaks = []
+    for start, stop in episodes(angle, FINDING_DEG):
+        across = bridged(reference, take, ref_frames, take_frames, start, stop, margin, detour)
+        if across is None:
+            values = angle[start:stop]
+            shift = offsets(reference, take, ref_frames[start:stop], take_frames[start:stop])
+        else:
+            values, shift = across
+            angle[start:stop] = values
+        top = int(np.argmax(values))
+        if parent is not None and carried is not None and carried[start + top] < FINDING_DEG < parent[0][start + top]:
+            continue  # it differs because its parent does: the parent's finding says so
+        peaks.append((start + top, float(values[top]), direction_word(part, shift[top])))
+    return angle, peaks

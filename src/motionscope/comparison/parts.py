@@ -33,6 +33,13 @@ PARTS: dict[str, tuple[str, str]] = {
 }
 """Part name -> (proximal role, distal role): the bone whose direction is compared."""
 
+PARENTS: dict[str, str] = {
+    "left forearm": "left upper arm", "right forearm": "right upper arm",
+    "left shank": "left thigh", "right shank": "right thigh",
+}
+"""Part -> the part it hangs from (its proximal role is the other's distal one): turning the
+parent at its joint turns this part too."""
+
 REACHES: dict[str, tuple[str, str]] = {
     "left hand reach": ("back", "left_wrist"),
     "right hand reach": ("back", "right_wrist"),

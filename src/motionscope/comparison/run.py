@@ -15,8 +15,8 @@ import numpy as np
 
 from motionscope.comparison.align import align
 from motionscope.comparison.differences import angles_deg, offsets
-from motionscope.comparison.findings import FINDING_DEG, Finding, direction_word, episodes
-from motionscope.comparison.parts import GROUPS, BodyFeatures, body_features
+from motionscope.comparison.findings import Finding, part_peaks
+from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_features
 from motionscope.comparison.result import Comparison
 from motionscope.errors import MotionFormatError, OptionError
 from motionscope.io import load
@@ -67,7 +67,13 @@ def compare(
     all_angles: dict[str, np.ndarray] = {}
     take_fps = float(take_motion.fps)
     for name in reported:
-        angle = angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames)
+        parent = PARENTS.get(name)
+        angle, peaks = part_peaks(
+            name, angles_deg(ref.directions[name], learner.directions[name], ref_frames, take_frames),
+            ref.directions[name], learner.directions[name], ref_frames, take_frames, ref.fps,
+            None if parent is None or parent not in all_angles
+            else (all_angles[parent], ref.directions[parent], learner.directions[parent]),
+        )
         all_angles[name] = angle
         peak = int(np.argmax(angle))
         measures[name] = {
@@ -75,12 +81,9 @@ def compare(
             "max_deg": float(angle[peak]),
             **_when(take_frames[peak], ref.fps, take_fps, "max"),
         }
-        shift = offsets(ref.directions[name], learner.directions[name], ref_frames, take_frames)
-        for start, stop in episodes(angle, FINDING_DEG):
-            top = start + int(np.argmax(angle[start:stop]))
+        for top, value, word in peaks:
             when = _when(take_frames[top], ref.fps, take_fps)
-            found.append(Finding(when["time_s"], when["frame"], name, "direction", float(angle[top]), "deg",
-                                 direction_word(name, shift[top])))
+            found.append(Finding(when["time_s"], when["frame"], name, "direction", value, "deg", word))
     for name, reach in ref.reaches.items():
         side_parts = [p for p in reported if p.startswith(name.split()[0]) and "arm" in p]
         if not side_parts:
