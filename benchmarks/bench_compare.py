@@ -11,11 +11,17 @@ Issue 10's measures 2 and 3 of ``motionscope.compare`` (``docs/compare.md``):
    styles ranked by ``distance``: precision at 1 (the nearest has the same content).
 3. **Speed.** ``compare`` of two 1,000 / 10,000 / 50,000-frame takes (the seeded CMU-style BVH
    of ``bench_load.py``, two seeds), loading untimed, median of the runs after a warm-up.
+4. **Known errors put into real takes** (issue 10's measure 1, ``compare_errors.py``): copies of
+   Bandai, CMU and HDM05 takes with one bone turned, as recorded and time-warped and delayed;
+   and the takes only time-warped and delayed.
 
 Every clip is loaded once; each pair is one ``compare`` call with its defaults.
 Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
 
-    python benchmarks/bench_compare.py [--write-results] [--every N] [--runs N]
+    python benchmarks/bench_compare.py [--write-results] [--every N] [--runs N] [--only PART ...]
+
+``--only`` measures some parts (``speed``, ``hdm05``, ``bandai``, ``errors``); written, they
+replace their own subsections of the section and keep the others.
 """
 
 from __future__ import annotations
@@ -31,9 +37,10 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import compare_errors
 import numpy as np
 from bench_load import machine, write_cmu_bvh
-from results import RESULTS, commit, markdown_table, write_section
+from results import RESULTS, commit, markdown_table, write_subsections
 from timing import median_time
 
 import motionscope
@@ -49,6 +56,7 @@ BANDAI_NAME = re.compile(r"dataset-\d_(?P<label>[a-z-]+)_(?P<group>[a-z-]+)_\d+\
 HDM05_GOAL, BANDAI_GOAL = 0.95, 0.9
 SPEED_FRAMES = (1_000, 10_000, 50_000)
 SPEED_GOAL_FRAMES, SPEED_GOAL_S = 10_000, 1.0
+PARTS = ("speed", "hdm05", "bandai", "errors")
 
 
 @dataclass(frozen=True)
@@ -209,26 +217,31 @@ def main() -> None:
     parser.add_argument("--write-results", action="store_true", help=f"write the section into {RESULTS.name}")
     parser.add_argument("--every", type=int, default=1, help="query every N-th clip only (default 1: all)")
     parser.add_argument("--runs", type=int, default=3, help="timed runs per length (default 3)")
-    parser.add_argument("--skip-speed", action="store_true", help="leave out the speed measure")
+    parser.add_argument("--only", nargs="+", choices=PARTS, default=list(PARTS), help="measure these parts only (default: all)")
     args = parser.parse_args()
 
     lines = header_lines(machine())
-    if not args.skip_speed:
+    if "speed" in args.only:
         progress("measuring speed ...")
         lines += report_speed(speed(args.runs), args.runs)
-    progress("measuring HDM05 ...")
-    hdm05 = {"HDM05": retrieval(*clips(DATA / "asf_amc/hdm05", HDM05_NAME, ".amc"), args.every)}
-    lines += report_retrieval("HDM05: same class, other actors", hdm05, HDM05_GOAL, "actors", args.every)
-    progress("measuring Bandai ...")
-    bandai = {
-        name: retrieval(*clips(DATA / "bvh" / name, BANDAI_NAME, ".bvh"), args.every)
-        for name in ("bandai-1", "bandai-2")
-    }
-    lines += report_retrieval("Bandai: same content, other styles", bandai, BANDAI_GOAL, "styles", args.every)
+    if "hdm05" in args.only:
+        progress("measuring HDM05 ...")
+        hdm05 = {"HDM05": retrieval(*clips(DATA / "asf_amc/hdm05", HDM05_NAME, ".amc"), args.every)}
+        lines += report_retrieval("HDM05: same class, other actors", hdm05, HDM05_GOAL, "actors", args.every)
+    if "bandai" in args.only:
+        progress("measuring Bandai ...")
+        bandai = {
+            name: retrieval(*clips(DATA / "bvh" / name, BANDAI_NAME, ".bvh"), args.every)
+            for name in ("bandai-1", "bandai-2")
+        }
+        lines += report_retrieval("Bandai: same content, other styles", bandai, BANDAI_GOAL, "styles", args.every)
+    if "errors" in args.only:
+        progress("measuring known errors ...")
+        lines += compare_errors.report(*compare_errors.measure(DATA))
     text = "\n".join(lines)
     print(text)
     if args.write_results:
-        write_section(text)
+        write_subsections(text)
 
 
 if __name__ == "__main__":
