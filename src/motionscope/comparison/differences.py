@@ -84,12 +84,10 @@ def nearest_direction_on_path(track: np.ndarray, frames: np.ndarray, query: np.n
 
 
 def angles_deg(reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray, take_frames: np.ndarray) -> np.ndarray:
-    """``(P,)`` degrees between the take's unit directions and the reference's nearest ones
-    (``atan2(|a x b|, a . b)``: exact near 0, where ``arccos`` is not)."""
+    """``(P,)`` degrees between the take's unit directions and the reference's nearest ones."""
     query = take[take_frames]
     nearest = nearest_direction_on_path(reference, ref_frames, query)
-    sine = np.linalg.norm(np.cross(nearest, query), axis=1)
-    return np.degrees(np.arctan2(sine, np.einsum("pk,pk->p", nearest, query)))
+    return degrees_between(nearest, query)
 
 
 def swung(vectors: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray:
@@ -128,23 +126,19 @@ def reference_times(ref_frames: np.ndarray, take_frames: np.ndarray) -> np.ndarr
     return np.bincount(weights, weights=ref_frames.astype(float)) / np.bincount(weights)
 
 
-def bridged(
-    reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray, take_frames: np.ndarray,
-    start: int, stop: int, margin: int, max_detour: float,
-) -> tuple[np.ndarray, np.ndarray] | None:
-    """A part's difference over the pairs ``start:stop`` of an episode with the path's detours
-    bridged: ``(L,)`` degrees and ``(L, 3)`` offsets (take minus reference) of the take's
-    directions from the reference's at the time the path gives ``margin`` take frames before
-    and after the episode, interpolated linearly between them (the reference's direction
-    there interpolated between its frames and renormalized).
+def bridged_times(
+    ref_frames: np.ndarray, take_frames: np.ndarray, start: int, stop: int, margin: int, max_detour: float,
+) -> np.ndarray | None:
+    """``(L,)`` the reference's (fractional) frame for each pair ``start:stop`` of an episode
+    with the path's detour bridged: the line between the times the path gives ``margin`` take
+    frames before and after the episode.
 
     Within an episode the warping path bends to match the take's wrong pose with a reference
     frame that passes near it, and the nearest-on-path tolerance takes off up to a frame of
     motion: both shrink a pose difference and turn its direction. Across the episode the tempo
     is taken as the path's around it. None where the path strays more than ``max_detour``
     reference frames from that line (the tempo changes there: a held pose ends, say) or the
-    episode spans the whole take. ``reference`` ``(N, 3)``, ``take`` ``(M, 3)`` unit
-    directions; ``ref_frames``, ``take_frames`` ``(P,)`` the path.
+    episode spans the whole take. ``ref_frames``, ``take_frames`` ``(P,)`` the path.
     """
     times = reference_times(ref_frames, take_frames)
     first = max(int(take_frames[start]) - margin, 0)
@@ -154,15 +148,24 @@ def bridged(
     slope = (times[last] - times[first]) / (last - first)
     if np.max(np.abs(times[first] + np.arange(last - first + 1) * slope - times[first : last + 1])) > max_detour:
         return None
-    at = times[first] + (take_frames[start:stop] - first) * slope
-    below = np.clip(np.floor(at).astype(np.intp), 0, len(reference) - 1)
-    above = np.minimum(below + 1, len(reference) - 1)
+    return times[first] + (take_frames[start:stop] - first) * slope
+
+
+def direction_at(track: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """``(L, 3)`` the unit directions of ``track`` ``(N, 3)`` at fractional frames ``at``
+    ``(L,)``: interpolated linearly between frames and renormalized."""
+    below = np.clip(np.floor(at).astype(np.intp), 0, len(track) - 1)
+    above = np.minimum(below + 1, len(track) - 1)
     share = (at - below)[:, None]
-    between = (1.0 - share) * reference[below] + share * reference[above]
-    between /= np.linalg.norm(between, axis=1, keepdims=True)
-    query = take[take_frames[start:stop]]
-    sine = np.linalg.norm(np.cross(between, query), axis=1)
-    return np.degrees(np.arctan2(sine, np.einsum("pk,pk->p", between, query))), query - between
+    between = (1.0 - share) * track[below] + share * track[above]
+    return between / np.linalg.norm(between, axis=1, keepdims=True)
+
+
+def degrees_between(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """``(P,)`` degrees between vectors ``(P, 3)`` of any length (``atan2(|a x b|, a . b)``:
+    exact near 0, where ``arccos`` is not)."""
+    sine = np.linalg.norm(np.cross(first, second), axis=1)
+    return np.degrees(np.arctan2(sine, np.einsum("pk,pk->p", first, second)))
 
 
 def offsets(reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray, take_frames: np.ndarray) -> np.ndarray:

@@ -16,7 +16,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from motionscope.comparison.differences import BRIDGE_DETOUR_S, BRIDGE_S, bridged, carried_angles_deg, offsets
+from motionscope.comparison.differences import (
+    BRIDGE_DETOUR_S,
+    BRIDGE_S,
+    bridged_times,
+    carried_angles_deg,
+    degrees_between,
+    direction_at,
+    offsets,
+    swung,
+)
 
 FINDING_DEG = 5.0
 """A part differing by less than this (degrees) is not told to change."""
@@ -96,18 +105,28 @@ def part_peaks(
     """
     angle = angle.copy()
     margin, detour = int(round(BRIDGE_S * fps)), BRIDGE_DETOUR_S * fps
-    carried = None if parent is None else carried_angles_deg(reference, take, parent[1], parent[2], ref_frames, take_frames)
     peaks = []
     for start, stop in episodes(angle, FINDING_DEG):
-        across = bridged(reference, take, ref_frames, take_frames, start, stop, margin, detour)
-        if across is None:
-            values = angle[start:stop]
-            shift = offsets(reference, take, ref_frames[start:stop], take_frames[start:stop])
+        pairs = slice(start, stop)
+        query = take[take_frames[pairs]]
+        at = bridged_times(ref_frames, take_frames, start, stop, margin, detour)
+        if at is None:
+            values = angle[pairs]
+            shift = offsets(reference, take, ref_frames[pairs], take_frames[pairs])
         else:
-            values, shift = across
-            angle[start:stop] = values
+            matched = direction_at(reference, at)
+            values = angle[pairs] = degrees_between(matched, query)
+            shift = query - matched
         top = int(np.argmax(values))
-        if parent is not None and carried is not None and carried[start + top] < FINDING_DEG < parent[0][start + top]:
-            continue  # it differs because its parent does: the parent's finding says so
+        if parent is not None and parent[0][start + top] > FINDING_DEG:
+            _, parent_reference, parent_take = parent
+            one = slice(start + top, start + top + 1)
+            if at is None:
+                carried = carried_angles_deg(reference, take, parent_reference, parent_take, ref_frames[one], take_frames[one])
+            else:
+                back = swung(query[top : top + 1], parent_take[take_frames[one]], direction_at(parent_reference, at[top : top + 1]))
+                carried = degrees_between(matched[top : top + 1], back)
+            if carried[0] < FINDING_DEG:
+                continue  # it differs because its parent does: the parent's finding says so
         peaks.append((start + top, float(values[top]), direction_word(part, shift[top])))
     return angle, peaks
