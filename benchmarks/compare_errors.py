@@ -1,12 +1,13 @@
 """Issue 10's measure 1: known errors put into real takes (``bench_compare.py --only errors``).
 
 From real takes of Bandai (``bvh/bandai-2``: every third ``_001`` take; ``bvh/bandai-1``: every
-eighth), CMU (``bvh/cmu/01_01.bvh`` and every ``asf_amc/cmu`` take) and HDM05 (the ``_001``
-clip of every class and actor), copies are made with one bone turned (``motionscope.injected``):
+eighth), CMU (``bvh/cmu/01_01.bvh`` and every ``asf_amc/cmu`` take) and HDM05 (the first
+clip of at least 1.5 s of every class and actor), copies are made with one bone turned (``motionscope.injected``):
 each of the eight limb bones (upper arms, forearms, thighs, shanks, both sides) once per take, by
 10, 20 or 30 deg in turn, over a span drawn from 0.5-1 s at a time drawn within the take, toward
-a direction word taken in turn (lower, higher, forward, back, out, in; the next one if the bone's
-pose there does not move its end most that way). Each copy is compared with its original as
+a direction word taken in turn (lower, higher, forward, back, out, in; the next one if the
+bone's pose there does not move its end that way at least 1.5 times as far as along any other
+axis: a turn of a known direction). Each copy is compared with its original as
 recorded, and again played 0.8x-1.25x as long after up to 0.5 s of still time (drawn). The
 original itself played so, and only delayed, is the pure time-warp case. Draws are seeded.
 """
@@ -48,6 +49,9 @@ EDGE_S = 0.25
 GOAL = 0.95
 PURE_MAX_DEG, PURE_SCORE = 3.0, 98.0
 SEED = 10
+CLEAR = 1.5
+"""A turn's direction is known when its bone end moves this many times further along its
+word's axis than along any other."""
 CRITERIA = ("part", "time", "size", "direction")
 
 
@@ -83,14 +87,25 @@ class Case:
     found: str
 
 
+def clear(error: KnownError) -> bool:
+    """Whether the copy's bone end moved toward its word, and along that axis at least
+    ``CLEAR`` times as far as along any other (else two words would be as right)."""
+    sizes = np.sort(np.abs(error.displacement))
+    return error.direction == error.toward and sizes[2] >= CLEAR * sizes[1]
+
+
 def turned_copy(motion: Motion, part: str, degrees: float, middle_s: float, span_s: float, first: int) -> KnownError:
-    """The copy turned toward the first word from ``TOWARD``'s ``first``-th on whose truth is that word."""
+    """The copy turned toward the first word, from ``TOWARD``'s ``first``-th on, that is ``clear``
+    (the first word's if none is)."""
     words = list(TOWARD)
+    fallback = None
     for toward in words[first:] + words[:first]:
         error = known_error(motion, part, degrees, middle_s, span_s, toward)
-        if error.direction == toward:
+        if clear(error):
             return error
-    return error
+        fallback = fallback or error
+    assert fallback is not None
+    return fallback
 
 
 def measure(data: Path) -> tuple[list[Case], list[dict], list[str]]:
@@ -167,7 +182,8 @@ def report(cases: list[Case], pure: list[dict], short: list[str]) -> list[str]:
         f"{len({(c.collection, c.take) for c in cases})} takes ({len(short)} shorter than "
         f"{SPAN_S[1] + 2 * EDGE_S:g} s left out); each limb bone turned once per take by 10, 20 or 30 deg "
         f"(in turn), a sin^2 bump over {SPAN_S[0]:g}-{SPAN_S[1]:g} s, toward lower, higher, forward, back, out or in (in "
-        "turn, the next where the bone's pose does not move its end most that way); compared as recorded, and "
+        f"turn, the next where the bone's pose does not move its end that way {CLEAR:g} times as far as along any other "
+        "axis); compared as recorded, and "
         f"again played {FACTORS[0]:g}-{FACTORS[1]:g}x as long after 0-{DELAY_S:g} s of still time (seeded draws, "
         "`benchmarks/compare_errors.py`). The top finding is judged: its part, its time within "
         f"{TIME_S:g} s of the change's middle, its size within {SIZE_SHARE:.0%} (or {SIZE_DEG:g} deg), its direction "

@@ -135,7 +135,8 @@ class KnownError:
         span_s: the change's length in the copy's time (seconds).
         toward: the direction it was turned toward (a ``TOWARD`` word).
         direction: the direction word of the displacement the positions show at the middle
-            (``comparison.findings.direction_word`` of ``bone_displacement``).
+            (``comparison.findings.direction_word`` of ``displacement``).
+        displacement: ``(3,)`` that displacement (``bone_displacement``, unit bones).
     """
 
     motion: Motion
@@ -145,6 +146,7 @@ class KnownError:
     span_s: float
     toward: str
     direction: str
+    displacement: np.ndarray
 
 
 def known_error(motion: Motion, part: str, degrees: float, middle_s: float, span_s: float, toward: str) -> KnownError:
@@ -154,7 +156,7 @@ def known_error(motion: Motion, part: str, degrees: float, middle_s: float, span
     changed = with_bone_turned(motion, role, child_role, degrees, middle_s, span_s, toward)
     frame = int(round(middle_s * motion.fps))
     moved = bone_displacement(motion, changed, role, child_role, frame)
-    return KnownError(changed, part, degrees, middle_s, span_s, toward, direction_word(part, moved))
+    return KnownError(changed, part, degrees, middle_s, span_s, toward, direction_word(part, moved), moved)
 
 
 def warped(error: KnownError, factor: float, delay_s: float) -> KnownError:
