@@ -16,7 +16,7 @@ SAME_COSINE = 1e-12
 """A direction nearer than frame ``i``'s by less than this in cosine (under 0.0001 deg) is not
 taken, so that a take against itself differs by exactly 0."""
 BRIDGE_S = 0.25
-"""An episode's tempo is the path's this many seconds (of the take) before and after it."""
+"""An episode is bridged from this many seconds (of the take) before it to as many after it."""
 BRIDGE_DETOUR_S = 0.08
 """A path straying further than this (seconds of the reference) from the line across an
 episode is a change of tempo, not a detour, and is not bridged: a pose difference turned into
@@ -126,23 +126,20 @@ def reference_times(ref_frames: np.ndarray, take_frames: np.ndarray) -> np.ndarr
     return np.bincount(weights, weights=ref_frames.astype(float)) / np.bincount(weights)
 
 
-def bridged_times(
-    ref_frames: np.ndarray, take_frames: np.ndarray, start: int, stop: int, margin: int, max_detour: float,
-) -> np.ndarray | None:
-    """``(L,)`` the reference's (fractional) frame for each pair ``start:stop`` of an episode
-    with the path's detour bridged: the line between the times the path gives ``margin`` take
-    frames before and after the episode.
+def bridged_times(ref_frames: np.ndarray, take_frames: np.ndarray, start: int, stop: int, max_detour: float) -> np.ndarray | None:
+    """``(L,)`` the reference's (fractional) frame for each pair ``start:stop`` of the path with
+    its detour bridged: the straight line between the times the path gives the first and the
+    last of these pairs' take frames.
 
-    Within an episode the warping path bends to match the take's wrong pose with a reference
+    Where a part differs, the warping path bends to match the take's wrong pose with a reference
     frame that passes near it, and the nearest-on-path tolerance takes off up to a frame of
-    motion: both shrink a pose difference and turn its direction. Across the episode the tempo
-    is taken as the path's around it. None where the path strays more than ``max_detour``
+    motion: both shrink a pose difference and turn its direction. Across the stretch the tempo
+    is taken as the path's at its ends. None where the path strays more than ``max_detour``
     reference frames from that line (the tempo changes there: a held pose ends, say) or the
-    episode spans the whole take. ``ref_frames``, ``take_frames`` ``(P,)`` the path.
+    stretch has one take frame. ``ref_frames``, ``take_frames`` ``(P,)`` the path.
     """
     times = reference_times(ref_frames, take_frames)
-    first = max(int(take_frames[start]) - margin, 0)
-    last = min(int(take_frames[stop - 1]) + margin, len(times) - 1)
+    first, last = int(take_frames[start]), int(take_frames[stop - 1])
     if last <= first:
         return None
     slope = (times[last] - times[first]) / (last - first)

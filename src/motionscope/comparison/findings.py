@@ -94,7 +94,9 @@ def part_peaks(
     take_frames: np.ndarray, fps: float, parent: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, list[tuple[int, float, str]]]:
     """``part``'s differences with its episodes bridged, ``(P,)`` degrees, and each episode's
-    peak as ``(pair, degrees, direction word)``.
+    peak as ``(pair, degrees, direction word)``. An episode is bridged over its pairs and
+    ``BRIDGE_S`` on either side (``stretches``): where the tolerance of the path took most off,
+    at a fast bone's middle, the part may differ by less than ``FINDING_DEG`` on the path.
 
     ``angle`` ``(P,)`` the part's differences along the path (``differences.angles_deg``);
     ``reference`` ``(N, 3)`` and ``take`` ``(M, 3)`` its directions; ``ref_frames`` and
@@ -106,10 +108,10 @@ def part_peaks(
     angle = angle.copy()
     margin, detour = int(round(BRIDGE_S * fps)), BRIDGE_DETOUR_S * fps
     peaks = []
-    for start, stop in episodes(angle, FINDING_DEG):
+    for start, stop in stretches(episodes(angle, FINDING_DEG), take_frames, margin):
         pairs = slice(start, stop)
         query = take[take_frames[pairs]]
-        at = bridged_times(ref_frames, take_frames, start, stop, margin, detour)
+        at = bridged_times(ref_frames, take_frames, start, stop, detour)
         if at is None:
             values = angle[pairs]
             shift = offsets(reference, take, ref_frames[pairs], take_frames[pairs])
@@ -118,6 +120,8 @@ def part_peaks(
             values = angle[pairs] = degrees_between(matched, query)
             shift = query - matched
         top = int(np.argmax(values))
+        if values[top] <= FINDING_DEG:
+            continue
         if parent is not None and parent[0][start + top] > FINDING_DEG:
             _, parent_reference, parent_take = parent
             one = slice(start + top, start + top + 1)
@@ -130,3 +134,17 @@ def part_peaks(
                 continue  # it differs because its parent does: the parent's finding says so
         peaks.append((start + top, float(values[top]), direction_word(part, shift[top])))
     return angle, peaks
+
+
+def stretches(runs: list[tuple[int, int]], take_frames: np.ndarray, margin: int) -> list[tuple[int, int]]:
+    """``[(start, stop), ...]`` the pairs of each run widened by ``margin`` take frames on both
+    sides (``take_frames`` ``(P,)``, non-decreasing), those that overlap merged."""
+    merged: list[tuple[int, int]] = []
+    for start, stop in runs:
+        low = int(np.searchsorted(take_frames, take_frames[start] - margin, side="left"))
+        high = int(np.searchsorted(take_frames, take_frames[stop - 1] + margin, side="right"))
+        if merged and low <= merged[-1][1]:
+            merged[-1] = (merged[-1][0], max(high, merged[-1][1]))
+        else:
+            merged.append((low, high))
+    return merged
