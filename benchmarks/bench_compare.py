@@ -194,18 +194,21 @@ def report_speed(measured: dict[int, tuple[float, float]], runs: int) -> list[st
     ]
 
 
-def header_lines(info: dict) -> list[str]:
+def provenance(info: dict) -> list[str]:
+    """How, when, at which commit and on what a part was measured: its lines after its heading."""
     return [
-        SECTION,
-        "",
-        f"`python benchmarks/bench_compare.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit "
-        f"{commit()}; `compare` with its defaults; `docs/compare.md` explains the method.",
+        f"`python benchmarks/bench_compare.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit {commit()}; "
         f"motionscope {importlib.metadata.version('motionscope')}, dtaidistance "
         f"{importlib.metadata.version('dtaidistance')}; Python {info['python']}, numpy {info['numpy']}, scipy "
         f"{info['scipy']}; {info['cpu']} ({info['simd']}), {info['cores']} cores, {info['ram_gib']:.1f} GiB "
         f"RAM; {info['os']}.",
         "",
     ]
+
+
+def with_provenance(part: list[str], info: dict) -> list[str]:
+    """A part's lines (its ``## `` heading first) with ``provenance`` after the heading."""
+    return [*part[:2], *provenance(info), *part[2:]]
 
 
 def progress(message: str) -> None:
@@ -220,24 +223,29 @@ def main() -> None:
     parser.add_argument("--only", nargs="+", choices=PARTS, default=list(PARTS), help="measure these parts only (default: all)")
     args = parser.parse_args()
 
-    lines = header_lines(machine())
+    info = machine()
+    parts: list[list[str]] = []
     if "speed" in args.only:
         progress("measuring speed ...")
-        lines += report_speed(speed(args.runs), args.runs)
+        parts.append(report_speed(speed(args.runs), args.runs))
     if "hdm05" in args.only:
         progress("measuring HDM05 ...")
         hdm05 = {"HDM05": retrieval(*clips(DATA / "asf_amc/hdm05", HDM05_NAME, ".amc"), args.every)}
-        lines += report_retrieval("HDM05: same class, other actors", hdm05, HDM05_GOAL, "actors", args.every)
+        parts.append(report_retrieval("HDM05: same class, other actors", hdm05, HDM05_GOAL, "actors", args.every))
     if "bandai" in args.only:
         progress("measuring Bandai ...")
         bandai = {
             name: retrieval(*clips(DATA / "bvh" / name, BANDAI_NAME, ".bvh"), args.every)
             for name in ("bandai-1", "bandai-2")
         }
-        lines += report_retrieval("Bandai: same content, other styles", bandai, BANDAI_GOAL, "styles", args.every)
+        parts.append(report_retrieval("Bandai: same content, other styles", bandai, BANDAI_GOAL, "styles", args.every))
     if "errors" in args.only:
         progress("measuring known errors ...")
-        lines += compare_errors.report(*compare_errors.measure(DATA))
+        parts += compare_errors.report(*compare_errors.measure(DATA))
+    lines = [SECTION, "", "`compare` with its defaults; `docs/compare.md` explains the method. Each part says how, when and on "
+             "what it was measured.", ""]
+    for part in parts:
+        lines += with_provenance(part, info)
     text = "\n".join(lines)
     print(text)
     if args.write_results:

@@ -149,8 +149,8 @@ def shares(cases: list[Case]) -> list[str]:
     return [f"{v:.1f}" for v in per] + [f"{np.mean(np.all(met, axis=1)) * 100:.1f}"]
 
 
-def report(cases: list[Case], pure: list[dict], short: list[str]) -> list[str]:
-    """The section's lines: the error cases by collection, warp, size, direction and part; the pure warps."""
+def report(cases: list[Case], pure: list[dict], short: list[str]) -> list[list[str]]:
+    """Two subsections' lines: the error cases by collection, warp, size, direction and part; the pure warps."""
     groups: dict[str, list[Case]] = defaultdict(list)
     for case in cases:
         groups[f"{case.collection}, {'warped and delayed' if case.warped else 'as recorded'}"].append(case)
@@ -176,7 +176,7 @@ def report(cases: list[Case], pure: list[dict], short: list[str]) -> list[str]:
         pure_rows.append([collection, str(len(mine)), f"{max(p['max_deg'] for p in mine):.2f}",
                           f"{min(p['score'] for p in mine):.2f}",
                           str(sum(p["max_deg"] <= PURE_MAX_DEG and p["score"] >= PURE_SCORE for p in mine))])
-    return [
+    return [[
         "## Known errors put into real takes",
         "",
         f"{len({(c.collection, c.take) for c in cases})} takes ({len(short)} shorter than "
@@ -203,6 +203,7 @@ def report(cases: list[Case], pure: list[dict], short: list[str]) -> list[str]:
         "",
         *markdown_table(["part", *header[1:]], split(lambda c: c.error.part)),
         "",
+    ], [
         "## Pure time-warps and delays",
         "",
         f"Each take against itself played {FACTORS[0]:g}-{FACTORS[1]:g}x as long, against itself after "
@@ -212,7 +213,7 @@ def report(cases: list[Case], pure: list[dict], short: list[str]) -> list[str]:
         "",
         *markdown_table(["collection", "cases", "largest part difference (deg)", "lowest score", "meeting both"], pure_rows),
         "",
-    ]
+    ]]
 
 
 def progress(message: str) -> None:
