@@ -6,6 +6,10 @@ direction at ``j`` and the nearest in angle of the reference's directions betwee
 same movement then differ by nothing, not by up to half a frame of motion. A reach's position
 difference is measured the same way, in arm lengths, and turned into centimetres with the
 reference's arm length (so it reads on the reference's body size).
+
+Where a part differs, ``bridged_times`` gives the reference's time with the path's detour
+bridged (for ``findings``), and ``carried_angles_deg`` what is left of a part's difference once
+the least rotation of the part it hangs from (``swung``) is undone.
 """
 
 from __future__ import annotations
