@@ -23,7 +23,6 @@ from motionscope.comparison.differences import (
     carried_angles_deg,
     degrees_between,
     direction_at,
-    offsets,
     swung,
 )
 
@@ -52,9 +51,8 @@ class Finding:
     @property
     def sentence(self) -> str:
         """E.g. ``0:03.2: left forearm 25 deg lower than the instructor's``."""
-        minutes, seconds = divmod(self.time_s, 60.0)
         return (
-            f"{int(minutes)}:{seconds:04.1f}: {self.part} {self.value:.0f} {self.unit} "
+            f"{clock(self.time_s)}: {self.part} {self.value:.0f} {self.unit} "
             f"{_PHRASES[self.direction]} than the instructor's"
         )
 
@@ -90,20 +88,25 @@ def episodes(values: np.ndarray, threshold: float) -> list[tuple[int, int]]:
 
 
 def part_peaks(
-    part: str, angle: np.ndarray, reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray,
+    part: str, angle: np.ndarray, shift: np.ndarray, reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray,
     take_frames: np.ndarray, fps: float, parent: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    spread: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, list[tuple[int, float, str]]]:
     """``part``'s differences with its episodes bridged, ``(P,)`` degrees, and each episode's
     peak as ``(pair, degrees, direction word)``. An episode is bridged over its pairs and
     ``BRIDGE_S`` on either side (``stretches``): where the tolerance of the path took most off,
     at a fast bone's middle, the part may differ by less than ``FINDING_DEG`` on the path.
 
-    ``angle`` ``(P,)`` the part's differences along the path (``differences.angles_deg``);
+    ``angle`` ``(P,)`` the part's differences along the path (``differences.angles_deg``) and
+    ``shift`` ``(P, 3)`` its displacements (``differences.offsets``), both judged against the
+    references' spread if there are several (``spread.Spread.judged_direction``);
     ``reference`` ``(N, 3)`` and ``take`` ``(M, 3)`` its directions; ``ref_frames`` and
     ``take_frames`` ``(P,)`` the path, at ``fps``. ``parent``: the part it hangs from, as its
     ``(P,)`` differences and its two direction tracks; an episode whose peak differs by less
     than ``FINDING_DEG`` once the parent's turn is undone, while the parent differs by more,
-    gives no peak (the parent's says it).
+    gives no peak (the parent's says it). ``spread``: with several references, the region's
+    ``(N, 3)`` centres and ``(N,)`` radii (degrees) for this part; a bridged difference is judged
+    against it as the path's are (the excess beyond the radius where that is less).
     """
     angle = angle.copy()
     margin, detour = int(round(BRIDGE_S * fps)), BRIDGE_DETOUR_S * fps
@@ -113,12 +116,16 @@ def part_peaks(
         query = take[take_frames[pairs]]
         at = bridged_times(ref_frames, take_frames, start, stop, detour)
         if at is None:
-            values = angle[pairs]
-            shift = offsets(reference, take, ref_frames[pairs], take_frames[pairs])
+            values, moved = angle[pairs], shift[pairs]
         else:
             matched = direction_at(reference, at)
-            values = angle[pairs] = degrees_between(matched, query)
-            shift = query - matched
+            values, moved = degrees_between(matched, query), query - matched
+            if spread is not None:
+                centre = direction_at(spread[0], at)
+                excess = np.maximum(degrees_between(centre, query) - np.interp(at, np.arange(len(spread[1])), spread[1]), 0.0)
+                nearer = excess < values
+                values, moved = np.where(nearer, excess, values), np.where(nearer[:, None], query - centre, moved)
+            angle[pairs] = values
         top = int(np.argmax(values))
         if values[top] <= FINDING_DEG:
             continue
@@ -132,7 +139,7 @@ def part_peaks(
                 carried = degrees_between(matched[top : top + 1], back)
             if carried[0] < FINDING_DEG:
                 continue  # it differs because its parent does: the parent's finding says so
-        peaks.append((start + top, float(values[top]), direction_word(part, shift[top])))
+        peaks.append((start + top, float(values[top]), direction_word(part, moved[top])))
     return angle, peaks
 
 
@@ -148,3 +155,9 @@ def stretches(runs: list[tuple[int, int]], take_frames: np.ndarray, margin: int)
         else:
             merged.append((low, high))
     return merged
+
+
+def clock(time_s: float) -> str:
+    """``time_s`` as the findings say a time: minutes and seconds to a tenth, ``0:03.2``, ``1:05.0``."""
+    minutes, tenths = divmod(int(round(time_s * 10)), 600)
+    return f"{minutes}:{tenths / 10:04.1f}"
