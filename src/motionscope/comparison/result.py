@@ -64,6 +64,12 @@ class Comparison:
     take_motion: Motion | None = None
     keyframes: list[KeyframeMatch] = field(default_factory=list)
 
+    @property
+    def pose_findings(self) -> list[Finding]:
+        """The findings about a part's pose (``quantity`` ``direction``), largest first; the
+        others are timing findings (early / late)."""
+        return [finding for finding in self.findings if finding.quantity == "direction"]
+
     def as_dict(self) -> dict:
         """The JSON keys of docs/compare.md."""
         return {
