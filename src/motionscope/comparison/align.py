@@ -1,14 +1,30 @@
 """Temporal alignment of two takes by dynamic time warping over their body-frame features.
 
 The cost of matching reference frame ``i`` with take frame ``j`` is the squared Euclidean
-distance between their stacked features (every part's unit direction and both reaches); the
-path is the one of least total cost (Sakoe & Chiba 1978), within a Sakoe-Chiba band around the
-diagonal so that the cost grows with ``frames x band`` rather than ``frames^2``. The band
-covers the length difference plus ``BAND_SHARE`` of the longer take (at least ``BAND_MIN_S``):
-enough for tempo changes up to 2x and still time before or after the movement. Each step off
-the diagonal costs ``STEP_PENALTY`` more: without it, the path slides along a slow or held
-phase to where the reference passes through the take's wrong pose, and a pose difference is
-explained away as a timing one.
+distance between their stacked features (every part's unit direction and both reaches, as
+many columns as there are); the path is the one of least total cost (Sakoe & Chiba 1978),
+within a Sakoe-Chiba band around the diagonal: the length difference plus ``BAND_SHARE`` of
+the longer take (at least ``BAND_MIN_S``), enough for tempo changes up to 2x and still time
+before or after the movement. Each step off the diagonal costs ``STEP_PENALTY ** 2`` more
+(dtaidistance's ``penalty`` is squared like the distances): without it, the path slides along
+a slow or held phase to where the reference passes through the take's wrong pose, and a pose
+difference is explained away as a timing one.
+
+The band's cells grow with ``frames^2`` (a share of the take wide), and dtaidistance keeps
+them all for the path: 50,000 frames took 31 s and 9.9 GB. So the band is searched whole, by
+dtaidistance's C code, only while it has at most ``MAX_BAND_CELLS`` cells (takes up to about
+2,800 frames each, 23 s at 120 fps: their path is the band's exact optimum); longer takes are
+aligned by a pyramid (multiresolution DTW, as FastDTW, Salvador & Chan 2007): both takes are
+shrunk by ``PYRAMID_FACTOR`` (means of successive frames) until their band is small enough,
+aligned there in the band, and the path is taken back down level by level, each time searched
+exactly (``corridor.corridor_path``) in a corridor of ``CORRIDOR_S`` around the coarse path's
+cells. The corridor has a fixed width in cells, so time and memory grow with the frames (about
+linearly: the corridor's cells, one byte each, plus the features), not with their square. The
+step cost is the same at every level: a coarse cell stands for a block of fine cells on the
+diagonal and a coarse step for ``PYRAMID_FACTOR`` fine ones, so both scale alike. The path
+found is the band's optimum whenever that runs inside the corridor; on real takes of other
+performers (HDM05 clips concatenated to 3,000-5,000 frames, the pyramid forced to its coarsest)
+its cost was within 0.1 % of the band's (``tests/test_compare_align.py``).
 """
 
 from __future__ import annotations
@@ -17,15 +33,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motionscope.comparison.corridor import corridor_path
 from motionscope.errors import OptionError
 
 BAND_SHARE = 0.25
 """The band's width beyond the length difference, as a share of the longer take."""
 BAND_MIN_S = 1.0
 """The band's width beyond the length difference is at least this many seconds."""
+MAX_BAND_CELLS = 4_000_000
+"""Takes whose band has at most this many cells are aligned in it whole (dtaidistance keeps
+them all: 32 MB, about 0.1 s); longer ones through the pyramid."""
+PYRAMID_FACTOR = 10
+"""Each level of the pyramid has a tenth of the frames of the one below (12 fps above 120)."""
+CORRIDOR_S = 0.5
+"""The corridor reaches this far (in rows and columns) beyond the coarse path's cells at the
+full rate; the same number of cells at every level (at least ``PYRAMID_FACTOR``), so wider in
+time where the coarser path is rougher."""
 STEP_PENALTY = 0.3
-"""Added cost of a step off the diagonal, in squared feature distance: as much as one part
-32 deg off for one frame (chord ``2 sin 16 deg``, squared)."""
+"""A step off the diagonal adds the square of this, 0.09, to the squared feature distance (as
+dtaidistance's ``penalty`` does): as much as one part 17 deg off for one frame (chord
+``2 sin 8.6 deg``)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,15 +92,62 @@ def dtw_module():
     return dtw
 
 
-def align(reference: np.ndarray, take: np.ndarray, fps: float) -> Alignment:
+def align(reference: np.ndarray, take: np.ndarray, fps: float, *, max_cells: int = MAX_BAND_CELLS) -> Alignment:
     """The least-cost warping path between ``reference`` ``(N, D)`` and ``take`` ``(M, D)``,
-    both at ``fps`` frames per second."""
-    dtw = dtw_module()
-    n, m = len(reference), len(take)
-    band = abs(n - m) + max(int(round(BAND_SHARE * max(n, m))), int(round(BAND_MIN_S * fps)))
+    both at ``fps`` frames per second: in the full band when it has at most ``max_cells``
+    cells, else refined from the path of the takes at a ``PYRAMID_FACTOR``-th of the rate."""
     first = np.ascontiguousarray(reference, dtype=np.float64)
     second = np.ascontiguousarray(take, dtype=np.float64)
-    path = dtw.warping_path(first, second, use_ndim=True, use_c=True, window=band, penalty=STEP_PENALTY)
-    pairs = np.asarray(path, dtype=np.intp)
+    radius = max(int(round(CORRIDOR_S * fps)), PYRAMID_FACTOR)
+    pairs = _path(first, second, fps, max_cells, radius)
     cost = float(np.sum((first[pairs[:, 0]] - second[pairs[:, 1]]) ** 2))
     return Alignment(pairs[:, 0], pairs[:, 1], cost)
+
+
+def _path(first: np.ndarray, second: np.ndarray, fps: float, max_cells: int, radius: int) -> np.ndarray:
+    """``(P, 2)`` the warping path: in the band (``banded_path``) if it is small enough or the
+    takes too short to shrink; else in the corridor of ``radius`` cells around the path of the
+    shrunk takes (the same way, one level up), projected back to this rate."""
+    n, m = len(first), len(second)
+    window = band(n, m, fps)
+    if n * min(m, abs(n - m) + 2 * window) <= max_cells or min(n, m) < 2 * PYRAMID_FACTOR:
+        return banded_path(first, second, window)
+    coarse = _path(_shrunk(first), _shrunk(second), fps / PYRAMID_FACTOR, max_cells, radius)
+    lo, hi = _corridor(coarse, n, m, radius)
+    return corridor_path(first, second, lo, hi, STEP_PENALTY**2)
+
+
+def band(n: int, m: int, fps: float) -> int:
+    """The Sakoe-Chiba window (dtaidistance's ``window``) for takes of ``n`` and ``m`` frames at
+    ``fps``: the length difference plus ``BAND_SHARE`` of the longer (at least ``BAND_MIN_S``)."""
+    return abs(n - m) + max(int(round(BAND_SHARE * max(n, m))), int(round(BAND_MIN_S * fps)))
+
+
+def banded_path(first: np.ndarray, second: np.ndarray, window: int) -> np.ndarray:
+    """``(P, 2)`` the least-cost path in the Sakoe-Chiba band ``window``, by dtaidistance's C
+    code, which keeps the band's whole cost matrix: ``N x (2 window - 1)`` doubles."""
+    dtw = dtw_module()
+    path = dtw.warping_path(first, second, use_ndim=True, use_c=True, window=window, penalty=STEP_PENALTY)
+    return np.asarray(path, dtype=np.intp)
+
+
+def _shrunk(features: np.ndarray) -> np.ndarray:
+    """``(ceil(F / PYRAMID_FACTOR), D)`` the means of successive ``PYRAMID_FACTOR`` frames."""
+    starts = np.arange(0, len(features), PYRAMID_FACTOR)
+    counts = np.diff(np.append(starts, len(features)))
+    return np.add.reduceat(features, starts, axis=0) / counts[:, None]
+
+
+def _corridor(coarse: np.ndarray, n: int, m: int, radius: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(N,)`` ``lo`` and ``hi``: each row's first and last column within ``radius`` cells (in
+    rows and columns) of the fine cells under the ``coarse`` path's cells."""
+    rows = np.arange(n) // PYRAMID_FACTOR
+    first_column = np.full(rows[-1] + 1, np.iinfo(np.intp).max)
+    last_column = np.zeros(rows[-1] + 1, dtype=np.intp)
+    np.minimum.at(first_column, coarse[:, 0], coarse[:, 1])
+    np.maximum.at(last_column, coarse[:, 0], coarse[:, 1])
+    lo = first_column[rows] * PYRAMID_FACTOR
+    hi = (last_column[rows] + 1) * PYRAMID_FACTOR - 1
+    lo = np.maximum(lo[np.maximum(np.arange(n) - radius, 0)] - radius, 0)
+    hi = np.minimum(hi[np.minimum(np.arange(n) + radius, n - 1)] + radius, m - 1)
+    return lo, hi
