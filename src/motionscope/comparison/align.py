@@ -45,10 +45,10 @@ MAX_BAND_CELLS = 4_000_000
 them all: 32 MB, about 0.1 s); longer ones through the pyramid."""
 PYRAMID_FACTOR = 10
 """Each level of the pyramid has a tenth of the frames of the one below (12 fps above 120)."""
-CORRIDOR_S = 0.5
-"""The corridor reaches this far (in rows and columns) beyond the coarse path's cells at the
-full rate; the same number of cells at every level (at least ``PYRAMID_FACTOR``), so wider in
-time where the coarser path is rougher."""
+CORRIDOR_CELLS = 60
+"""The corridor reaches this many cells (in rows and columns) beyond the coarse path's cells,
+six coarse cells: 0.5 s at 120 fps, 5 s at the 12 fps above it, wider in time where the
+coarser path is rougher."""
 STEP_PENALTY = 0.3
 """A step off the diagonal adds the square of this, 0.09, to the squared feature distance (as
 dtaidistance's ``penalty`` does): as much as one part 17 deg off for one frame (chord
@@ -98,29 +98,43 @@ def align(reference: np.ndarray, take: np.ndarray, fps: float, *, max_cells: int
     cells, else refined from the path of the takes at a ``PYRAMID_FACTOR``-th of the rate."""
     first = np.ascontiguousarray(reference, dtype=np.float64)
     second = np.ascontiguousarray(take, dtype=np.float64)
-    radius = max(int(round(CORRIDOR_S * fps)), PYRAMID_FACTOR)
-    pairs = _path(first, second, fps, max_cells, radius)
+    pairs = _path(first, second, fps, max_cells)
     cost = float(np.sum((first[pairs[:, 0]] - second[pairs[:, 1]]) ** 2))
     return Alignment(pairs[:, 0], pairs[:, 1], cost)
 
 
-def _path(first: np.ndarray, second: np.ndarray, fps: float, max_cells: int, radius: int) -> np.ndarray:
+def _path(first: np.ndarray, second: np.ndarray, fps: float, max_cells: int) -> np.ndarray:
     """``(P, 2)`` the warping path: in the band (``banded_path``) if it is small enough or the
-    takes too short to shrink; else in the corridor of ``radius`` cells around the path of the
-    shrunk takes (the same way, one level up), projected back to this rate."""
+    takes too short to shrink; else in the corridor of ``CORRIDOR_CELLS`` around the path of
+    the shrunk takes (found the same way, one level up), projected back to this rate."""
     n, m = len(first), len(second)
-    window = band(n, m, fps)
-    if n * min(m, abs(n - m) + 2 * window) <= max_cells or min(n, m) < 2 * PYRAMID_FACTOR:
-        return banded_path(first, second, window)
-    coarse = _path(_shrunk(first), _shrunk(second), fps / PYRAMID_FACTOR, max_cells, radius)
-    lo, hi = _corridor(coarse, n, m, radius)
-    return corridor_path(first, second, lo, hi, STEP_PENALTY**2)
+    if band_cells(n, m, fps) <= max_cells or min(n, m) < 2 * PYRAMID_FACTOR:
+        return banded_path(first, second, band(n, m, fps))
+    coarse = _path(_shrunk(first), _shrunk(second), fps / PYRAMID_FACTOR, max_cells)
+    lo, hi = _corridor(coarse, n, m, CORRIDOR_CELLS)
+    # within the band, as a short take's path: the coarse path keeps to the coarse band, whose
+    # cells' blocks reach the band within a few cells, far less than the corridor's reach, so
+    # every row keeps cells and each reaches the next
+    band_lo, band_hi = band_bounds(n, m, band(n, m, fps))
+    return corridor_path(first, second, np.maximum(lo, band_lo), np.minimum(hi, band_hi), STEP_PENALTY**2)
 
 
 def band(n: int, m: int, fps: float) -> int:
     """The Sakoe-Chiba window (dtaidistance's ``window``) for takes of ``n`` and ``m`` frames at
     ``fps``: the length difference plus ``BAND_SHARE`` of the longer (at least ``BAND_MIN_S``)."""
     return abs(n - m) + max(int(round(BAND_SHARE * max(n, m))), int(round(BAND_MIN_S * fps)))
+
+
+def band_bounds(n: int, m: int, window: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(N,)`` ``lo`` and ``hi``: each row's first and last column in dtaidistance's
+    Sakoe-Chiba band ``window`` for takes of ``n`` and ``m`` frames."""
+    rows = np.arange(n)
+    return (np.clip(rows - max(0, n - m) - window + 1, 0, m - 1), np.clip(rows + max(0, m - n) + window - 1, 0, m - 1))
+
+
+def band_cells(n: int, m: int, fps: float) -> int:
+    """About how many cells the band of takes of ``n`` and ``m`` frames at ``fps`` has."""
+    return n * min(m, abs(n - m) + 2 * band(n, m, fps))
 
 
 def banded_path(first: np.ndarray, second: np.ndarray, window: int) -> np.ndarray:
