@@ -9,19 +9,25 @@ Issue 10's measures 2 and 3 of ``motionscope.compare`` (``docs/compare.md``):
 2. **Bandai, other styles.** For each take of ``bvh/bandai-1`` and ``bvh/bandai-2`` (the name
    is ``dataset-N_<content>_<style>_<nnn>.bvh``), the takes of the same dataset in the *other*
    styles ranked by ``distance``: precision at 1 (the nearest has the same content).
-3. **Speed.** ``compare`` of two 1,000 / 10,000 / 50,000-frame takes (the seeded CMU-style BVH
-   of ``bench_load.py``, two seeds), loading untimed, median of the runs after a warm-up.
+3. **Speed.** ``compare`` of two 1,000 / 10,000 / 50,000 / 200,000-frame takes (the seeded
+   CMU-style BVH of ``bench_load.py``, two seeds), loading untimed, median of the runs after a
+   warm-up, each length in a fresh process so that its peak memory is its own; at 10,000
+   frames also with the alignment searching the whole band, as before the pyramid.
 
 Every clip is loaded once; each pair is one ``compare`` call with its defaults.
 Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
 
-    python benchmarks/bench_compare.py [--write-results] [--every N] [--runs N]
+    python benchmarks/bench_compare.py [--write-results] [--only speed|retrieval] [--every N] [--runs N]
+
+``--only speed`` (about 5 minutes) writes only the ``## Speed`` part of the section.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib.metadata
+import multiprocessing
 import os
 import re
 import resource
@@ -33,10 +39,12 @@ from pathlib import Path
 
 import numpy as np
 from bench_load import machine, write_cmu_bvh
-from results import RESULTS, commit, markdown_table, write_section
+from results import RESULTS, commit, markdown_table, write_section, write_subsection
 from timing import median_time
 
 import motionscope
+from motionscope.comparison import run
+from motionscope.comparison.align import MAX_BAND_CELLS, align
 from motionscope.comparison.run import MIN_DURATION_S
 from motionscope.io import load
 from motionscope.motion import Motion
@@ -47,8 +55,13 @@ DATA = Path(os.environ.get("MOTIONSCOPE_DATA", REPO.parent / "shared" / "data"))
 HDM05_NAME = re.compile(r"HDM_(?P<group>[a-z]+)_(?P<label>[A-Za-z0-9]+)_\d+_120\.amc")
 BANDAI_NAME = re.compile(r"dataset-\d_(?P<label>[a-z-]+)_(?P<group>[a-z-]+)_\d+\.bvh")
 HDM05_GOAL, BANDAI_GOAL = 0.95, 0.9
-SPEED_FRAMES = (1_000, 10_000, 50_000)
+SPEED_FRAMES = (1_000, 10_000, 50_000, 200_000)
 SPEED_GOAL_FRAMES, SPEED_GOAL_S = 10_000, 1.0
+WHOLE_BAND_FRAMES = (10_000,)
+"""Lengths also measured with the whole band searched (the alignment before the pyramid;
+below ``MAX_BAND_CELLS`` both are the same; at 50,000 frames it needs 10 GB)."""
+BEFORE = "31 s and 9.9 GB at 50,000 frames (commit 26b39d7)"
+"""The whole band at 50,000 frames, from the run before the pyramid."""
 
 
 @dataclass(frozen=True)
@@ -124,7 +137,8 @@ def retrieval(collection: list[Clip], short: list[str], every: int) -> Retrieval
     return Retrieval(len(collection), len(queries), hits, precisions, pairs, time.perf_counter() - start, short)
 
 
-def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, what: str, every: int) -> list[str]:
+def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, what: str, every: int,
+                     info: dict) -> list[str]:
     rows = []
     for name, r in results.items():
         met = "met" if r.precision_at_1 >= goal else "NOT met"
@@ -136,7 +150,7 @@ def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, wha
     return [
         f"## {title}",
         "",
-        f"Nearest by `distance` among the clips of the other {what}; {sampled}, against all the "
+        f"{provenance(info)} Nearest by `distance` among the clips of the other {what}; {sampled}, against all the "
         f"others' clips. Goal: precision at 1 at least {goal}. Clips shorter than "
         f"{MIN_DURATION_S:g} s (refused by `compare`) are left out.",
         "",
@@ -149,41 +163,64 @@ def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, wha
     ]
 
 
-def speed(runs: int) -> dict[int, tuple[float, float]]:
-    """Per length: median seconds of ``compare`` on two takes (loading untimed), and the
-    process's peak resident memory after it, MiB (lengths run shortest first)."""
+def speed(runs: int) -> dict[tuple[int, bool], tuple[float, float]]:
+    """Per length and whether the whole band is searched: median seconds of ``compare`` on two
+    takes (loading untimed) and the peak resident memory of the process that measured it, MiB;
+    each in a fresh process."""
     measured = {}
-    with tempfile.TemporaryDirectory() as folder:
-        for frames in SPEED_FRAMES:
-            paths = [Path(folder) / f"take_{frames}_{seed}.bvh" for seed in (1, 2)]
-            for seed, path in zip((1, 2), paths):
-                write_cmu_bvh(path, frames, seed)
-            reference, take = (load(path) for path in paths)
-            seconds = median_time(lambda pair: motionscope.compare(*pair), runs, lambda pair=(reference, take): pair)
-            measured[frames] = (seconds, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
-            progress(f"  {frames} frames: {seconds:.3f} s, peak {measured[frames][1]:.0f} MiB")
+    spawn = multiprocessing.get_context("spawn")
+    for frames in SPEED_FRAMES:
+        for whole_band in (False, True) if frames in WHOLE_BAND_FRAMES else (False,):
+            with spawn.Pool(1) as pool:
+                measured[frames, whole_band] = pool.apply(speed_of, (frames, runs, whole_band))
+            seconds, peak = measured[frames, whole_band]
+            progress(f"  {frames} frames{' (whole band)' if whole_band else ''}: {seconds:.3f} s, peak {peak:.0f} MiB")
     return measured
 
 
-def report_speed(measured: dict[int, tuple[float, float]], runs: int) -> list[str]:
-    goal = measured[SPEED_GOAL_FRAMES][0]
+def speed_of(frames: int, runs: int, whole_band: bool) -> tuple[float, float]:
+    """In a process of its own: median seconds of ``compare`` on two ``frames``-long takes and
+    the process's peak resident memory after it, MiB."""
+    if whole_band:
+        run.align = functools.partial(align, max_cells=sys.maxsize)
+    with tempfile.TemporaryDirectory() as folder:
+        paths = [Path(folder) / f"take_{frames}_{seed}.bvh" for seed in (1, 2)]
+        for seed, path in zip((1, 2), paths):
+            write_cmu_bvh(path, frames, seed)
+        reference, take = (load(path) for path in paths)
+    seconds = median_time(lambda pair: motionscope.compare(*pair), runs, lambda pair=(reference, take): pair)
+    return seconds, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def report_speed(measured: dict[tuple[int, bool], tuple[float, float]], runs: int, info: dict) -> list[str]:
+    goal = measured[SPEED_GOAL_FRAMES, False][0]
     met = "met" if goal <= SPEED_GOAL_S else "NOT met"
-    first = SPEED_FRAMES[0]
+    first = measured[SPEED_FRAMES[0], False][0]
     rows = [
-        [f"{frames:,}", f"{seconds:.3f}", f"{seconds / measured[first][0]:.1f}", f"{peak:,.0f}"]
-        for frames, (seconds, peak) in measured.items()
+        [f"{frames:,}", "whole band (before)" if whole_band else "default", f"{seconds:.3f}", f"{seconds / first:.1f}",
+         f"{peak:,.0f}"]
+        for (frames, whole_band), (seconds, peak) in measured.items()
     ]
     return [
         "## Speed",
         "",
-        f"`compare` (defaults) of two takes of the seeded CMU-style BVH of `bench_load.py` (120 fps, "
-        f"seeds 1 and 2), loading untimed; median of {runs} runs after a warm-up; the peak memory is the "
-        "process's resident high-water mark after each length (the alignment's banded cost matrix). "
+        f"{provenance(info)} `compare` (defaults) of two takes of the seeded CMU-style BVH of `bench_load.py` (120 fps, "
+        f"seeds 1 and 2: unrelated motions), loading untimed; median of {runs} runs after a warm-up, each length "
+        "in a fresh process; the peak memory is that process's resident high-water mark (Python, numpy and the "
+        f"takes included). Takes whose band has more than {MAX_BAND_CELLS:,} cells (here 10,000 frames and "
+        "more) are aligned through the pyramid (`docs/compare.md`); \"whole band\" is the alignment before it, "
+        f"searching the band whole ({BEFORE}). "
         f"Goal: at most {SPEED_GOAL_S:g} s at {SPEED_GOAL_FRAMES:,} frames: {goal:.3f} s, goal {met}.",
         "",
-        *markdown_table(["frames", "seconds", f"x {first:,} frames", "peak memory of the process (MiB)"], rows),
+        *markdown_table(["frames", "alignment", "seconds", f"x {SPEED_FRAMES[0]:,} frames",
+                         "peak memory of the process (MiB)"], rows),
         "",
     ]
+
+
+def provenance(info: dict) -> str:
+    """Which command measured, when, and at which commit."""
+    return f"`python benchmarks/bench_compare.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit {commit()}."
 
 
 def header_lines(info: dict) -> list[str]:
@@ -207,27 +244,33 @@ def progress(message: str) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--write-results", action="store_true", help=f"write the section into {RESULTS.name}")
+    parser.add_argument("--only", choices=("speed", "retrieval"), help="run one part only (--write-results: write only it)")
     parser.add_argument("--every", type=int, default=1, help="query every N-th clip only (default 1: all)")
     parser.add_argument("--runs", type=int, default=3, help="timed runs per length (default 3)")
-    parser.add_argument("--skip-speed", action="store_true", help="leave out the speed measure")
     args = parser.parse_args()
 
-    lines = header_lines(machine())
-    if not args.skip_speed:
+    info = machine()
+    parts = []
+    if args.only != "retrieval":
         progress("measuring speed ...")
-        lines += report_speed(speed(args.runs), args.runs)
-    progress("measuring HDM05 ...")
-    hdm05 = {"HDM05": retrieval(*clips(DATA / "asf_amc/hdm05", HDM05_NAME, ".amc"), args.every)}
-    lines += report_retrieval("HDM05: same class, other actors", hdm05, HDM05_GOAL, "actors", args.every)
-    progress("measuring Bandai ...")
-    bandai = {
-        name: retrieval(*clips(DATA / "bvh" / name, BANDAI_NAME, ".bvh"), args.every)
-        for name in ("bandai-1", "bandai-2")
-    }
-    lines += report_retrieval("Bandai: same content, other styles", bandai, BANDAI_GOAL, "styles", args.every)
-    text = "\n".join(lines)
+        parts.append(report_speed(speed(args.runs), args.runs, info))
+    if args.only != "speed":
+        progress("measuring HDM05 ...")
+        hdm05 = {"HDM05": retrieval(*clips(DATA / "asf_amc/hdm05", HDM05_NAME, ".amc"), args.every)}
+        parts.append(report_retrieval("HDM05: same class, other actors", hdm05, HDM05_GOAL, "actors", args.every, info))
+        progress("measuring Bandai ...")
+        bandai = {
+            name: retrieval(*clips(DATA / "bvh" / name, BANDAI_NAME, ".bvh"), args.every)
+            for name in ("bandai-1", "bandai-2")
+        }
+        parts.append(report_retrieval("Bandai: same content, other styles", bandai, BANDAI_GOAL, "styles", args.every,
+                                      info))
+    text = "\n".join(line for part in [header_lines(info), *parts] for line in part)
     print(text)
-    if args.write_results:
+    if args.write_results and args.only:
+        for part in parts:
+            write_subsection(SECTION, "\n".join(part))
+    elif args.write_results:
         write_section(text)
 
 

@@ -38,11 +38,34 @@ def write_section(text: str) -> None:
     RESULTS.write_text("\n\n".join(section.strip("\n") for section in sections) + "\n")
 
 
+def write_subsection(heading: str, text: str) -> None:
+    """Put ``text`` (starting with its ``## subheading`` line) in the section ``heading`` of
+    RESULTS.md: in place of the subsection of that subheading, else at the section's end; the
+    section's other lines are kept (one script's measures rerun apart from its others)."""
+    sections = _sections(RESULTS.read_text()) if RESULTS.exists() else []
+    headings = [section.splitlines()[0] for section in sections]
+    old = sections[headings.index(heading)] if heading in headings else heading
+    parts = _cut(old, "## ")
+    subheadings = [part.splitlines()[0] for part in parts]
+    subheading = text.splitlines()[0]
+    if subheading in subheadings:
+        parts[subheadings.index(subheading)] = text
+    else:
+        parts.append(text)
+    write_section("\n\n".join(part.strip("\n") for part in parts))
+
+
 def _sections(document: str) -> list[str]:
     """The document cut before every line that starts with ``# ``."""
-    sections: list[list[str]] = []
+    return _cut(document, "# ")
+
+
+def _cut(document: str, prefix: str) -> list[str]:
+    """The document cut before every line that starts with ``prefix`` (the first part is what
+    comes before the first such line, if anything)."""
+    parts: list[list[str]] = []
     for line in document.splitlines():
-        if line.startswith("# ") or not sections:
-            sections.append([])
-        sections[-1].append(line)
-    return ["\n".join(lines) for lines in sections]
+        if line.startswith(prefix) or not parts:
+            parts.append([])
+        parts[-1].append(line)
+    return ["\n".join(lines) for lines in parts]
