@@ -17,14 +17,18 @@ dtaidistance's C code, only while it has at most ``MAX_BAND_CELLS`` cells (takes
 aligned by a pyramid (multiresolution DTW, as FastDTW, Salvador & Chan 2007): both takes are
 shrunk by ``PYRAMID_FACTOR`` (means of successive frames) until their band is small enough,
 aligned there in the band, and the path is taken back down level by level, each time searched
-exactly (``corridor.corridor_path``) in a corridor of ``CORRIDOR_S`` around the coarse path's
-cells. The corridor has a fixed width in cells, so time and memory grow with the frames (about
-linearly: the corridor's cells, one byte each, plus the features), not with their square. The
-step cost is the same at every level: a coarse cell stands for a block of fine cells on the
-diagonal and a coarse step for ``PYRAMID_FACTOR`` fine ones, so both scale alike. The path
-found is the band's optimum whenever that runs inside the corridor; on real takes of other
-performers (HDM05 clips concatenated to 3,000-5,000 frames, the pyramid forced to its coarsest)
-its cost was within 0.1 % of the band's (``tests/test_compare_align.py``).
+exactly (``corridor.corridor_path``) in a corridor of ``CORRIDOR_CELLS`` beyond the coarse
+path's cells, and within the band (so that a long take's path keeps to the same band as a
+short one's). The corridor has a fixed width in cells, so time and memory grow about linearly
+with the frames (the corridor's cells, one byte each, plus the features), not with their
+square; fixed in cells, not in seconds, it is wider in time where the coarser path is rougher
+(a corridor of 0.5 s at 30 fps let a long repeated wave played half as fast slip by one
+repetition). The step cost is the same at every level: a coarse cell stands for a block of
+fine cells on the diagonal and a coarse step for ``PYRAMID_FACTOR`` fine ones, so both scale
+alike. The path found is the band's optimum whenever that runs inside the corridor; on
+routines of HDM05 clips of one actor against another's (2,600-3,300 frames) it was the band's
+path, and with the pyramid forced to its deepest its cost at most 0.36 % higher
+(``tests/test_compare_align.py``).
 """
 
 from __future__ import annotations
