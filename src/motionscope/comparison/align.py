@@ -118,9 +118,12 @@ def _path(first: np.ndarray, second: np.ndarray, fps: float, max_cells: int) -> 
     lo, hi = _corridor(coarse, n, m, CORRIDOR_CELLS)
     # within the band, as a short take's path: the coarse path keeps to the coarse band, whose
     # cells' blocks reach the band within a few cells, far less than the corridor's reach, so
-    # every row keeps cells and each reaches the next
+    # every row keeps cells and each reaches the next (made sure of, at no cost when so)
     band_lo, band_hi = band_bounds(n, m, band(n, m, fps))
-    return corridor_path(first, second, np.maximum(lo, band_lo), np.minimum(hi, band_hi), STEP_PENALTY**2)
+    lo, hi = np.maximum(lo, band_lo), np.minimum(hi, band_hi)
+    hi = np.maximum(hi, lo)
+    lo[1:] = np.minimum(lo[1:], hi[:-1] + 1)
+    return corridor_path(first, second, lo, hi, STEP_PENALTY**2)
 
 
 def band(n: int, m: int, fps: float) -> int:
