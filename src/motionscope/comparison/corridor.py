@@ -9,8 +9,8 @@ costs ``step_cost`` more. The work and the memory grow with the corridor's cells
 downward steps into the cell, ``c`` the cells' costs) is a min-plus recurrence with the closed
 form ``D = S + minimum.accumulate(A - S)``, ``S`` the running sum of ``step_cost + c``, so a
 row is a dozen array operations. Only the step taken into each cell (one byte) is kept, for
-the way back; the cells' costs are computed ``BLOCK_ROWS`` rows at a time, by one matrix
-product over the block's columns.
+the way back; the cells' costs are computed for a block of rows at a time, by one matrix
+product over the block's columns (``BLOCK_PRODUCT``).
 """
 
 from __future__ import annotations
