@@ -84,12 +84,12 @@ def test_the_corridor_path_keeps_to_its_corridor_in_unit_steps(data_dir):
 
 
 @pytest.mark.parametrize("actors", [("bd", "bk"), ("bd", "dg"), ("dg", "bk")])
-@pytest.mark.parametrize(("max_cells", "cost_share"), [(MAX_BAND_CELLS, 1e-3), (0, 5e-3)])
+@pytest.mark.parametrize("max_cells", [MAX_BAND_CELLS, 0])
 def test_the_pyramid_gives_the_bands_comparison_on_real_takes_of_other_performers(data_dir, monkeypatch, actors,
-                                                                                 max_cells, cost_share):
-    """By default (the band at 12 fps, refined at 120) the path is the band's on these three;
-    forced to its deepest (a top level of 3 frames), its cost was at most 0.36 % higher, the
-    score 0.22 lower, no part's mean angle more than 0.46 deg off."""
+                                                                                 max_cells):
+    """By default (the band at 12 fps, refined at 120) and forced to its deepest (a top level of
+    3 frames), the path was the band's on these three; on 15 random sequences of clips, its cost
+    was at most 0.11 % higher."""
     reference, take = routine(data_dir, *actors)
     first, second = features(reference), features(take)
     assert band_cells(len(first), len(second), 120.0) > MAX_BAND_CELLS  # long enough for the pyramid by default
@@ -97,16 +97,16 @@ def test_the_pyramid_gives_the_bands_comparison_on_real_takes_of_other_performer
     whole = functools.partial(align, max_cells=len(first) * len(second))
     found, best = pyramid(first, second, 120.0), whole(first, second, 120.0)
     cost = with_steps(np.column_stack((found.reference, found.take)), first, second)
-    assert cost <= with_steps(np.column_stack((best.reference, best.take)), first, second) * (1 + cost_share)
+    assert cost <= with_steps(np.column_stack((best.reference, best.take)), first, second) * 1.001
     monkeypatch.setattr(run, "align", whole)
     expected = motionscope.compare(reference, take)
     monkeypatch.setattr(run, "align", pyramid)
     result = motionscope.compare(reference, take)
-    assert result.score == pytest.approx(expected.score, abs=0.5)
-    assert result.distance == pytest.approx(expected.distance, rel=0.005)
+    assert result.score == pytest.approx(expected.score, abs=0.1)
+    assert result.distance == pytest.approx(expected.distance, rel=0.001)
     assert [f.part for f in result.findings[:3]] == [f.part for f in expected.findings[:3]]
     for name, measured in expected.parts.items():
-        assert result.parts[name].get("mean_deg", 0.0) == pytest.approx(measured.get("mean_deg", 0.0), abs=1.0)
+        assert result.parts[name].get("mean_deg", 0.0) == pytest.approx(measured.get("mean_deg", 0.0), abs=0.1)
 
 
 def warped(reference: np.ndarray, fps: float, slower: float, still_s: float) -> tuple[np.ndarray, np.ndarray]:

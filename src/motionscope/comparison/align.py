@@ -27,8 +27,7 @@ repetition). The step cost is the same at every level: a coarse cell stands for 
 fine cells on the diagonal and a coarse step for ``PYRAMID_FACTOR`` fine ones, so both scale
 alike. The path found is the band's optimum whenever that runs inside the corridor; on
 routines of HDM05 clips of one actor against another's (2,600-3,300 frames) it was the band's
-path, and with the pyramid forced to its deepest its cost at most 0.36 % higher
-(``tests/test_compare_align.py``).
+path, even with the pyramid forced to its deepest (``tests/test_compare_align.py``).
 """
 
 from __future__ import annotations
@@ -49,10 +48,12 @@ MAX_BAND_CELLS = 4_000_000
 them all: 32 MB, about 0.1 s); longer ones through the pyramid."""
 PYRAMID_FACTOR = 10
 """Each level of the pyramid has a tenth of the frames of the one below (12 fps above 120)."""
-CORRIDOR_CELLS = 60
+CORRIDOR_CELLS = 120
 """The corridor reaches this many cells (in rows and columns) beyond the coarse path's cells,
-six coarse cells: 0.5 s at 120 fps, 5 s at the 12 fps above it, wider in time where the
-coarser path is rougher."""
+12 coarse cells: 1 s at 120 fps, 10 s at the 12 fps above it, wider in time where the coarser
+path is rougher. On 15 random sequences of HDM05 clips, one actor's against another's, the
+path's cost was the band's in 14 and 0.11 % above in one (with 60 cells: in 13, up to 0.58 %
+above; 43 % less time)."""
 STEP_PENALTY = 0.3
 """A step off the diagonal adds the square of this, 0.09, to the squared feature distance (as
 dtaidistance's ``penalty`` does): as much as one part 17 deg off for one frame (chord
