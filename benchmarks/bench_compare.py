@@ -163,11 +163,13 @@ def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, wha
     ]
 
 
-def speed(runs: int) -> dict[tuple[int, bool], tuple[float, float]]:
+def speed(runs: int) -> tuple[dict[tuple[int, bool], tuple[float, float]], tuple[float, float]]:
     """Per length and whether the whole band is searched: median seconds of ``compare`` on two
     takes (loading untimed) and the peak resident memory of the process that measured it, MiB;
-    each in a fresh process."""
+    each in a fresh process. And the machine's 1-minute load average before and after (other
+    work on its cores slows every figure alike)."""
     measured = {}
+    load_before = os.getloadavg()[0]
     spawn = multiprocessing.get_context("spawn")
     for frames in SPEED_FRAMES:
         for whole_band in (False, True) if frames in WHOLE_BAND_FRAMES else (False,):
@@ -175,7 +177,7 @@ def speed(runs: int) -> dict[tuple[int, bool], tuple[float, float]]:
                 measured[frames, whole_band] = pool.apply(speed_of, (frames, runs, whole_band))
             seconds, peak = measured[frames, whole_band]
             progress(f"  {frames} frames{' (whole band)' if whole_band else ''}: {seconds:.3f} s, peak {peak:.0f} MiB")
-    return measured
+    return measured, (load_before, os.getloadavg()[0])
 
 
 def speed_of(frames: int, runs: int, whole_band: bool) -> tuple[float, float]:
@@ -192,7 +194,8 @@ def speed_of(frames: int, runs: int, whole_band: bool) -> tuple[float, float]:
     return seconds, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def report_speed(measured: dict[tuple[int, bool], tuple[float, float]], runs: int, info: dict) -> list[str]:
+def report_speed(measured: dict[tuple[int, bool], tuple[float, float]], loads: tuple[float, float], runs: int,
+                 info: dict) -> list[str]:
     goal = measured[SPEED_GOAL_FRAMES, False][0]
     met = "met" if goal <= SPEED_GOAL_S else "NOT met"
     first = measured[SPEED_FRAMES[0], False][0]
@@ -210,7 +213,9 @@ def report_speed(measured: dict[tuple[int, bool], tuple[float, float]], runs: in
         f"takes included). Takes whose band has more than {MAX_BAND_CELLS:,} cells (here 10,000 frames and "
         "more) are aligned through the pyramid (`docs/compare.md`); \"whole band\" is the alignment before it, "
         f"searching the band whole ({BEFORE}). "
-        f"Goal: at most {SPEED_GOAL_S:g} s at {SPEED_GOAL_FRAMES:,} frames: {goal:.3f} s, goal {met}.",
+        f"The machine's load average (1 minute) was {loads[0]:.1f} before and {loads[1]:.1f} after, on "
+        f"{info['cores']} cores. Goal: at most {SPEED_GOAL_S:g} s at {SPEED_GOAL_FRAMES:,} frames: {goal:.3f} s, "
+        f"goal {met}.",
         "",
         *markdown_table(["frames", "alignment", "seconds", f"x {SPEED_FRAMES[0]:,} frames",
                          "peak memory of the process (MiB)"], rows),
@@ -253,7 +258,7 @@ def main() -> None:
     parts = []
     if args.only != "retrieval":
         progress("measuring speed ...")
-        parts.append(report_speed(speed(args.runs), args.runs, info))
+        parts.append(report_speed(*speed(args.runs), args.runs, info))
     if args.only != "speed":
         progress("measuring HDM05 ...")
         hdm05 = {"HDM05": retrieval(*clips(DATA / "asf_amc/hdm05", HDM05_NAME, ".amc"), args.every)}
