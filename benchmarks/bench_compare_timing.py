@@ -3,7 +3,7 @@ copies of real takes whose timing is known.
 
 Issue 10's measure 1 for timing (``docs/compare.md``, "Timing"): each take (every third ``_001``
 take of ``bvh/bandai-2``, and ``bvh/cmu/01_01.bvh``) is compared, as the reference, with copies of
-itself on another clock, made by ``tests/retiming.py``:
+itself on another clock, made by ``motionscope.injected``:
 
 - **delayed** by 0.1, 0.3 and 0.5 s (its first frame held): the truth is that lag at every keyframe,
   and one late finding of it;
@@ -38,12 +38,8 @@ from results import commit, markdown_table, write_section
 import motionscope
 from motionscope.comparison.timing import LATE_S
 from motionscope.errors import MotionFormatError
+from motionscope.injected import delayed, retimed, with_bone_turned
 from motionscope.motion import Motion
-
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-from tests.retiming import delayed, retimed  # noqa: E402  (the copies the tests make)
-from tests.test_compare import with_bone_lowered  # noqa: E402
 
 SECTION = "# Compare: timing"
 GOAL_S = 0.1
@@ -85,7 +81,7 @@ def measure(cases: Cases, reference: Motion, take: Motion, lag_at: Callable[[flo
     except MotionFormatError:  # a copy shorter than 1 s
         cases.refused += 1
         return
-    poses = [f for f in result.findings if f.quantity != "timing"]
+    poses = result.pose_findings
     cases.pose_findings += bool(poses)
     cases.worst_part_deg = max(cases.worst_part_deg, max(p.get("max_deg", 0.0) for p in result.parts.values()))
     cases.lowest_score = min(cases.lowest_score, result.score)
@@ -125,8 +121,8 @@ def run() -> dict[str, Cases]:
                         lambda t, s=slower, d=seconds: d + (s - 1) * t,
                         lambda s=slower, d=seconds, duration=duration: judged(abs(d + (s - 1) * duration)) if s >= 1 or not d else None)
         for (role, child), degrees in ((bone, degrees) for bone in INJECTED for degrees in INJECTED_DEG):
-            original, changed = with_bone_lowered(path, role, child, degrees, duration / 2)
-            measure(kinds.setdefault("bone turned (on time)", Cases()), original, changed, lambda t: 0.0, lambda: 0.0)
+            changed = with_bone_turned(reference, role, child, degrees, duration / 2)
+            measure(kinds.setdefault("bone turned (on time)", Cases()), reference, changed, lambda t: 0.0, lambda: 0.0)
         start = SPAN_START * reference.duration_s
         take = retimed(reference, [0.0, start, start + SPAN_SLOWER * SPAN_S], [0.0, start, start + SPAN_S])
         measure(kinds.setdefault("one span slowed", Cases()), reference, take,
@@ -148,14 +144,14 @@ def report(kinds: dict[str, Cases]) -> list[str]:
     return [
         SECTION, "",
         f"Commit {commit()}. Copies of {len(takes())} real takes on another clock (`benchmarks/bench_compare_timing.py`, "
-        "`tests/retiming.py`): delayed by " + ", ".join(f"{d:g}" for d in DELAYS) + " s; time-warped to "
+        "`motionscope.injected`): delayed by " + ", ".join(f"{d:g}" for d in DELAYS) + " s; time-warped to "
         + ", ".join(f"{s:g}" for s in SLOWER) + "x the duration, alone and delayed by 0.5 s; "
         f"{SPAN_S:g} s from {SPAN_START:.0%} of the take played {SPAN_SLOWER:g}x slower. Lag errors in seconds at "
         f"every reference keyframe; a finding is right when it is the only timing finding and within {GOAL_S:g} s "
         "of the truth where the truth is at least 0.25 s, and no timing finding where it is at most 0.1 s (cases "
         "between are not judged); the reference's start and end are landmarks too, so takes without keyframes are "
         "judged. *Bone turned*: the left forearm or the right shank turned down by 10, 20 or 30 deg over 0.7 s in the "
-        "middle (`with_bone_lowered` of `tests/test_compare.py`): on time, so right when there is no timing finding "
+        "middle (`motionscope.injected.with_bone_turned`): on time, so right when there is no timing finding "
         "(its pose findings are the point of the copy).", "",
         *markdown_table(
             ["copy", "cases", "refused (under 1 s)", "no keyframes", "keyframes", "lag error p50", "p95", "max", "finding right",

@@ -15,8 +15,8 @@ from motionscope.comparison.timing import LATE_S, NEAR_S, ordinal
 from motionscope.keyframes import extract_keyframes
 from motionscope.motion import Motion
 from tests.command import motionscope as run_cli
-from tests.retiming import delayed, retimed
-from tests.test_compare import pose_findings, with_bone_lowered
+from motionscope.injected import delayed, retimed
+from tests.test_compare import with_bone_lowered
 
 WAVES = [
     "bvh/bandai-2/dataset-2_wave-both-hands_elderly_002.bvh",  # 15 keyframes
@@ -82,7 +82,7 @@ def test_a_delayed_take_is_late_by_the_delay_at_every_keyframe(data_dir, name, s
     first = result.keyframes[0]  # from the common start to the first keyframe, in the take's time
     assert late.time_s == 0.0 and late.end_time_s == pytest.approx(first.take_time_s)
     assert late.keyframe == 0 and late.sentence.startswith(f"0:00.0-0:{first.take_time_s:04.1f}: {late.value:.1f} s late ")
-    assert pose_findings(result) == []
+    assert result.pose_findings == []
 
 
 @pytest.mark.parametrize("fps, slower", [(24.0, 1.25), (37.5, 0.8)])  # the same frames played 1.25x slower, 0.8x
@@ -97,7 +97,7 @@ def test_a_time_warped_take_falls_behind_as_it_goes(data_dir, name, fps, slower)
     assert abs(drift.value - abs(slower - 1.0) * reference.duration_s) <= TOLERANCE_S  # by the reference's end
     assert drift.time_s == 0.0 and drift.keyframe is None and abs(drift.end_time_s - take.duration_s) <= TOLERANCE_S
     assert drift.sentence.endswith(" over the whole take")
-    assert pose_findings(result) == []
+    assert result.pose_findings == []
 
 
 @pytest.mark.parametrize("name", WAVES)
@@ -114,7 +114,7 @@ def test_a_span_played_slower_is_late_there_and_only_there(waves, name):
     for match in result.keyframes:
         expected = np.clip(match.reference_time_s - start, 0.0, length) * (slower - 1.0)
         assert abs(match.lag_s - expected) <= TOLERANCE_S
-    assert pose_findings(result) == []
+    assert result.pose_findings == []
 
 
 def test_catching_up_is_early_back_on_time(waves):

@@ -23,11 +23,11 @@ import numpy as np
 import pytest
 
 import motionscope
+from motionscope.injected import retimed
 from motionscope.view import write_comparison
 from motionscope.viewer import page
 from tests.command import motionscope as run_cli
 from tests.command import one_line_error
-from tests.retiming import retimed
 from tests.test_compare import RAISE, with_bone_lowered
 from tests.test_compare_figure import KICKS
 from tests.test_viewer import CANVAS_STATS, HOSTILE_FILE, HOSTILE_JOINT, assert_clean, assert_drawn, payload_of, unpacked

@@ -1,14 +1,33 @@
 """Temporal alignment of two takes by dynamic time warping over their body-frame features.
 
 The cost of matching reference frame ``i`` with take frame ``j`` is the squared Euclidean
-distance between their stacked features (every part's unit direction and both reaches); the
-path is the one of least total cost (Sakoe & Chiba 1978), within a Sakoe-Chiba band around the
-diagonal so that the cost grows with ``frames x band`` rather than ``frames^2``. The band
-covers the length difference plus ``BAND_SHARE`` of the longer take (at least ``BAND_MIN_S``):
-enough for tempo changes up to 2x and still time before or after the movement. Each step off
-the diagonal costs ``STEP_PENALTY`` more: without it, the path slides along a slow or held
-phase to where the reference passes through the take's wrong pose, and a pose difference is
-explained away as a timing one.
+distance between their stacked features (every part's unit direction and both reaches, as
+many columns as there are); the path is the one of least total cost (Sakoe & Chiba 1978),
+within a Sakoe-Chiba band around the diagonal: the length difference plus ``BAND_SHARE`` of
+the longer take (at least ``BAND_MIN_S``), enough for tempo changes up to 2x and still time
+before or after the movement. Each step off the diagonal costs ``STEP_PENALTY ** 2`` more
+(dtaidistance's ``penalty`` is squared like the distances): without it, the path slides along
+a slow or held phase to where the reference passes through the take's wrong pose, and a pose
+difference is explained away as a timing one.
+
+The band's cells grow with ``frames^2`` (a share of the take wide), and dtaidistance keeps
+them all for the path: 50,000 frames took 31 s and 9.9 GB. So the band is searched whole, by
+dtaidistance's C code, only while it has at most ``MAX_BAND_CELLS`` cells (takes up to about
+2,800 frames each, 23 s at 120 fps: their path is the band's exact optimum); longer takes are
+aligned by a pyramid (multiresolution DTW, as FastDTW, Salvador & Chan 2007): both takes are
+shrunk by ``PYRAMID_FACTOR`` (means of successive frames) until their band is small enough,
+aligned there in the band, and the path is taken back down level by level, each time searched
+exactly (``corridor.corridor_path``) in a corridor of ``CORRIDOR_CELLS`` beyond the coarse
+path's cells, and within the band (so that a long take's path keeps to the same band as a
+short one's). The corridor has a fixed width in cells, so time and memory grow about linearly
+with the frames (the corridor's cells, one byte each, plus the features), not with their
+square; fixed in cells, not in seconds, it is wider in time where the coarser path is rougher
+(a corridor of 0.5 s at 30 fps let a long repeated wave played half as fast slip by one
+repetition). The step cost is the same at every level: a coarse cell stands for a block of
+fine cells on the diagonal and a coarse step for ``PYRAMID_FACTOR`` fine ones, so both scale
+alike. The path found is the band's optimum whenever that runs inside the corridor; on
+routines of HDM05 clips of one actor against another's (2,600-3,300 frames) it was the band's
+path, even with the pyramid forced to its deepest (``tests/test_compare_align.py``).
 """
 
 from __future__ import annotations
@@ -17,15 +36,31 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motionscope.comparison.corridor import corridor_path
 from motionscope.errors import OptionError
 
 BAND_SHARE = 0.25
 """The band's width beyond the length difference, as a share of the longer take."""
 BAND_MIN_S = 1.0
 """The band's width beyond the length difference is at least this many seconds."""
+MAX_BAND_CELLS = 4_000_000
+"""Takes whose band has at most this many cells are aligned in it whole (dtaidistance keeps
+them all: 32 MB, about 0.1 s); longer ones through the pyramid."""
+PYRAMID_FACTOR = 10
+"""Each level of the pyramid has a tenth of the frames of the one below (12 fps above 120)."""
+CORRIDOR_CELLS = 120
+"""The corridor reaches this many cells (in rows and columns) beyond the coarse path's cells,
+12 coarse cells: 1 s at 120 fps, 10 s at the 12 fps above it, wider in time where the coarser
+path is rougher. On 15 random sequences of HDM05 clips, one actor's against another's, the
+path's cost was the band's in 14 and 0.11 % above in one (with 60 cells: in 13, up to 0.58 %
+above; 43 % less time)."""
 STEP_PENALTY = 0.3
-"""Added cost of a step off the diagonal, in squared feature distance: as much as one part
-32 deg off for one frame (chord ``2 sin 16 deg``, squared)."""
+"""A step off the diagonal adds the square of this, 0.09, to the squared feature distance (as
+dtaidistance's ``penalty`` does): as much as one part 17 deg off for one frame (chord
+``2 sin 8.6 deg``)."""
+STILL_CHORD = 0.02
+"""A frame whose every stacked vector is within this of the first frame's (about 1 deg for a
+direction, 2 % of the arm for a reach) is still time before the movement (the same at the end)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,15 +100,111 @@ def dtw_module():
     return dtw
 
 
-def align(reference: np.ndarray, take: np.ndarray, fps: float) -> Alignment:
+def still_lead(features: np.ndarray) -> int:
+    """How many frames after the first of ``features`` ``(F, 3K)`` (K stacked 3-vectors) keep
+    every vector within ``STILL_CHORD`` of the first frame's: the still time before the
+    movement, in frames."""
+    vectors = features.reshape(len(features), -1, 3)
+    moved = np.linalg.norm(vectors - vectors[0], axis=2).max(axis=1) > STILL_CHORD
+    return int(np.argmax(moved)) - 1 if moved.any() else len(features) - 1
+
+
+def still_pairs(reference_still: int, take_still: int) -> np.ndarray:
+    """``(P, 2)`` pairs matching ``reference_still`` and ``take_still`` still frames (counted
+    from a take's end, and excluding the frame the movement starts at): the longer one's extra
+    frames with the other's outermost, then frame for frame."""
+    extra = abs(reference_still - take_still)
+    together = np.arange(min(reference_still, take_still), dtype=np.intp)
+    pairs = np.vstack((np.column_stack((np.zeros(extra, dtype=np.intp), np.arange(extra, dtype=np.intp))),
+                       np.column_stack((together, together + extra))))
+    return pairs if take_still >= reference_still else pairs[:, ::-1]
+
+
+def align(reference: np.ndarray, take: np.ndarray, fps: float, *, max_cells: int = MAX_BAND_CELLS) -> Alignment:
     """The least-cost warping path between ``reference`` ``(N, D)`` and ``take`` ``(M, D)``,
-    both at ``fps`` frames per second."""
-    dtw = dtw_module()
-    n, m = len(reference), len(take)
-    band = abs(n - m) + max(int(round(BAND_SHARE * max(n, m))), int(round(BAND_MIN_S * fps)))
+    both at ``fps`` frames per second: in the full band when it has at most ``max_cells``
+    cells, else refined from the path of the takes at a ``PYRAMID_FACTOR``-th of the rate.
+
+    Still time at either end (``still_lead``) is matched by ``still_pairs``, the extra still
+    frames of one take with the other's first (or last) frame, and the warping path is searched
+    between the movements' starts and ends only: with ``STEP_PENALTY`` a path would otherwise
+    cut the corner where one take's still time ends and start the other's movement early.
+    """
     first = np.ascontiguousarray(reference, dtype=np.float64)
     second = np.ascontiguousarray(take, dtype=np.float64)
-    path = dtw.warping_path(first, second, use_ndim=True, use_c=True, window=band, penalty=STEP_PENALTY)
-    pairs = np.asarray(path, dtype=np.intp)
+    n, m = len(first), len(second)
+    leads = [min(still_lead(x), len(x) - 2) for x in (first, second)]
+    tails = [min(still_lead(x[::-1]), len(x) - 2 - lead) for x, lead in zip((first, second), leads)]
+    middle = _path(first[leads[0] : n - tails[0]], second[leads[1] : m - tails[1]], fps, max_cells) + leads
+    before = still_pairs(*leads)
+    after = np.array([n - 1, m - 1]) - still_pairs(*tails)[::-1]
+    pairs = np.vstack((before, middle, after))
     cost = float(np.sum((first[pairs[:, 0]] - second[pairs[:, 1]]) ** 2))
     return Alignment(pairs[:, 0], pairs[:, 1], cost)
+
+
+def _path(first: np.ndarray, second: np.ndarray, fps: float, max_cells: int) -> np.ndarray:
+    """``(P, 2)`` the warping path: in the band (``banded_path``) if it is small enough or the
+    takes too short to shrink; else in the corridor of ``CORRIDOR_CELLS`` around the path of
+    the shrunk takes (found the same way, one level up), projected back to this rate."""
+    n, m = len(first), len(second)
+    if band_cells(n, m, fps) <= max_cells or min(n, m) < 2 * PYRAMID_FACTOR:
+        return banded_path(first, second, band(n, m, fps))
+    coarse = _path(_shrunk(first), _shrunk(second), fps / PYRAMID_FACTOR, max_cells)
+    lo, hi = _corridor(coarse, n, m, CORRIDOR_CELLS)
+    # within the band, as a short take's path: the coarse path keeps to the coarse band, whose
+    # cells' blocks reach the band within a few cells, far less than the corridor's reach, so
+    # every row keeps cells and each reaches the next (made sure of, at no cost when so)
+    band_lo, band_hi = band_bounds(n, m, band(n, m, fps))
+    lo, hi = np.maximum(lo, band_lo), np.minimum(hi, band_hi)
+    hi = np.maximum(hi, lo)
+    lo[1:] = np.minimum(lo[1:], hi[:-1] + 1)
+    return corridor_path(first, second, lo, hi, STEP_PENALTY**2)
+
+
+def band(n: int, m: int, fps: float) -> int:
+    """The Sakoe-Chiba window (dtaidistance's ``window``) for takes of ``n`` and ``m`` frames at
+    ``fps``: the length difference plus ``BAND_SHARE`` of the longer (at least ``BAND_MIN_S``)."""
+    return abs(n - m) + max(int(round(BAND_SHARE * max(n, m))), int(round(BAND_MIN_S * fps)))
+
+
+def band_bounds(n: int, m: int, window: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(N,)`` ``lo`` and ``hi``: each row's first and last column in dtaidistance's
+    Sakoe-Chiba band ``window`` for takes of ``n`` and ``m`` frames."""
+    rows = np.arange(n)
+    return (np.clip(rows - max(0, n - m) - window + 1, 0, m - 1), np.clip(rows + max(0, m - n) + window - 1, 0, m - 1))
+
+
+def band_cells(n: int, m: int, fps: float) -> int:
+    """About how many cells the band of takes of ``n`` and ``m`` frames at ``fps`` has."""
+    return n * min(m, abs(n - m) + 2 * band(n, m, fps))
+
+
+def banded_path(first: np.ndarray, second: np.ndarray, window: int) -> np.ndarray:
+    """``(P, 2)`` the least-cost path in the Sakoe-Chiba band ``window``, by dtaidistance's C
+    code, which keeps the band's whole cost matrix: ``N x (2 window - 1)`` doubles."""
+    dtw = dtw_module()
+    path = dtw.warping_path(first, second, use_ndim=True, use_c=True, window=window, penalty=STEP_PENALTY)
+    return np.asarray(path, dtype=np.intp)
+
+
+def _shrunk(features: np.ndarray) -> np.ndarray:
+    """``(ceil(F / PYRAMID_FACTOR), D)`` the means of successive ``PYRAMID_FACTOR`` frames."""
+    starts = np.arange(0, len(features), PYRAMID_FACTOR)
+    counts = np.diff(np.append(starts, len(features)))
+    return np.add.reduceat(features, starts, axis=0) / counts[:, None]
+
+
+def _corridor(coarse: np.ndarray, n: int, m: int, radius: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(N,)`` ``lo`` and ``hi``: each row's first and last column within ``radius`` cells (in
+    rows and columns) of the fine cells under the ``coarse`` path's cells."""
+    rows = np.arange(n) // PYRAMID_FACTOR
+    first_column = np.full(rows[-1] + 1, np.iinfo(np.intp).max)
+    last_column = np.zeros(rows[-1] + 1, dtype=np.intp)
+    np.minimum.at(first_column, coarse[:, 0], coarse[:, 1])
+    np.maximum.at(last_column, coarse[:, 0], coarse[:, 1])
+    lo = first_column[rows] * PYRAMID_FACTOR
+    hi = (last_column[rows] + 1) * PYRAMID_FACTOR - 1
+    lo = np.maximum(lo[np.maximum(np.arange(n) - radius, 0)] - radius, 0)
+    hi = np.minimum(hi[np.minimum(np.arange(n) + radius, n - 1)] + radius, m - 1)
+    return lo, hi

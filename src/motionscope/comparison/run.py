@@ -16,8 +16,8 @@ import numpy as np
 
 from motionscope.comparison.align import align
 from motionscope.comparison.differences import angles_deg, offsets
-from motionscope.comparison.findings import FINDING_DEG, Finding, direction_word, episodes
-from motionscope.comparison.parts import GROUPS, BodyFeatures, body_features
+from motionscope.comparison.findings import Finding, part_peaks
+from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_features
 from motionscope.comparison.result import Comparison
 from motionscope.comparison.spread import reference_spread
 from motionscope.comparison.timing import at_keyframe, matched_keyframes, ranked, timing_findings, with_differences
@@ -86,6 +86,13 @@ def compare(
         shift = offsets(ref.directions[name], learner.directions[name], ref_frames, take_frames)
         if spread is not None:
             angle, shift = spread.judged_direction(name, angle, shift, learner.directions[name], ref_frames, take_frames)
+        parent = PARENTS.get(name)
+        angle, peaks = part_peaks(
+            name, angle, shift, ref.directions[name], learner.directions[name], ref_frames, take_frames, ref.fps,
+            None if parent is None or parent not in all_angles
+            else (all_angles[parent], ref.directions[parent], learner.directions[parent]),
+            None if spread is None else (spread.centres[name], spread.radii[name]),
+        )
         all_angles[name] = angle
         peak = int(np.argmax(angle))
         measures[name] = {
@@ -95,11 +102,9 @@ def compare(
         }
         if spread is not None:
             measures[name]["spread_deg"] = spread.mean_radius(name, ref_frames)
-        for start, stop in episodes(angle, FINDING_DEG):
-            top = start + int(np.argmax(angle[start:stop]))
+        for top, value, word in peaks:
             when = _when(take_frames[top], ref.fps, take_fps)
-            found.append(Finding(when["time_s"], when["frame"], name, "direction", float(angle[top]), "deg",
-                                 direction_word(name, shift[top])))
+            found.append(Finding(when["time_s"], when["frame"], name, "direction", value, "deg", word))
             found[-1] = at_keyframe(found[-1], int(ref_frames[top]), keyframes, ref.fps)
     for name, reach in ref.reaches.items():
         side_parts = [p for p in reported if p.startswith(name.split()[0]) and "arm" in p]
