@@ -1,13 +1,21 @@
 // The payload (see motionscope/viewer/payload.py) decoded into typed arrays, and the
 // facing-normalized copies of the figure and the directions.
-// provides: decodeArray, normalized, turnedToFront, loadTake, jointAt, vectorAt
+// provides: base64Bytes, decodeArray, normalized, turnedToFront, loadTake, jointAt, vectorAt
 // uses:
+
+/** The bytes of base64 `text`: natively where the browser can (Chromium 140+, Firefox 133+,
+ * Safari 18.2+: five times faster on a 3 MB array), else through atob. */
+function base64Bytes(text) {
+  if (typeof Uint8Array.fromBase64 === "function") return Uint8Array.fromBase64(text);
+  const binary = atob(text);
+  const bytes = new Uint8Array(binary.length);
+  for (let i = 0; i < binary.length; i++) bytes[i] = binary.charCodeAt(i);
+  return bytes;
+}
 
 /** Float32Array of an entry {dtype, shape, data[, step, origin]}: int16 as origin + step * q. */
 function decodeArray(entry) {
-  const text = atob(entry.data);
-  const bytes = new Uint8Array(text.length);
-  for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
+  const bytes = base64Bytes(entry.data);
   if (entry.dtype === "float32") return new Float32Array(bytes.buffer);
   const steps = new Int16Array(bytes.buffer);
   const out = new Float32Array(steps.length);
