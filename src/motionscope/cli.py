@@ -381,15 +381,15 @@ def view(
     show(page, open_page)
 
 
-def show(page: Path, open_page: bool) -> None:
-    """Open ``page`` in the default browser if asked, else say how to."""
+def show(page: Path, open_page: bool, err: bool = False) -> None:
+    """Open ``page`` in the default browser if asked, else say how to (on stderr if ``err``)."""
     if open_page:
         import webbrowser
 
         if webbrowser.open(page.resolve().as_uri()):
             return
-        typer.echo("no browser to open here; ", nl=False)
-    typer.echo(f"open {page.resolve().as_uri()} in a browser to see it")
+        typer.echo("no browser to open here; ", nl=False, err=err)
+    typer.echo(f"open {page.resolve().as_uri()} in a browser to see it", err=err)
 
 
 def parse_frames(text: str | None, option: str = "--frames") -> tuple[int | None, int | None] | None:
@@ -439,6 +439,10 @@ def compare(
         Path | None, typer.Option("-o", "--output", help="Write OUT.json (as --json) or OUT.csv (one row per matched pair).")
     ] = None,
     plot_path: Annotated[Path | None, typer.Option("--plot", help="Draw the comparison to OUT.png, .svg or .pdf.")] = None,
+    html_path: Annotated[
+        Path | None, typer.Option("--html", help="Write the comparison page OUT.html: both figures in step, the findings to click.")
+    ] = None,
+    open_page: Annotated[bool, typer.Option("--open", help="Open the --html page in the default browser.")] = False,
     mirror: Annotated[bool, typer.Option("--mirror", help="Swap the reference's left and right.")] = False,
     parts: Annotated[str, typer.Option("--parts", help="arms, legs or all")] = "all",
     more_references: Annotated[
@@ -463,6 +467,12 @@ def compare(
 
     if repetitions and plot_path is not None:
         raise OptionError("--plot draws one comparison, not --repetitions: compare one repetition's frames to draw it")
+    if repetitions and html_path is not None:
+        raise OptionError("--html shows one comparison, not --repetitions: compare one repetition's frames to see it")
+    if open_page and html_path is None:
+        raise OptionError("--open opens the --html page: give --html OUT.html")
+    if html_path is not None and html_path.suffix.lower() not in (".html", ".htm"):
+        raise OptionError(f"--html {html_path}: expected a page ending in .html")
     if plot_path is not None:  # matplotlib is imported only when a figure is asked for
         from motionscope.figures import FORMATS, compare_figure, save_figure
 
@@ -489,10 +499,17 @@ def compare(
         if plot_path is not None:
             save_figure(compare_figure(result), plot_path)
             typer.echo(f"wrote {plot_path}", err=as_json)
+        if html_path is not None:
+            from motionscope.view import write_comparison
+
+            write_comparison(result, html_path)
+            typer.echo(f"wrote {html_path}", err=as_json)
     if as_json:
         typer.echo(json_text(result.as_dict(), indent=2))
-        return
-    print_comparison(result, references[0], take_motion, Console())
+    else:
+        print_comparison(result, references[0], take_motion, Console())
+    if html_path is not None:
+        show(html_path, open_page, err=as_json)
 
 
 def _load_side(side: str, path: Path, options: Mapping[str, Any]) -> Motion:
@@ -584,13 +601,21 @@ def demo(
     output: Annotated[Path, typer.Option("-o", "--output", help="Folder to write the demo into.")] = Path("motionscope-demo"),
     open_page: Annotated[bool, typer.Option("--open", help="Open the viewer in the default browser.")] = False,
 ) -> None:
-    """Write the built-in demo routine (a radio-calisthenics-like take), its figures and viewer."""
+    """Write the built-in demo routine (a radio-calisthenics-like take), its figures and viewer, and a
+    learner's take of it compared with it: the comparison as JSON and its page (learner-compare.html)."""
     from motionscope.demo import write_demo
 
     written = write_demo(output)
     for written_path in written.paths:
         typer.echo(f"wrote {written_path}")
     print_info(motion_info(written.motion), Console())
+    if written.comparison is not None:
+        typer.echo(f"the learner's take ({written.comparison_page}) against the demo routine:")
+        for finding in written.comparison.findings:
+            typer.echo(f"  {finding.sentence}")
+        typer.echo(f"  score {written.comparison.score:.1f} / 100")
+    else:
+        typer.echo(f"note: {written.comparison_note}")
     show(written.viewer, open_page)
 
 

@@ -1,18 +1,28 @@
 // The payload (see motionscope/viewer/payload.py) decoded into typed arrays, and the
 // facing-normalized copies of the figure and the directions.
-// provides: decodeArray, normalized, turnedToFront, loadTake, jointAt, vectorAt
+// provides: base64Bytes, decodeArray, normalized, turnedToFront, loadTake, jointAt, vectorAt
 // uses:
+
+/** The bytes of base64 `text`: natively where the browser can (Chromium 140+, Firefox 133+,
+ * Safari 18.2+: five times faster on a 3 MB array), else through atob. */
+function base64Bytes(text) {
+  if (typeof Uint8Array.fromBase64 === "function") return Uint8Array.fromBase64(text);
+  const binary = atob(text);
+  const bytes = new Uint8Array(binary.length);
+  for (let i = 0; i < binary.length; i++) bytes[i] = binary.charCodeAt(i);
+  return bytes;
+}
 
 /** Float32Array of an entry {dtype, shape, data[, step, origin]}: int16 as origin + step * q. */
 function decodeArray(entry) {
-  const text = atob(entry.data);
-  const bytes = new Uint8Array(text.length);
-  for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
+  const bytes = base64Bytes(entry.data);
   if (entry.dtype === "float32") return new Float32Array(bytes.buffer);
   const steps = new Int16Array(bytes.buffer);
   const out = new Float32Array(steps.length);
-  const width = entry.origin.length;
-  for (let i = 0; i < steps.length; i++) out[i] = entry.origin[i % width] + entry.step * steps[i];
+  const width = entry.origin.length, step = entry.step, origin = entry.origin;
+  for (let i = 0; i < steps.length; i += width) {
+    for (let k = 0; k < width; k++) out[i + k] = origin[k] + step * steps[i + k];
+  }
   return out;
 }
 
@@ -50,10 +60,11 @@ function loadTake(payload) {
   const heading = decodeArray(payload.heading_rad);
   const waist = payload.roles.waist;
   const waistAt = (f) => [world[(f * joints + waist) * 3], world[(f * joints + waist) * 3 + 1]];
-  const directions = {};
-  for (const name of ["right", "left", "front"]) directions[name] = normalized(decodeArray(payload.directions[name]));
-  const facedDirections = {};
-  for (const name of ["right", "left", "front"]) facedDirections[name] = turnedToFront(directions[name], heading, 1);
+  const directions = {}, facedDirections = {};  // none in a comparison's payload: its page draws no arrows
+  for (const name of payload.directions ? ["right", "left", "front"] : []) {
+    directions[name] = normalized(decodeArray(payload.directions[name]));
+    facedDirections[name] = turnedToFront(directions[name], heading, 1);
+  }
   let floor = Infinity, top = -Infinity;
   for (let i = 2; i < world.length; i += 3) { floor = Math.min(floor, world[i]); top = Math.max(top, world[i]); }
   const keyframes = payload.keyframes.frames.map((frame, i) => ({ frame, kind: payload.keyframes.kinds[i] }));
