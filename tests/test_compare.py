@@ -239,7 +239,7 @@ def test_comparing_is_deterministic(raise_path):
 
 def test_without_dtaidistance_the_error_says_how_to_install_it(raise_take, monkeypatch):
     monkeypatch.setitem(sys.modules, "dtaidistance", None)  # import dtaidistance now raises ImportError
-    with pytest.raises(OptionError, match=r'pip install "motionscope\[compare\]"'):
+    with pytest.raises(OptionError, match=r"cannot import: pip install dtaidistance"):
         motionscope.compare(raise_take, raise_take)
 
 

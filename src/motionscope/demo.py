@@ -386,7 +386,7 @@ def write_demo(directory: str | os.PathLike[str] = "motionscope-demo", fps: floa
     over the first raise and lowering) and the viewer ``demo.html``; then the learner's take
     (``learner_routine``) as ``learner.bvh``, its comparison with the routine as
     ``learner-compare.json`` and its comparison page ``learner-compare.html``; each atomically.
-    Without dtaidistance (``motionscope[compare]``) the learner's files are left out, and
+    Where dtaidistance (a dependency) cannot be imported, the learner's files are left out, and
     ``comparison_note`` says so."""
     motion, truth = routine(fps)
     directory = Path(directory)

@@ -95,7 +95,7 @@ def dtw_module():
         from dtaidistance import dtw
     except ImportError:
         raise OptionError(
-            'comparing takes needs dtaidistance: pip install "motionscope[compare]"'
+            "comparing takes needs dtaidistance, which motionscope depends on but cannot import: pip install dtaidistance"
         ) from None
     return dtw
 
