@@ -295,6 +295,8 @@ def _segment_words(reference: Motion, first: _Landmark, last: _Landmark, consecu
             continue
         height = reference.position(role)[first.reference_frame:last.reference_frame + 1, 2]
         net = float(height[-1] - height[0])
+        if net == 0.0:  # held still (np.ptp would be 0): no way up or down
+            continue
         if min(abs(net) / reference.height_m / VERTICAL_SHARE, abs(net) / np.ptp(height) / VERTICAL_NET) >= 1 and abs(net) > abs(best):
             best = net
     if best:
