@@ -86,6 +86,7 @@ class Retrieval:
 
     Attributes:
         queries: how many clips were queried; hits: those whose nearest candidate shares the label.
+        reachable: queries with at least one candidate of their label (the others cannot hit).
         average_precision: per query with at least one relevant candidate.
         pairs: ``compare`` calls made; seconds: their wall time.
         left_out: clips too short to compare.
@@ -94,6 +95,7 @@ class Retrieval:
     clips: int
     queries: int
     hits: int
+    reachable: int
     average_precision: list[float]
     pairs: int
     seconds: float
@@ -140,7 +142,9 @@ def retrieval(collection: list[Clip], short: list[str], every: int) -> Retrieval
         hits += bool(relevant[0])
         if relevant.any():
             precisions.append(average_precision(relevant))
-    return Retrieval(len(collection), len(queries), hits, precisions, pairs, time.perf_counter() - start, short)
+    return Retrieval(
+        len(collection), len(queries), hits, len(precisions), precisions, pairs, time.perf_counter() - start, short
+    )
 
 
 def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, what: str, every: int) -> list[str]:
@@ -149,7 +153,7 @@ def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, wha
         met = "met" if r.precision_at_1 >= goal else "NOT met"
         rows.append([
             name, str(r.clips), str(len(r.left_out)), str(r.queries), f"{r.precision_at_1:.3f} ({met})",
-            f"{np.mean(r.average_precision):.3f}", f"{r.pairs:,}", f"{r.seconds:.0f}",
+            f"{r.reachable / r.queries:.3f}", f"{np.mean(r.average_precision):.3f}", f"{r.pairs:,}", f"{r.seconds:.0f}",
         ])
     sampled = "every clip queried" if every == 1 else f"every {every}th clip (in name order) queried"
     return [
@@ -157,10 +161,12 @@ def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, wha
         "",
         f"Nearest by `distance` among the clips of the other {what}; {sampled}, against all the "
         f"others' clips. Goal: precision at 1 at least {goal}. Clips shorter than "
-        f"{MIN_DURATION_S:g} s (refused by `compare`) are left out.",
+        f"{MIN_DURATION_S:g} s (refused by `compare`) are left out. A query none of whose candidates has its "
+        "label cannot hit: the share of those that can is the highest precision at 1 any distance could reach.",
         "",
         *markdown_table(
-            ["collection", "clips", "left out (< 1 s)", "queries", "precision at 1", "mean average precision",
+            ["collection", "clips", "left out (< 1 s)", "queries", "precision at 1", "highest reachable",
+             "mean average precision",
              "pairs compared", "seconds"],
             rows,
         ),

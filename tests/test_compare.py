@@ -121,7 +121,8 @@ def test_other_skeletons_compare_through_their_roles(data_dir):
     result = motionscope.compare(take, take, parts="arms")
     assert result.score == 100.0
     assert set(result.parts) == {
-        "left upper arm", "left forearm", "right upper arm", "right forearm", "left hand reach", "right hand reach",
+        "left upper arm", "left forearm", "left hand", "right upper arm", "right forearm", "right hand",
+        "left hand reach", "right hand reach",
     }
 
 
@@ -181,7 +182,7 @@ def test_parts_chooses_what_is_reported_and_scored(data_dir, raise_path):
     original, changed = with_bone_lowered(raise_path, "left_elbow", "left_wrist", 30.0, 4.0)
     arms = motionscope.compare(original, changed, parts="arms")
     legs = motionscope.compare(original, changed, parts="legs")
-    assert set(legs.parts) == {"left thigh", "left shank", "right thigh", "right shank"}
+    assert set(legs.parts) == {"left thigh", "left shank", "left foot", "right thigh", "right shank", "right foot"}
     assert legs.findings == [] and legs.score > arms.score
     assert arms.findings[0].part == "left forearm"
 

@@ -118,7 +118,8 @@ def test_the_injection_turns_the_bone_by_its_size_and_nothing_else(takes, name):
     assert forearm[middle] == pytest.approx(25.0, abs=0.01)
     span = np.abs(original.times - middle_s) < 0.3
     assert np.all(forearm[~span] < 1e-4) and np.all(forearm[span] < 25.0 + 1e-4)
-    for role, child_role in (PARTS[p] for p in PARTS if p != "left forearm"):
+    below = ("left forearm", "left hand")  # the turned bone and the hand it carries
+    for role, child_role in (PARTS[p] for p in PARTS if p not in below and all(r in original.roles for r in PARTS[p])):
         assert angle(role, child_role).max() < 1e-4, (role, child_role)
     assert changed.fps == original.fps and changed.n_frames == original.n_frames
 

@@ -153,21 +153,33 @@ def test_finding_repetitions_is_deterministic(wave, walk):
     assert json.dumps(first) == json.dumps(second)
 
 
+def pose_distance(reference: Motion, take: Motion, mirror: bool) -> float:
+    """``compare``'s distance over the poses alone (no velocities), per reference frame: what a
+    repetition's distance is, found by aligning the two takes whole."""
+    from motionscope.comparison.align import align
+    from motionscope.comparison.run import _stacked, alignment_features
+
+    ref, learner, shared = alignment_features(reference, take, mirror)
+    first, second = _stacked(ref, shared, movement=False), _stacked(learner, shared, movement=False)
+    path = align(first, second, ref.fps)
+    return float(np.sqrt(path.cost / (len(first) * first.shape[1] / 3)))
+
+
 def test_mirror_finds_the_other_sides_repetitions(data_dir):
     """A raise of the left hand against three of the right (another recording of the same
-    performer): mirrored, they are found where they are (distance 0.44 measured, as their
-    ``compare``); not mirrored, the nearest matches are further off (0.51) and elsewhere."""
+    performer): mirrored, they are found where they are (distance 0.41 measured, as their
+    poses aligned whole); not mirrored, the nearest matches are further off (0.47) and elsewhere."""
     left = motionscope.load(data_dir / "bvh/bandai-2/dataset-2_raise-up-left-hand_elderly_001.bvh")
     right = motionscope.load(data_dir / "bvh/bandai-2/dataset-2_raise-up-right-hand_elderly_001.bvh")
     take, spans = routine([right, right, right])
-    mirrored = motionscope.repetitions(left, take, mirror=True, cutoff=0.5)
+    mirrored = motionscope.repetitions(left, take, mirror=True, cutoff=0.44)
     assert len(mirrored) == 3
     for repetition, (start_s, end_s) in zip(mirrored, spans):
         assert start_s <= (repetition.start_s + repetition.end_s) / 2 <= end_s
         assert repetition.duration_s >= 0.8 * (end_s - start_s)
         assert repetition.comparison.mirror
-        assert repetition.distance == pytest.approx(motionscope.compare(left, right, mirror=True).distance, abs=0.05)
-    assert motionscope.repetitions(left, take, cutoff=0.5) == []
+        assert repetition.distance == pytest.approx(pose_distance(left, right, mirror=True), abs=0.05)
+    assert motionscope.repetitions(left, take, cutoff=0.44) == []
 
 
 def test_the_starts_are_those_of_dtaidistances_best_paths(wave, walk):

@@ -24,18 +24,28 @@ PARTS: dict[str, tuple[str, str]] = {
     "head": ("neck", "head"),
     "left upper arm": ("left_shoulder", "left_elbow"),
     "left forearm": ("left_elbow", "left_wrist"),
+    "left hand": ("left_wrist", "left_hand_tip"),
     "right upper arm": ("right_shoulder", "right_elbow"),
     "right forearm": ("right_elbow", "right_wrist"),
+    "right hand": ("right_wrist", "right_hand_tip"),
     "left thigh": ("left_hip", "left_knee"),
     "left shank": ("left_knee", "left_ankle"),
+    "left foot": ("left_ankle", "left_toe"),
     "right thigh": ("right_hip", "right_knee"),
     "right shank": ("right_knee", "right_ankle"),
+    "right foot": ("right_ankle", "right_toe"),
 }
-"""Part name -> (proximal role, distal role): the bone whose direction is compared."""
+"""Part name -> (proximal role, distal role): the bone whose direction is compared. The hands
+and feet need the optional roles ``hand_tip`` and ``toe``; a take without them leaves them out."""
+
+ARM_PARTS = ("upper arm", "forearm", "hand")
+LEG_PARTS = ("thigh", "shank", "foot")
 
 PARENTS: dict[str, str] = {
     "left forearm": "left upper arm", "right forearm": "right upper arm",
     "left shank": "left thigh", "right shank": "right thigh",
+    "left hand": "left forearm", "right hand": "right forearm",
+    "left foot": "left shank", "right foot": "right shank",
 }
 """Part -> the part it hangs from (its proximal role is the other's distal one): turning the
 parent at its joint turns this part too."""
@@ -47,8 +57,8 @@ REACHES: dict[str, tuple[str, str]] = {
 """Reach name -> (from role, to role): a back-to-hand vector, in arm lengths."""
 
 GROUPS: dict[str, tuple[str, ...]] = {
-    "arms": tuple(p for p in PARTS if "arm" in p),
-    "legs": tuple(p for p in PARTS if "thigh" in p or "shank" in p),
+    "arms": tuple(p for p in PARTS if p.split(maxsplit=1)[-1] in ARM_PARTS),
+    "legs": tuple(p for p in PARTS if p.split(maxsplit=1)[-1] in LEG_PARTS),
     "all": tuple(PARTS),
 }
 """``--parts`` choices: which parts are reported (alignment always uses all of them)."""
@@ -64,6 +74,9 @@ class BodyFeatures:
         directions: part name -> ``(F, 3)`` unit bone vector (x front, y left, z up).
         reaches: reach name -> ``(F, 3)`` back-to-hand vector in arm lengths.
         arm_length_m: the arm length the reaches are divided by, metres.
+        heading: ``(F,)`` the heading the facing normalization removed, radians, unwrapped
+            (counter-clockwise seen from above: growing while the body turns left).
+        travel: ``(F, 3)`` the waist's velocity in the body frame, arm lengths per second.
         fps: frames per second of the rows.
         missing: parts left out because a role they need is not resolved.
     """
@@ -71,6 +84,8 @@ class BodyFeatures:
     directions: dict[str, np.ndarray]
     reaches: dict[str, np.ndarray]
     arm_length_m: float
+    heading: np.ndarray
+    travel: np.ndarray
     fps: float
     missing: tuple[str, ...]
 
@@ -79,7 +94,8 @@ class BodyFeatures:
         return len(next(iter(self.directions.values())))
 
     def mirrored(self) -> BodyFeatures:
-        """Left and right swapped: a left part becomes the right one with y negated."""
+        """Left and right swapped: a left part becomes the right one with y negated, and a turn
+        to the left one to the right."""
         flip = np.array([1.0, -1.0, 1.0])
 
         def swapped(name: str) -> str:
@@ -90,6 +106,8 @@ class BodyFeatures:
             directions={swapped(n): v * flip for n, v in self.directions.items()},
             reaches={swapped(n): v * flip for n, v in self.reaches.items()},
             arm_length_m=self.arm_length_m,
+            heading=-self.heading,
+            travel=self.travel * flip,
             fps=self.fps,
             missing=tuple(swapped(n) for n in self.missing),
         )
@@ -106,7 +124,9 @@ class BodyFeatures:
 
         directions = {n: at(v) for n, v in self.directions.items()}
         directions = {n: v / np.linalg.norm(v, axis=1, keepdims=True) for n, v in directions.items()}
-        return BodyFeatures(directions, {n: at(v) for n, v in self.reaches.items()}, self.arm_length_m, fps, self.missing)
+        heading = np.interp(new_times, times, self.heading)
+        reaches = {n: at(v) for n, v in self.reaches.items()}
+        return BodyFeatures(directions, reaches, self.arm_length_m, heading, at(self.travel), fps, self.missing)
 
 
 def body_features(motion: Motion) -> BodyFeatures:
@@ -128,4 +148,5 @@ def body_features(motion: Motion) -> BodyFeatures:
     reaches = {
         name: in_body(motion.position(to) - motion.position(start)) / arm for name, (start, to) in REACHES.items()
     }
-    return BodyFeatures(directions, reaches, arm, float(motion.fps), tuple(missing))
+    travel = in_body(np.gradient(motion.position("waist"), axis=0) * motion.fps) / arm if motion.n_frames > 1 else np.zeros((1, 3))
+    return BodyFeatures(directions, reaches, arm, heading, travel, float(motion.fps), tuple(missing))

@@ -52,9 +52,10 @@ class Repetition:
     Attributes:
         start_frame, end_frame: its first and last frame, the take's own frames (inclusive).
         start_s, end_s: the same in the take's time, seconds.
-        distance: the match's cost, as ``compare``'s ``distance``: the root of its squared
-            feature differences (plus the step penalties) per reference frame and feature
-            vector, at the search rate; 0 for an exact copy of the reference.
+        distance: the match's cost over the poses (``compare``'s features without their
+            velocities): the root of its squared feature differences (plus the step penalties)
+            per reference frame and feature vector, at the search rate; 0 for an exact copy of
+            the reference.
         comparison: ``compare(reference, the take's frames start_frame..end_frame)``; its times
             count from the repetition's start.
     """
@@ -109,7 +110,9 @@ def repetitions(
     reference_motion, take_motion = (m if isinstance(m, Motion) else load(m) for m in (reference, take))
     ref, learner, shared = alignment_features(reference_motion, take_motion, mirror)
     rate = ref.fps / max(1, round(ref.fps / SEARCH_FPS))
-    query, series = (_stacked(features.resampled(rate), shared) for features in (ref, learner))
+    # poses alone: the velocities are divided by each take's own speed, which in a take holding
+    # pauses and other movements is not the reference's
+    query, series = (_stacked(features.resampled(rate), shared, movement=False) for features in (ref, learner))
     take_fps = float(take_motion.fps)
     seconds = (len(query) - 1) / rate
     # one take frame more than the shortest, so that rounding to the take's frames keeps compare's minimum

@@ -21,6 +21,7 @@ from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_fea
 from motionscope.comparison.result import Comparison
 from motionscope.comparison.spread import reference_spread
 from motionscope.comparison.timing import at_keyframe, matched_keyframes, ranked, timing_findings, with_differences
+from motionscope.comparison.velocity import front_velocity, tempo_free_velocities
 from motionscope.errors import MotionFormatError, OptionError
 from motionscope.io import load
 from motionscope.motion import Motion
@@ -31,6 +32,17 @@ STILL_DEG = 2.0
 """A take none of whose parts turns further than this from its first frame does not move."""
 SCORE_ZERO_DEG = 60.0
 """The RMS angular difference that scores 0."""
+VELOCITY_WEIGHT = 1.0
+"""The tempo-free velocities' weight in the alignment beside the poses (``velocity``): at 1, a
+feature moving at its take's typical speed where the other's is still costs as much as a
+direction 58 deg off (chord 1). Chosen by retrieval on half the benchmark's queries
+(``docs/compare.md``, Measured)."""
+TURN_WEIGHT = 3.0
+"""The body front's velocity (the turning) weighs as much as this many parts' velocities: one
+vector among some 30 would not tell a left turn from a right one. Chosen on bandai-2."""
+TRAVEL_WEIGHT = 3.0
+"""The waist's travel in the body frame weighs as much as this many parts' velocities: it tells
+a walk forward from one diagonally to the left or backward. Chosen on the even queries (Measured)."""
 
 
 MotionLike = Motion | str | os.PathLike[str]
@@ -70,7 +82,8 @@ def compare(
     others = [(other.mirrored() if mirror else other).resampled(ref.fps) for other in others]
     shared = [name for name in shared if all(name in f.directions for f in others)]
     left_out = _left_out(ref, learner, others)
-    path = align(_stacked(ref, shared), _stacked(learner, shared), ref.fps)
+    stacked = _stacked(ref, shared)
+    path = align(stacked, _stacked(learner, shared), ref.fps)
     spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared)) if others else None
     ref_frames, take_frames = path.reference, path.take
 
@@ -107,7 +120,7 @@ def compare(
             found.append(Finding(when["time_s"], when["frame"], name, "direction", value, "deg", word))
             found[-1] = at_keyframe(found[-1], int(ref_frames[top]), keyframes, ref.fps)
     for name, reach in ref.reaches.items():
-        side_parts = [p for p in reported if p.startswith(name.split()[0]) and "arm" in p]
+        side_parts = [p for p in reported if p.startswith(name.split()[0]) and p in GROUPS["arms"]]
         if not side_parts:
             continue
         centimetres = np.linalg.norm(offsets(reach, learner.reaches[name], ref_frames, take_frames), axis=1)
@@ -125,10 +138,10 @@ def compare(
             measures[name]["spread_cm"] = spread.mean_radius(name, ref_frames) * ref.arm_length_m * 100.0
     keyframes = with_differences(keyframes, all_angles)
     rms_deg = float(np.sqrt(np.mean(np.concatenate(list(all_angles.values())) ** 2)))
-    vectors = len(shared) + len(ref.reaches)
+    vectors = stacked.shape[1] // 3
     return Comparison(
         score=float(100.0 * max(0.0, 1.0 - rms_deg / SCORE_ZERO_DEG)),
-        distance=float(np.sqrt(path.cost / (len(ref_frames) * vectors))),
+        distance=float(np.sqrt(path.cost / (0.5 * (ref.n_frames + learner.n_frames) * vectors))),
         alignment=path,
         tempo_ratio=_tempo(ref_frames, take_frames),
         parts=measures,
@@ -191,9 +204,17 @@ def _left_out(reference: BodyFeatures, take: BodyFeatures, others: list[BodyFeat
     return lacking
 
 
-def _stacked(features: BodyFeatures, names: list[str]) -> np.ndarray:
-    """``(F, 3 * (len(names) + reaches))`` the features side by side, for the alignment."""
-    return np.hstack([features.directions[n] for n in names] + list(features.reaches.values()))
+def _stacked(features: BodyFeatures, names: list[str], movement: bool = True) -> np.ndarray:
+    """``(F, 6 * (len(names) + reaches) + 6)`` for the alignment: the parts' directions and
+    the reaches side by side, then their tempo-free velocities, the body front's (times
+    ``TURN_WEIGHT``) and the waist's travel (times ``TRAVEL_WEIGHT``), all times ``VELOCITY_WEIGHT``.
+    Without ``movement``, the poses alone: ``(F, 3 * (len(names) + reaches))``."""
+    poses = np.hstack([features.directions[n] for n in names] + list(features.reaches.values()))
+    if not movement:
+        return poses
+    turning = TURN_WEIGHT * front_velocity(features.heading, features.fps)
+    velocities = tempo_free_velocities(poses, features.fps, turning, TRAVEL_WEIGHT * features.travel)
+    return np.hstack([poses, VELOCITY_WEIGHT * velocities])
 
 
 def _when(frame_at_reference_rate: int, reference_fps: float, take_fps: float, prefix: str = "") -> dict:
