@@ -131,7 +131,8 @@ def test_the_csv_has_the_reported_parts_only(lowered, tmp_path):
     out = tmp_path / "legs.csv"
     assert run_cli("compare", reference, take, "--parts", "legs", "-o", out).returncode == 0
     header = out.read_text().splitlines()[0].split(",")
-    assert header == [*PAIR_COLUMNS, "left_thigh_deg", "left_shank_deg", "right_thigh_deg", "right_shank_deg"]
+    legs = ["left_thigh_deg", "left_shank_deg", "left_foot_deg", "right_thigh_deg", "right_shank_deg", "right_foot_deg"]
+    assert header == [*PAIR_COLUMNS, *legs]
 
 
 @pytest.mark.parametrize("name", ["out.txt", "out.parquet", "out"])
@@ -186,8 +187,14 @@ def test_an_instructors_bvh_against_a_learners_amc_with_its_own_skeleton(data_di
     amc = learner / Path(CMU_AMC).name
     message = one_line_error(run_cli("compare", data_dir / CMU_BVH, amc, "--reference-up", "y"))
     assert message.endswith("Pass the skeleton with --take-skeleton SKELETON.asf")
-    result = compared(data_dir / CMU_BVH, amc, "--reference-up", "y", "--take-skeleton", data_dir / CMU_ASF)
-    assert result["score"] >= 98 and result["findings"] == []
+    both = (data_dir / CMU_BVH, amc, "--reference-up", "y", "--take-skeleton", data_dir / CMU_ASF)
+    result = compared(*both)
+    # the BVH conversion put LeftFingerBase on LeftHand (OFFSET 0 0 0), dropping the .asf's lwrist
+    # bone: the hands' bones differ between the files (16 deg on average), every other part is one
+    hands = {"left hand", "right hand"}
+    assert {finding["part"] for finding in result["findings"]} <= hands
+    assert all(measure["mean_deg"] < 0.1 for part, measure in result["parts"].items() if "mean_deg" in measure and part not in hands)
+    assert compared(*both, "--parts", "legs")["score"] >= 98
     assert result["timing"]["tempo_ratio"] == pytest.approx(1.0, rel=0.02)
     swapped = one_line_error(run_cli("compare", amc, data_dir / CMU_BVH))
     assert swapped.endswith("Pass the skeleton with --reference-skeleton SKELETON.asf")
@@ -242,8 +249,10 @@ def test_parts_a_take_lacks_are_left_out_and_named(data_dir, tmp_path):
     motionscope.save(assemble(without_joints(data_dir / RAISE, {"LowerLeg_L", "LowerLeg_R"}), roles=HIPS), legless)
     hips = ("--take-roles", roles_file(tmp_path / "hips.toml", HIPS))
     result = compared(headless, legless, *hips)
-    legs = ("left thigh", "left shank", "right thigh", "right shank")
-    assert result["left_out"] == {"head": "the reference lacks a role it needs"} | dict.fromkeys(legs, "the take lacks a role it needs")
+    legs = ("left thigh", "left shank", "left foot", "right thigh", "right shank", "right foot")
+    hands = dict.fromkeys(("left hand", "right hand"), "neither take has the roles it needs")  # Bandai has no hand tips
+    lacking = {"head": "the reference lacks a role it needs"} | dict.fromkeys(legs, "the take lacks a role it needs")
+    assert result["left_out"] == lacking | hands
     assert set(result["parts"]) == {"trunk", "left upper arm", "left forearm", "right upper arm", "right forearm",
                                     "left hand reach", "right hand reach"}  # fmt: skip
     assert result["score"] == 100.0 and result["findings"] == []
