@@ -33,7 +33,7 @@ STILL_DEG = 2.0
 SCORE_ZERO_DEG = 60.0
 """The RMS angular difference that scores 0."""
 VELOCITY_WEIGHT = 1.0
-"""The tempo-free velocities' weight in the alignment beside the poses (``velocity``): at 1, a
+"""The tempo-free velocities' weight in ``distance`` beside the poses (``velocity``): at 1, a
 feature moving at its take's typical speed where the other's is still costs as much as a
 direction 58 deg off (chord 1). Chosen by retrieval on half the benchmark's queries
 (``docs/compare.md``, Measured)."""
@@ -82,9 +82,12 @@ def compare(
     others = [(other.mirrored() if mirror else other).resampled(ref.fps) for other in others]
     shared = [name for name in shared if all(name in f.directions for f in others)]
     left_out = _left_out(ref, learner, others)
-    stacked = _stacked(ref, shared)
-    path = align(stacked, _stacked(learner, shared), ref.fps)
-    spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared)) if others else None
+    # the path on the poses: a part held wrong also has velocities the other's lacks (turning
+    # away and back), and those pulled the path into a timing difference that is not there
+    path = align(_stacked(ref, shared, movement=False), _stacked(learner, shared, movement=False), ref.fps)
+    spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared, movement=False)) if others else None
+    stacked, take_stacked = _stacked(ref, shared), _stacked(learner, shared)
+    moved_cost = float(np.sum((stacked[path.reference] - take_stacked[path.take]) ** 2))  # poses and velocities
     ref_frames, take_frames = path.reference, path.take
 
     reported = [name for name in shared if name in GROUPS[parts]]
@@ -141,7 +144,7 @@ def compare(
     vectors = stacked.shape[1] // 3
     return Comparison(
         score=float(100.0 * max(0.0, 1.0 - rms_deg / SCORE_ZERO_DEG)),
-        distance=float(np.sqrt(path.cost / (0.5 * (ref.n_frames + learner.n_frames) * vectors))),
+        distance=float(np.sqrt(moved_cost / (0.5 * (ref.n_frames + learner.n_frames) * vectors))),
         alignment=path,
         tempo_ratio=_tempo(ref_frames, take_frames),
         parts=measures,
@@ -205,10 +208,10 @@ def _left_out(reference: BodyFeatures, take: BodyFeatures, others: list[BodyFeat
 
 
 def _stacked(features: BodyFeatures, names: list[str], movement: bool = True) -> np.ndarray:
-    """``(F, 6 * (len(names) + reaches) + 6)`` for the alignment: the parts' directions and
+    """``(F, 6 * (len(names) + reaches) + 6)`` for ``distance``: the parts' directions and
     the reaches side by side, then their tempo-free velocities, the body front's (times
     ``TURN_WEIGHT``) and the waist's travel (times ``TRAVEL_WEIGHT``), all times ``VELOCITY_WEIGHT``.
-    Without ``movement``, the poses alone: ``(F, 3 * (len(names) + reaches))``."""
+    Without ``movement``, the poses alone, for the alignment: ``(F, 3 * (len(names) + reaches))``."""
     poses = np.hstack([features.directions[n] for n in names] + list(features.reaches.values()))
     if not movement:
         return poses
