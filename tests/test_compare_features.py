@@ -87,12 +87,13 @@ def waves_and_raises(data_dir) -> dict[tuple[str, str, str], motionscope.Motion]
     }
 
 
-def wave_or_raise(takes: dict, weight: float, monkeypatch) -> tuple[float, float]:
+def wave_or_raise(takes: dict, weight: float, path_weight: float, monkeypatch) -> tuple[float, float]:
     """With the normal style's wave and raise of each hand (or both) as references, against
     each other style's wave and raise of the same hand(s): the share of (reference, style) in
     which the take of the reference's content is the nearer, and the mean distance to the other
     content over the mean distance to the same one."""
     monkeypatch.setattr(run, "VELOCITY_WEIGHT", weight)
+    monkeypatch.setattr(run, "PATH_VELOCITY_WEIGHT", path_weight)
     nearer, same, other = [], [], []
     for content, other_content in (("wave", "raise-up"), ("raise-up", "wave")):
         for hands in HANDS:
@@ -109,9 +110,9 @@ def wave_or_raise(takes: dict, weight: float, monkeypatch) -> tuple[float, float
 
 def test_the_movement_tells_a_wave_from_a_raise_of_the_same_hand(waves_and_raises, monkeypatch):
     # all 36 (reference, style) pairs: 6 references (normal style) against the 6 other styles
-    nearer, apart = wave_or_raise(waves_and_raises, run.VELOCITY_WEIGHT, monkeypatch)
+    nearer, apart = wave_or_raise(waves_and_raises, run.VELOCITY_WEIGHT, run.PATH_VELOCITY_WEIGHT, monkeypatch)
     assert nearer >= 34 / 36  # measured 35 of 36
     assert apart >= 1.35  # measured 1.44
     # the poses alone tell them apart less often: measured 28 of 36, and 1.22
-    pose_nearer, pose_apart = wave_or_raise(waves_and_raises, 0.0, monkeypatch)
+    pose_nearer, pose_apart = wave_or_raise(waves_and_raises, 0.0, 0.0, monkeypatch)
     assert pose_nearer <= nearer - 5 / 36 and pose_apart <= apart - 0.15

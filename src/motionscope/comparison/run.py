@@ -37,6 +37,11 @@ VELOCITY_WEIGHT = 1.0
 feature moving at its take's typical speed where the other's is still costs as much as a
 direction 58 deg off (chord 1). Chosen by retrieval on half the benchmark's queries
 (``docs/compare.md``, Measured)."""
+PATH_VELOCITY_WEIGHT = 0.3
+"""The velocities' weight in the alignment's path, below ``VELOCITY_WEIGHT`` (theirs in
+``distance``): at 1 a part held wrong, turning away and back where the other's does not, pulled
+the path into a timing difference that was not there; at 0.3 it does not, and retrieval keeps
+most of what the velocities gave (``docs/compare.md``, Measured)."""
 TURN_WEIGHT = 3.0
 """The body front's velocity (the turning) weighs as much as this many parts' velocities: one
 vector among some 30 would not tell a left turn from a right one. Chosen on bandai-2."""
@@ -82,11 +87,10 @@ def compare(
     others = [(other.mirrored() if mirror else other).resampled(ref.fps) for other in others]
     shared = [name for name in shared if all(name in f.directions for f in others)]
     left_out = _left_out(ref, learner, others)
-    # the path on the poses: a part held wrong also has velocities the other's lacks (turning
-    # away and back), and those pulled the path into a timing difference that is not there
-    path = align(_stacked(ref, shared, movement=False), _stacked(learner, shared, movement=False), ref.fps)
-    spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared, movement=False)) if others else None
-    stacked, take_stacked = _stacked(ref, shared), _stacked(learner, shared)
+    # the path with the velocities weighted less (PATH_VELOCITY_WEIGHT), distance with them in full
+    path = align(_stacked(ref, shared, PATH_VELOCITY_WEIGHT), _stacked(learner, shared, PATH_VELOCITY_WEIGHT), ref.fps)
+    spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared, PATH_VELOCITY_WEIGHT)) if others else None
+    stacked, take_stacked = _stacked(ref, shared, VELOCITY_WEIGHT), _stacked(learner, shared, VELOCITY_WEIGHT)
     moved_cost = float(np.sum((stacked[path.reference] - take_stacked[path.take]) ** 2))  # poses and velocities
     ref_frames, take_frames = path.reference, path.take
 
@@ -207,17 +211,18 @@ def _left_out(reference: BodyFeatures, take: BodyFeatures, others: list[BodyFeat
     return lacking
 
 
-def _stacked(features: BodyFeatures, names: list[str], movement: bool = True) -> np.ndarray:
-    """``(F, 6 * (len(names) + reaches) + 6)`` for ``distance``: the parts' directions and
-    the reaches side by side, then their tempo-free velocities, the body front's (times
-    ``TURN_WEIGHT``) and the waist's travel (times ``TRAVEL_WEIGHT``), all times ``VELOCITY_WEIGHT``.
-    Without ``movement``, the poses alone, for the alignment: ``(F, 3 * (len(names) + reaches))``."""
+def _stacked(features: BodyFeatures, names: list[str], movement: float = 1.0) -> np.ndarray:
+    """``(F, 6 * (len(names) + reaches) + 6)``: the parts' directions and the reaches side by
+    side, then their tempo-free velocities, the body front's (times ``TURN_WEIGHT``) and the
+    waist's travel (times ``TRAVEL_WEIGHT``), all times ``movement`` (``VELOCITY_WEIGHT`` for
+    ``distance``, ``PATH_VELOCITY_WEIGHT`` for the alignment). With ``movement`` 0, the poses
+    alone: ``(F, 3 * (len(names) + reaches))``."""
     poses = np.hstack([features.directions[n] for n in names] + list(features.reaches.values()))
     if not movement:
         return poses
     turning = TURN_WEIGHT * front_velocity(features.heading, features.fps)
     velocities = tempo_free_velocities(poses, features.fps, turning, TRAVEL_WEIGHT * features.travel)
-    return np.hstack([poses, VELOCITY_WEIGHT * velocities])
+    return np.hstack([poses, movement * velocities])
 
 
 def _when(frame_at_reference_rate: int, reference_fps: float, take_fps: float, prefix: str = "") -> dict:

@@ -3,9 +3,9 @@
 A pose alone does not tell a wave from a raise of the same hand: both hold the arm up for most
 of the take. Their movement does: the wave keeps the hand going, the raise holds it still. So
 ``distance`` compares, beside each feature vector (a part's direction, a reach), its time
-derivative, along the path found on the poses (a part held wrong has a velocity where it turns
-away and back, and in the path that pulled the match of its neighbours: a timing difference
-that is not there). Taken per second it would make a learner who moves 1.25x slower differ by
+derivative, and the alignment too, weighted less (a part held wrong has a velocity where it
+turns away and back, and at full weight in the path that pulled the match of its neighbours: a
+timing difference that is not there). Taken per second it would make a learner who moves 1.25x slower differ by
 20 % of every speed, and tempo is what the alignment is there to absorb; so each take's velocities are
 divided by the take's own RMS speed: a take played 1.25x slower (or at another frame rate) has
 the same velocities, and a still phase has none.
