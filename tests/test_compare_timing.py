@@ -202,3 +202,20 @@ def test_after_the_last_keyframe_the_reference_end_is_the_landmark(data_dir):
     assert late.keyframe is None and late.time_s == pytest.approx(result.keyframes[0].take_time_s)
     assert abs(late.end_time_s - take.duration_s) <= TOLERANCE_S
     assert late.sentence == f"0:{late.time_s:04.1f}-0:{late.end_time_s:04.1f}: {late.value:.1f} s late on the way down"
+
+
+def test_a_hold_held_longer_is_on_time_reaching_it_and_late_leaving_it(waves):
+    """The same pose held 0.6 s by the instructor and 1.1 s by the learner, at 2 s into a real
+    take: the learner reaches it on time and leaves it 0.5 s late (``held_on_arrival``), the way
+    a teacher says it, not late somewhere inside the hold."""
+    take = waves[1]
+    at, held, longer = 2.0, 0.6, 0.5
+    reference = retimed(take, [0.0, at, at + held], [0.0, at, at])
+    learner = retimed(take, [0.0, at, at + held + longer], [0.0, at, at])
+    result = motionscope.compare(reference, learner)
+    for match in result.keyframes:
+        expected = 0.0 if match.reference_time_s <= at + held else longer
+        assert abs(match.lag_s - expected) <= TOLERANCE_S, (match.label, match.reference_time_s, match.lag_s)
+    (late,) = timing(result)
+    assert late.direction == "late" and abs(late.value - longer) <= TOLERANCE_S
+    assert at - TOLERANCE_S <= late.time_s and late.end_time_s >= at + held + longer

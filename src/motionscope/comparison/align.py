@@ -120,6 +120,56 @@ def still_pairs(reference_still: int, take_still: int) -> np.ndarray:
     return pairs if take_still >= reference_still else pairs[:, ::-1]
 
 
+def held_on_arrival(pairs: np.ndarray, first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """``pairs`` ``(P, 2)`` with each hold matched from its arrival: where the path runs through
+    frames that both takes hold still (every stacked vector within ``STILL_CHORD`` of the
+    hold's first pair's, on both sides), it goes frame for frame from where both arrive, and
+    the longer hold's extra frames are matched with the other's last held frame. Poses within
+    a hold are alike, so the cost hardly changes; what it decides is when the learner is late:
+    one who holds a pose 0.5 s longer is on time reaching it and 0.5 s late leaving it (as the
+    still time before the movement is matched), where the path's own ties would put the lag
+    anywhere in the hold."""
+    moving = ~(_still_steps(first, pairs[:, 0]) & _still_steps(second, pairs[:, 1]))
+    pieces, done, start = [], 0, 0
+    while start < len(pairs) - 1:
+        if moving[start]:
+            start += 1
+            continue
+        end = start + _held(pairs[start:], first, second) - 1  # the last pair of the hold
+        (r0, t0), (r1, t1) = pairs[start], pairs[end]
+        if end - start >= 2 and r1 > r0 and t1 > t0:
+            steps = np.arange(max(r1 - r0, t1 - t0) + 1)
+            pieces += [pairs[done:start], np.column_stack((np.minimum(r0 + steps, r1), np.minimum(t0 + steps, t1)))]
+            done = end + 1
+        start = max(end, start + 1)
+    return np.vstack([*pieces, pairs[done:]]) if pieces else pairs
+
+
+def _still_steps(features: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """``(P - 1,)`` True where the next frame along the path keeps every stacked vector of
+    ``features`` within ``STILL_CHORD`` of this one's."""
+    vectors = (features[frames[1:]] - features[frames[:-1]]).reshape(len(frames) - 1, -1, 3)
+    return np.linalg.norm(vectors, axis=2).max(axis=1) <= STILL_CHORD
+
+
+def _held(pairs: np.ndarray, first: np.ndarray, second: np.ndarray) -> int:
+    """How many of ``pairs``, from the first, keep both takes' stacked vectors within
+    ``STILL_CHORD`` of the first pair's frames (looked at in windows that double, so a hold
+    costs about its own length)."""
+    window = 64
+    while True:
+        span = pairs[:window]
+        held = np.ones(len(span), dtype=bool)
+        for features, frames in ((first, span[:, 0]), (second, span[:, 1])):
+            vectors = (features[frames] - features[frames[0]]).reshape(len(frames), -1, 3)
+            held &= np.linalg.norm(vectors, axis=2).max(axis=1) <= STILL_CHORD
+        if not held.all():
+            return int(np.argmin(held))
+        if window >= len(pairs):
+            return len(pairs)
+        window *= 2
+
+
 def align(reference: np.ndarray, take: np.ndarray, fps: float, *, max_cells: int = MAX_BAND_CELLS) -> Alignment:
     """The least-cost warping path between ``reference`` ``(N, D)`` and ``take`` ``(M, D)``,
     both at ``fps`` frames per second: in the full band when it has at most ``max_cells``
@@ -129,6 +179,7 @@ def align(reference: np.ndarray, take: np.ndarray, fps: float, *, max_cells: int
     frames of one take with the other's first (or last) frame, and the warping path is searched
     between the movements' starts and ends only: with ``STEP_PENALTY`` a path would otherwise
     cut the corner where one take's still time ends and start the other's movement early.
+    Holds within the movement are matched from their arrival (``held_on_arrival``).
     """
     first = np.ascontiguousarray(reference, dtype=np.float64)
     second = np.ascontiguousarray(take, dtype=np.float64)
@@ -136,6 +187,7 @@ def align(reference: np.ndarray, take: np.ndarray, fps: float, *, max_cells: int
     leads = [min(still_lead(x), len(x) - 2) for x in (first, second)]
     tails = [min(still_lead(x[::-1]), len(x) - 2 - lead) for x, lead in zip((first, second), leads)]
     middle = _path(first[leads[0] : n - tails[0]], second[leads[1] : m - tails[1]], fps, max_cells) + leads
+    middle = held_on_arrival(middle, first, second)
     before = still_pairs(*leads)
     after = np.array([n - 1, m - 1]) - still_pairs(*tails)[::-1]
     pairs = np.vstack((before, middle, after))

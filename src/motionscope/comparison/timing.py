@@ -15,8 +15,8 @@ reference's end, at the first take frame paired with its last frame), are cut in
 a zigzag: a leg goes on while the lag does not turn back by more than ``LATE_S``, so a slow
 drift (a take slower throughout) is one finding, not many small ones; a leg is cut where the
 lag holds steady for ``PLATEAU_S`` when both sides are findings. A leg's ends are pulled in to
-the points where its lag starts and stops changing (by more than ``STEADY_S``); its value is
-the change of lag between them. Pose and timing findings rank together, each over its own
+the points where its lag last stands at its start (within ``STEADY_S``) and first reaches its
+end; its value is the change of lag between them. Pose and timing findings rank together, each over its own
 threshold (``ranked``).
 """
 
@@ -271,14 +271,15 @@ def _split_at_plateaus(values: np.ndarray, times: np.ndarray, start: int, end: i
 
 
 def _steady_ends(values: np.ndarray, start: int, end: int) -> tuple[int, int]:
-    """``(start, end)`` pulled in: the last point before the values leave ``STEADY_S`` of
-    ``values[start]``, and the first point within ``STEADY_S`` of ``values[end]``."""
+    """``(start, end)`` pulled in: the first point within ``STEADY_S`` of ``values[end]``, and
+    the last point before it still within ``STEADY_S`` of ``values[start]`` (a lag that wobbles
+    by a frame before it changes does not stretch the span back to the wobble)."""
     sign = 1.0 if values[end] >= values[start] else -1.0
     inner = np.arange(start, end + 1)
-    left = inner[sign * (values[inner] - values[start]) > STEADY_S]
     right = inner[sign * (values[end] - values[inner]) <= STEADY_S]
-    first = int(left[0]) - 1 if len(left) else start
     last = int(right[0]) if len(right) else end
+    before = inner[:max(last - start, 1)]
+    first = int(before[sign * (values[before] - values[start]) <= STEADY_S][-1])
     return first, max(last, first + 1)
 
 
