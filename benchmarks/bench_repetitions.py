@@ -38,6 +38,7 @@ import motionscope
 from motionscope.comparison.parts import body_features
 from motionscope.comparison.repetitions import CUTOFF, LONGEST, SEARCH_FPS, SHORTEST, matches
 from motionscope.comparison.run import _stacked
+from motionscope.labels import labelled_spans, step_labels
 
 SECTION = "# Compare: repetitions"
 CUTOFFS = (0.25, 0.3, 0.35, 0.4, 0.45, 0.5)
@@ -97,8 +98,7 @@ def hdm05() -> dict[str, np.ndarray]:
 def exercise(trial: str) -> tuple[motionscope.Motion, np.ndarray]:
     folder = DATA / "asf_amc/cmu_exercise"
     motion = motionscope.load(folder / f"amc/{trial}.amc", skeleton=DATA / "asf_amc/cmu/02.asf")
-    steps = (folder / f"truelabels/{trial}.txt").read_text().split()
-    return motion, np.array(steps)[np.minimum(np.arange(motion.n_frames) // 12, len(steps) - 1)]
+    return motion, step_labels(folder / f"truelabels/{trial}.txt", motion.n_frames)
 
 
 def cmu_exercise() -> dict[str, int]:
@@ -106,12 +106,10 @@ def cmu_exercise() -> dict[str, int]:
                             "exercises not in the take", "of them found (wrongly)"), 0)
     for reference_trial, take_trial in EXERCISE_PAIRS:
         (reference, reference_labels), (take, take_labels) = exercise(reference_trial), exercise(take_trial)
-        edges = np.flatnonzero(reference_labels[1:] != reference_labels[:-1]) + 1
-        for start, stop in zip(np.r_[0, edges], np.r_[edges, len(reference_labels)]):
+        for start, stop, label in labelled_spans(reference_labels):
             if stop - start < 4 * reference.fps:
                 continue
             middle = (start + stop) // 2
-            label = reference_labels[middle]
             found = motionscope.repetitions(reference.segment(middle - int(reference.fps), middle + int(reference.fps)), take)
             counts["windows"] += 1
             counts["found"] += len(found)

@@ -13,6 +13,7 @@ import pytest
 
 import motionscope
 from motionscope.errors import OptionError
+from motionscope.labels import labelled_spans, step_labels
 from motionscope.motion import Motion
 from tests.command import motionscope as run_cli
 from tests.command import one_line_error
@@ -275,9 +276,7 @@ def exercise(data_dir: Path, trial: str) -> tuple[Motion, np.ndarray]:
     exercise label per frame (the labels are per 12 frames)."""
     folder = data_dir / "asf_amc/cmu_exercise"
     motion = motionscope.load(folder / f"amc/{trial}.amc", skeleton=data_dir / "asf_amc/cmu/02.asf")
-    steps = (folder / f"truelabels/{trial}.txt").read_text().split()
-    labels = np.array(steps)[np.minimum(np.arange(motion.n_frames) // 12, len(steps) - 1)]
-    return motion, labels
+    return motion, step_labels(folder / f"truelabels/{trial}.txt", motion.n_frames)
 
 
 def test_a_real_routine_is_cut_by_example(data_dir):
@@ -288,12 +287,10 @@ def test_a_real_routine_is_cut_by_example(data_dir):
     for reference_trial, take_trial in EXERCISE_PAIRS:
         reference, reference_labels = exercise(data_dir, reference_trial)
         take, take_labels = exercise(data_dir, take_trial)
-        edges = np.flatnonzero(reference_labels[1:] != reference_labels[:-1]) + 1
-        for start, stop in zip(np.r_[0, edges], np.r_[edges, len(reference_labels)]):
+        for start, stop, label in labelled_spans(reference_labels):
             if stop - start < 4 * reference.fps:
                 continue
             middle = (start + stop) // 2
-            label = reference_labels[middle]
             found = motionscope.repetitions(reference.segment(middle - int(reference.fps), middle + int(reference.fps)), take)
             for repetition in found:
                 covered, counts = np.unique(take_labels[repetition.start_frame:repetition.end_frame + 1], return_counts=True)
