@@ -10,19 +10,24 @@ downward steps into the cell, ``c`` the cells' costs) is a min-plus recurrence w
 form ``D = S + minimum.accumulate(A - S)``, ``S`` the running sum of ``step_cost + c``, so a
 row is a dozen array operations. Only the step taken into each cell (one byte) is kept, for
 the way back; the cells' costs are computed for a block of rows at a time, by one matrix
-product over the block's columns (``BLOCK_PRODUCT``).
+product over the block's columns (``BLOCK_PRODUCT``), on one thread.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 DIAGONAL, DOWN, RIGHT = 0, 1, 2
 """The step into a cell: from ``(i - 1, j - 1)``, from ``(i - 1, j)``, from ``(i, j - 1)``."""
-BLOCK_PRODUCT = 2**18
+BLOCK_PRODUCT = 2**22
 """The cells' costs are computed for blocks of rows by one matrix product of at most about
-this many multiplications: under OpenBLAS's threshold for threads, whose start-up on a busy
-machine costs more than the product."""
+this many multiplications, with BLAS held to one thread (``threadpool_limits``): a product of
+a few rows is mostly call overhead (2 rows of 500 cells and 102 features: 0.9 GFLOP/s, 16 rows:
+4), and threads on a busy machine wait for a core (16 rows: 45x slower than on one thread,
+under a load of 7 on 2 cores). On two 10,000-frame takes the corridor search took 2.2-2.8 s
+in blocks of 2^18 multiplications (OpenBLAS's threshold for threads) and 1.2-1.3 s in blocks
+of 2^22 on one thread, in one run on that loaded machine."""
 
 
 def corridor_path(first: np.ndarray, second: np.ndarray, lo: np.ndarray, hi: np.ndarray, step_cost: float) -> np.ndarray:
@@ -34,6 +39,14 @@ def corridor_path(first: np.ndarray, second: np.ndarray, lo: np.ndarray, hi: np.
     Returns:
         ``(P, 2)`` the path's ``(i, j)`` pairs from ``(0, 0)`` to ``(N - 1, M - 1)``.
     """
+    with threadpool_limits(limits=1, user_api="blas"):
+        steps, starts = _steps(first, second, lo, hi, step_cost)
+    return _way_back(steps, starts, lo, len(first) - 1, len(second) - 1)
+
+
+def _steps(first: np.ndarray, second: np.ndarray, lo: np.ndarray, hi: np.ndarray, step_cost: float) -> tuple[np.ndarray, np.ndarray]:
+    """The step taken into each cell of the corridor (``(cells,)`` int8, row after row) and
+    where each row's cells start (``(N + 1,)``)."""
     n, m = len(first), len(second)
     starts = np.concatenate(([0], np.cumsum(hi - lo + 1)))
     steps = np.empty(int(starts[-1]), dtype=np.int8)
@@ -67,7 +80,7 @@ def corridor_path(first: np.ndarray, second: np.ndarray, lo: np.ndarray, hi: np.
             np.minimum(entered[1:], from_left, out=entered[1:])
             above[low + 1 : high + 2] = entered
             above[low] = np.inf
-    return _way_back(steps, starts, lo, n - 1, m - 1)
+    return steps, starts
 
 
 def _way_back(steps: np.ndarray, starts: np.ndarray, lo: np.ndarray, i: int, j: int) -> np.ndarray:
