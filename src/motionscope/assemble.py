@@ -48,18 +48,22 @@ def assemble(
         rate = raw.fps
         if implausible_fps(rate.value):
             raise MotionFormatError(raw.path, f"the frame rate is {implausible_fps(rate.value)}")
-    _check_finite(raw)
+    missing = np.zeros((raw.channel_values.shape[0], skeleton.n_joints), dtype=bool) if raw.missing is None else raw.missing
+    _check_finite(raw, missing)
     with np.errstate(over="ignore", invalid="ignore"):  # an overflow is named below, by joint and frame
         source_positions, _ = global_poses(skeleton, raw.channel_values, with_orientations=False)
     # within MAX_POSITION_M in any unit inference may choose, so inference itself cannot overflow
-    _check_positions(raw, source_positions, 1.0, MAX_POSITION_M / min(METRES_PER_UNIT.values()), "source units")
+    _check_positions(raw, source_positions, missing, 1.0, MAX_POSITION_M / min(METRES_PER_UNIT.values()), "source units")
     resolved = resolve_roles(skeleton, roles, source=raw.path)
+    measured = _complete_frames(raw, source_positions, missing)
 
     if up is not None:
         up_axis = Decided(parse_up_axis(up), "given")
+    elif raw.up_axis is not None:
+        up_axis = raw.up_axis
     else:
-        up_axis = infer_up_axis(source_positions, resolved)
-    height = standing_height(source_positions, skeleton, resolved, up_axis.value)
+        up_axis = infer_up_axis(measured, resolved)
+    height = standing_height(measured, skeleton, resolved, up_axis.value)
     if units is not None:
         name, metres_per_unit = parse_units(units)
         unit = Decided(name, "given")
@@ -69,7 +73,7 @@ def assemble(
     else:
         unit = infer_units(height)
         metres_per_unit = parse_units(unit.value)[1]
-    _check_positions(raw, source_positions, metres_per_unit, MAX_POSITION_M, "m")
+    _check_positions(raw, source_positions, missing, metres_per_unit, MAX_POSITION_M, "m")
     rotation = to_z_up(up_axis.value)
     positions = _turned(source_positions, rotation, metres_per_unit)
     return Motion(
@@ -85,15 +89,20 @@ def assemble(
             units=unit,
             metres_per_unit=metres_per_unit,
             fps=rate,
+            markers=raw.markers,
         ),
         height_m=height * metres_per_unit,
         to_canonical=rotation,
     )
 
 
-def _check_finite(raw: RawMotion) -> None:
-    """A NaN or infinite channel would poison every inference silently: name the first one."""
+def _check_finite(raw: RawMotion, missing: np.ndarray) -> None:
+    """A NaN or infinite channel would poison every inference silently: name the first one
+    that is not of a joint the reader says is ``missing`` (``(F, J)`` bool) in that frame."""
     bad = ~np.isfinite(raw.channel_values)
+    if missing.any():
+        counts = np.diff(np.append(raw.skeleton.channel_starts, raw.skeleton.n_channels))
+        bad &= ~np.isnan(raw.channel_values) | ~np.repeat(missing, counts, axis=1)
     if bad.any():
         frame, column = (int(i[0]) for i in np.nonzero(bad))
         joint = int(np.searchsorted(raw.skeleton.channel_starts, column, side="right")) - 1
@@ -106,11 +115,14 @@ def _check_finite(raw: RawMotion) -> None:
         )
 
 
-def _check_positions(raw: RawMotion, positions: np.ndarray, scale: float, limit: float, unit: str) -> None:
+def _check_positions(
+    raw: RawMotion, positions: np.ndarray, missing: np.ndarray, scale: float, limit: float, unit: str
+) -> None:
     """Refuse a joint position (``positions * scale``, in ``unit``) that is not finite or lies
-    more than ``limit`` from the origin on an axis, naming the first such frame and joint."""
+    more than ``limit`` from the origin on an axis, naming the first such frame and joint; a
+    NaN where the joint is ``missing`` (``(F, J)`` bool) is allowed."""
     with np.errstate(over="ignore", invalid="ignore"):
-        far = ~(np.abs(positions) * scale <= limit)
+        far = ~(np.abs(positions) * scale <= limit) & ~(np.isnan(positions) & missing[..., None])
     if far.any():
         frame, joint, _ = (int(i[0]) for i in np.nonzero(far))
         value = "(" + ", ".join(f"{v:.4g}" for v in positions[frame, joint] * scale) + ")"
@@ -120,6 +132,17 @@ def _check_positions(raw: RawMotion, positions: np.ndarray, scale: float, limit:
             f"expected a finite position within {limit:g} {unit} of the origin",
             frame=frame,
         )
+
+
+def _complete_frames(raw: RawMotion, positions: np.ndarray, missing: np.ndarray) -> np.ndarray:
+    """``(F', J, 3)`` the frames of ``positions`` in which no joint is missing, which the up
+    axis and the height are measured on; every frame when nothing is."""
+    if not missing.any():
+        return positions
+    complete = ~missing.any(axis=1)
+    if not complete.any():
+        raise MotionFormatError(raw.path, "no frame has every joint: too many markers are missing to measure the body")
+    return positions[complete]
 
 
 def _turned(positions: np.ndarray, rotation: np.ndarray, scale: float) -> np.ndarray:

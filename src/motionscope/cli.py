@@ -174,6 +174,8 @@ def info(
     """Facts about a motion: frames, fps, joints, body roles, up axis, units, height.
 
     The up axis, units and fps are given with how each was decided (read, inferred, given).
+    For a body derived from markers, also the marker set recognised, each marker's coverage
+    (per cent of frames present) and the gaps left missing.
     """
     facts = motion_info(load(path, **load_options))
     if as_json:
@@ -203,6 +205,24 @@ def print_info(facts: dict, console: Console) -> None:
     for role, joint in facts["roles"].items():
         roles.add_row(role, joint)
     console.print(roles)
+    if "markers" in facts:
+        print_markers(facts["markers"], console)
+
+
+def print_markers(markers: dict, console: Console) -> None:
+    """The marker set, per-marker coverage and the gaps of a body derived from markers."""
+    chosen = markers["marker_set"]
+    console.print(f"marker set: {chosen['value']} ({chosen['how']}: {chosen['note']})", highlight=False)
+    for note in markers["notes"]:
+        console.print(f"  {note}", highlight=False)
+    table = Table(title=f"markers ({markers['gaps_filled']} short gaps filled)", title_justify="left")
+    table.add_column("marker")
+    table.add_column("present", justify="right")
+    table.add_column("missing frames (not filled)")
+    for label, percent in markers["coverage_percent"].items():
+        gaps = ", ".join(f"{g['first']}-{g['last']}" for g in markers["missing"] if g["marker"] == label)
+        table.add_row(label, f"{percent:.1f} %", gaps)
+    console.print(table)
 
 
 @app.command()
@@ -213,7 +233,11 @@ def export(
     output: Annotated[Path, typer.Option("-o", "--output", help="OUT.csv, OUT.parquet or OUT.bvh")],
     load_options: Mapping[str, Any] = NO_LOAD_OPTIONS,
 ) -> None:
-    """Global joint positions (metres, Z up) per frame as CSV or Parquet, or the motion as BVH."""
+    """Global joint positions (metres, Z up) per frame as CSV or Parquet, or the motion as BVH.
+
+    A body derived from markers is written as BVH with its derived skeleton: the joint centres,
+    six channels on every joint, a T pose at rest (docs/markers.md).
+    """
     save_format(output)  # a wrong suffix is refused before the take is read
     typer.echo(f"wrote {save(load(path, **load_options), output)}")
 

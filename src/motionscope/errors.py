@@ -63,3 +63,35 @@ class RoleError(MotionscopeError, LookupError):
 
 class OptionError(MotionscopeError, ValueError):
     """An option the user gave (``up``, ``units``, ``fps``, an output type) is not usable."""
+
+
+class MissingFramesError(MotionscopeError, ValueError):
+    """A motion with missing frames (a body derived from markers, where markers were missing
+    too long to fill) given to something that needs every frame.
+
+    The message reads ``walk.c3d: frames 120-180 and 300 missing (61 of 900): ...``;
+    ``frames`` keeps the missing frame indices.
+    """
+
+    def __init__(self, path: str | None, purpose: str, frames, n_frames: int) -> None:
+        self.path = path
+        self.frames = [int(f) for f in frames]
+        ranges = frame_ranges(self.frames)
+        shown = ", ".join(f"{a}-{b}" if b > a else f"{a}" for a, b in ranges[:5])
+        more = f" and {len(ranges) - 5} more stretches" if len(ranges) > 5 else ""
+        super().__init__(
+            f"{path or '<motion>'}: frames {shown}{more} missing ({len(self.frames)} of {n_frames}): "
+            f"{purpose} needs every frame; the markers there were missing too long to fill "
+            "(motionscope info lists the gaps); cut the take to a stretch without them"
+        )
+
+
+def frame_ranges(frames) -> list[tuple[int, int]]:
+    """Sorted frame indices as ``(first, last)`` runs of consecutive frames, inclusive."""
+    runs: list[tuple[int, int]] = []
+    for frame in frames:
+        if runs and frame == runs[-1][1] + 1:
+            runs[-1] = (runs[-1][0], frame)
+        else:
+            runs.append((frame, frame))
+    return runs

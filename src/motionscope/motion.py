@@ -14,6 +14,7 @@ from typing import Generic, Literal, TypeVar
 import numpy as np
 
 from motionscope.channels import chain_orientations, global_poses
+from motionscope.errors import MissingFramesError
 from motionscope.roles import ROLE_NAMES, Roles
 from motionscope.skeleton import Skeleton
 
@@ -34,12 +35,36 @@ class Decided(Generic[T]):
 
 
 @dataclass(frozen=True)
+class MarkerInfo:
+    """What a body derived from labelled markers was made of (``motionscope.markers``).
+
+    Attributes:
+        labels: ``(M,)`` every marker of the file, as the file spells it.
+        coverage: ``(M,)`` the share of frames (0 to 1) each marker is present in the file,
+            before any gap is filled.
+        marker_set: the marker set the joint centres were built with, and how it was decided
+            (``inferred``: recognised from the labels; ``given``: ``markers=``).
+        filled: ``(marker, first, last)`` short gaps filled by interpolation, frames inclusive.
+        missing: ``(marker, first, last)`` gaps left missing (too long, or at an end of the take).
+        notes: how each joint centre and direction was made, one sentence each.
+    """
+
+    labels: tuple[str, ...]
+    coverage: tuple[float, ...]
+    marker_set: Decided[str]
+    filled: tuple[tuple[str, int, int], ...] = ()
+    missing: tuple[tuple[str, int, int], ...] = ()
+    notes: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
 class SourceInfo:
     """Where a motion came from and how its frame, units and rate were decided.
 
     ``up_axis`` is the source's up direction (``"+Y"``, ``"-Z"``, ...); ``units`` names the
     source's length unit (``"cm"``, ``"m"``, ``"in"``, ``"asf"``, ...) and
-    ``metres_per_unit`` is its size in metres.
+    ``metres_per_unit`` is its size in metres; ``markers`` says what a body derived from
+    markers was made of (None for a motion read with its skeleton).
     """
 
     path: str | None
@@ -48,6 +73,7 @@ class SourceInfo:
     units: Decided[str]
     metres_per_unit: float
     fps: Decided[float]
+    markers: MarkerInfo | None = None
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -109,6 +135,19 @@ class Motion:
         """The number of frames, F: the same as ``n_frames`` (kept for code written before it;
         motionscope's own code says ``n_frames``)."""
         return self.n_frames
+
+    @cached_property
+    def missing_frames(self) -> np.ndarray:
+        """``(F,)`` bool, True in a frame where some joint is missing (NaN): only a motion
+        derived from markers has any, where its markers were missing too long to fill."""
+        return np.isnan(self.positions).any(axis=(1, 2))
+
+    def require_complete(self, purpose: str) -> None:
+        """Raise ``MissingFramesError`` naming the missing frames (as ranges) if there are any,
+        for a ``purpose`` (``"keyframes"``, ``"compare"``) that cannot do without them."""
+        missing = np.flatnonzero(self.missing_frames)
+        if len(missing):
+            raise MissingFramesError(self.source.path, purpose, missing, self.n_frames)
 
     @property
     def joint_names(self) -> tuple[str, ...]:

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from motionscope.motion import Decided
+from motionscope.motion import Decided, MarkerInfo
 from motionscope.skeleton import Skeleton
 
 
@@ -22,6 +22,11 @@ class RawMotion:
         format: ``"bvh"``, ``"asf/amc"``, ``"demo"``, ...
         units: the length unit when the file states it (ASF does), else None (inferred later).
         metres_per_unit: the size of that unit in metres, with ``units``.
+        up_axis: the source's up direction when the file states it, else None (inferred later).
+        missing: ``(F, J)`` bool, True where a joint is missing because the markers it is
+            built from are (a body derived from markers): its channels, and its descendants'
+            positions, may be NaN there and nowhere else. None: nothing may be missing.
+        markers: what a body derived from markers was made of, for ``Motion.source``.
     """
 
     skeleton: Skeleton
@@ -31,6 +36,9 @@ class RawMotion:
     format: str
     units: Decided[str] | None = None
     metres_per_unit: float | None = None
+    up_axis: Decided[str] | None = None
+    missing: np.ndarray | None = None
+    markers: MarkerInfo | None = None
 
 
 FPS_RANGE = (0.01, 10_000.0)  # a frame per 100 s to 10 kHz: anything outside is not a capture rate

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from motionscope.motion import Decided, Motion
+from motionscope.motion import Decided, MarkerInfo, Motion
 
 
 def _decision(decided: Decided) -> dict[str, Any]:
@@ -32,4 +32,18 @@ def motion_info(motion: Motion) -> dict[str, Any]:
             "units": _decision(source.units),
             "fps": _decision(source.fps),
         },
+        **({"markers": marker_facts(source.markers, motion.n_frames)} if source.markers else {}),
+    }
+
+
+def marker_facts(markers: MarkerInfo, n_frames: int) -> dict[str, Any]:
+    """A body from markers: the marker set (with how it was decided), every marker's coverage
+    (per cent of frames present in the file), the gaps filled and left missing (frames,
+    inclusive) and how the joint centres and hand directions were made."""
+    return {
+        "marker_set": _decision(markers.marker_set),
+        "coverage_percent": {label: 100 * share for label, share in zip(markers.labels, markers.coverage)},
+        "gaps_filled": len(markers.filled),
+        "missing": [{"marker": label, "first": first, "last": last} for label, first, last in markers.missing],
+        "notes": list(markers.notes),
     }

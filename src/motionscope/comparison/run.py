@@ -157,7 +157,9 @@ def alignment_features(reference: Motion, take: Motion, mirror: bool = False) ->
 
 
 def _checked(motion: Motion, who: str) -> BodyFeatures:
-    """The take's features; refuses a take too short to align or one that does not move."""
+    """The take's features; refuses a take too short to align, one with missing frames (a body
+    from markers with gaps too long to fill) or one that does not move."""
+    motion.require_complete(f"comparing the {who}")
     if motion.duration_s < MIN_DURATION_S:
         raise MotionFormatError(
             motion.source.path,

@@ -32,13 +32,15 @@ def save(motion: Motion, path: str | os.PathLike[str]) -> Path:
 
     ``.bvh`` writes the motion itself (an ASF/AMC's channels converted to ZXY Euler channels), so
     loading it gives the same poses; ``.csv`` and ``.parquet`` write its global joint positions
-    per frame (``io.table.position_table``).
+    per frame (``io.table.position_table``), NaN where a body from markers is missing.
 
     Raises:
         OptionError: the suffix is none of ``SAVE_FORMATS``, or Parquet without pyarrow.
+        MissingFramesError: ``.bvh`` of a motion with missing frames (BVH has no way to say so).
     """
     path = Path(path)
     if save_format(path) == ".bvh":
+        motion.require_complete("writing BVH")
         write_bvh(path, motion.skeleton, motion.channel_values, motion.fps)
     else:
         write_table(path, *position_table(motion))

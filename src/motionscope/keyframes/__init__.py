@@ -24,11 +24,13 @@ def extract_keyframes(
     """Keyframes of ``motion`` by ``method``; ``rate`` (share of frames) or ``count`` set how
     many ``simplify`` keeps (default 10 %), and ``refine`` finds them nearer the least
     reconstruction error (slower; ``simplify_keyframes``); the other methods decide for
-    themselves."""
+    themselves. A motion with missing frames (a body from markers with gaps too long to fill)
+    is refused with ``MissingFramesError`` naming them."""
     if method not in METHODS:
         raise OptionError(f"keyframe method '{method}': expected one of {', '.join(METHODS)}")
     if method != "simplify" and (rate is not None or count is not None or refine):
         raise OptionError(f"--rate, --count and --refine go with method simplify, not {method}")
+    motion.require_complete("keyframes")
     if method == "paper":
         from motionscope.keyframes.paper import paper_keyframes
 
