@@ -6,7 +6,9 @@ Joints, parents first (``BONES``): ``Hips`` (the pelvis centre, the root), ``Spi
 thorax centre), ``Neck`` (the top of the thorax), ``Head``; per side ``Collar`` (at the top of
 the thorax), ``Shoulder``, ``Elbow``, ``Wrist``, ``HandTip``; ``Hip``, ``Knee``, ``Ankle``,
 ``Toe``. Joints the marker set does not build (a hand tip, a toe) are left out; every leaf
-gets a zero-length end site (``<joint>_end``), as BVH wants one.
+gets an end site (``<joint>_end``), as BVH wants one: of zero length, but for the head's, the
+crown, ``HEAD_CROWN_SHARE`` of the neck-to-head length above the head centre (so the standing
+height reaches the top of the head).
 
 Orientations (each joint's frame, columns = its local axes, in the source's axes):
 
@@ -39,6 +41,11 @@ from motionscope.skeleton import POSITION_CHANNELS, Skeleton
 
 CHANNELS = POSITION_CHANNELS + ("Zrotation", "Xrotation", "Yrotation")
 UP, DOWN, FORWARD = (0.0, 1.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, 1.0)
+HEAD_CROWN_SHARE = 0.47
+"""The crown above the head markers' centre, as a share of the length from the top of the
+thorax (C7 and the clavicle notch) to that centre: Drillis and Contini's proportions put the
+eyes, about the head markers' height, at 0.936 of stature and C7 at about 0.80, so the crown
+is 0.064 / 0.136 of that length above them."""
 
 BONES: tuple[tuple[str, str | None, str, tuple[float, float, float] | None], ...] = (
     ("Hips", None, "waist", None),
@@ -122,7 +129,7 @@ def derived_skeleton(centres: dict[str, np.ndarray], pelvis: np.ndarray) -> tupl
     skeleton = Skeleton(
         names=tuple(names) + tuple(f"{names[j]}_end" for j in leaves),
         parents=np.array(parent_of + leaves),
-        offsets=np.concatenate([offsets, np.zeros((len(leaves), 3))]),
+        offsets=np.concatenate([offsets, [_end_offset(names[j], translations[j]) for j in leaves]]),
         channels=tuple([CHANNELS] * len(bones) + [()] * len(leaves)),
         end_sites=np.array([False] * len(bones) + [True] * len(leaves)),
     )
@@ -164,6 +171,14 @@ def _rest_offsets(bones, translations: np.ndarray) -> np.ndarray:
         else:
             offsets[joint] = np.asarray(rest) * np.nanmedian(np.linalg.norm(translations[joint], axis=-1))
     return offsets
+
+
+def _end_offset(joint: str, translations: np.ndarray) -> np.ndarray:
+    """``(3,)`` the end site's offset from leaf ``joint`` (its translations ``(F, 3)`` from its
+    parent): the crown for the head, zero for the others."""
+    if joint != "Head":
+        return np.zeros(3)
+    return np.asarray(UP) * HEAD_CROWN_SHARE * np.nanmedian(np.linalg.norm(translations, axis=-1))
 
 
 def _euler(rotations: np.ndarray) -> np.ndarray:
