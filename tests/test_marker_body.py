@@ -17,7 +17,7 @@ from motionscope.features import directions
 from motionscope.keyframes import extract_keyframes
 from motionscope.markers.body import motion_from_markers
 from motionscope.markers.centres import ACROMION_DROP
-from motionscope.markers.gaps import MAX_GAP_S
+from motionscope.markers.gaps import MAX_GAP_S, fill_gaps
 from motionscope.markers.recording import MarkerRecording
 from motionscope.markers.sets import ANKLE_SHARE, ELBOW_SHARE, KNEE_SHARE, UnknownMarkerSet
 from motionscope.motion import Decided
@@ -158,6 +158,7 @@ RECORDINGS = [
     ("ui-prmd/vicon/correct/m01_s01_e01_positions.txt.gz", ui_prmd_recording, "plug-in-gait"),
     ("ui-prmd/vicon/incorrect/m07_s03_e01_positions_inc.txt.gz", ui_prmd_recording, "plug-in-gait"),
     ("ui-prmd/vicon/correct/m10_s05_e03_positions.txt.gz", ui_prmd_recording, "plug-in-gait"),
+    ("ui-prmd/vicon/correct/m02_s05_e01_positions.txt.gz", ui_prmd_recording, "plug-in-gait"),  # STRN never present
 ]
 
 
@@ -176,15 +177,39 @@ def test_every_marker_recording_gives_a_body_with_roles_height_and_only_reported
     assert not motion.missing_frames.all()
 
 
-def test_a_marker_lost_at_the_start_leaves_its_joints_missing_there_and_says_so(data_dir):
-    """UI-PRMD writes a lost marker as (0, 0, 0): m07_s03_e01_inc's RASI for frames 0-21."""
+def test_a_pelvis_marker_lost_at_the_start_is_rebuilt_from_the_other_three(data_dir):
+    """UI-PRMD writes a lost marker as (0, 0, 0): m07_s03_e01_inc's RASI for frames 0-21,
+    rebuilt from LASI, LPSI and RPSI (the pelvis is rigid)."""
     motion = motion_from_markers(ui_prmd_recording(data_dir / RECORDINGS[7][0]))
-    assert ("RASI", 0, 21) in motion.source.markers.missing
-    assert np.flatnonzero(motion.missing_frames).tolist() == list(range(22))
-    assert np.isnan(motion.position("waist")[:22]).all() and np.isfinite(motion.position("waist")[22:]).all()
+    info = motion.source.markers
+    assert ("RASI", 0, 21) in info.filled and not info.missing and not motion.missing_frames.any()
+    assert "RASI: 22 frames rebuilt from its rigid group" in info.notes
     facts = motion_info(motion)["markers"]
     assert facts["coverage_percent"]["RASI"] == pytest.approx(100 * (295 - 22) / 295)
-    assert {"marker": "RASI", "first": 0, "last": 21} in facts["missing"]
+
+
+def test_two_pelvis_markers_lost_at_the_start_leave_the_body_missing_there_and_say_so(data_dir):
+    """m10_s03_e01 lacks LASI and RASI in frames 0-9: two of four cannot place the pelvis."""
+    motion = motion_from_markers(ui_prmd_recording(data_dir / "ui-prmd/vicon/correct/m10_s03_e01_positions.txt.gz"))
+    assert motion.source.markers.missing == (("LASI", 0, 9), ("RASI", 0, 9))
+    assert np.flatnonzero(motion.missing_frames).tolist() == list(range(10))
+    assert np.isnan(motion.position("waist")[:10]).all() and np.isfinite(motion.positions[10:]).all()
+    assert {"marker": "LASI", "first": 0, "last": 9} in motion_info(motion)["markers"]["missing"]
+
+
+@pytest.mark.parametrize(("group", "markers", "median_mm"), [
+    ("pelvis", ("LFWT", "RFWT", "LBWT", "RBWT"), 16), ("head", ("LFHD", "RFHD", "LBHD", "RBHD"), 4),
+])
+def test_a_marker_rebuilt_from_its_rigid_group_lies_near_where_it_was(walk, group, markers, median_mm):
+    """300 frames (2.5 s) of a CMU walk removed and rebuilt; measured median error: pelvis
+    7-15 mm (the waist markers ride on soft tissue), head 2-3 mm."""
+    columns = [walk.labels.index(f"Male:{m}") for m in markers]
+    for column in columns:
+        holed = walk.positions.copy()
+        holed[100:400, column] = np.nan
+        rebuilt = fill_gaps(walk.labels, holed, walk.fps.value, [columns]).positions
+        error = np.linalg.norm(rebuilt[100:400, column] - walk.positions[100:400, column], axis=-1)
+        assert np.median(error) < median_mm, (group, walk.labels[column])  # the file is in mm
 
 
 @pytest.fixture(scope="module")

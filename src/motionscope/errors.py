@@ -89,7 +89,7 @@ class MissingFramesError(MotionscopeError, ValueError):
 def frame_ranges(frames) -> list[tuple[int, int]]:
     """Sorted frame indices as ``(first, last)`` runs of consecutive frames, inclusive."""
     runs: list[tuple[int, int]] = []
-    for frame in frames:
+    for frame in map(int, frames):
         if runs and frame == runs[-1][1] + 1:
             runs[-1] = (runs[-1][0], frame)
         else:

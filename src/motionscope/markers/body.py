@@ -69,10 +69,14 @@ def motion_from_markers(
         raise OptionError(f"fps {implausible_fps(fps)}")
     chosen, decided = _chosen_set(recording, markers)
     rate = float(fps) if fps is not None else recording.fps.value
-    filled = fill_gaps(recording.labels, recording.positions, rate)
     column: dict[str, int] = {}
     for index, label in enumerate(recording.labels):
         column.setdefault(base_label(label).casefold(), index)
+    never = {name for name, k in column.items() if np.isnan(recording.positions[:, k]).all()}
+    chosen, dropped = chosen.without(never)
+    groups = [[column[m.casefold()] for m in group] for group in chosen.rigid_groups()]
+    filled = fill_gaps(recording.labels, recording.positions, rate, groups)
+    rebuilt = [f"{recording.labels[k]}: {n} frames rebuilt from its rigid group" for k, n in enumerate(filled.rebuilt) if n]
 
     def trajectory(name: str) -> np.ndarray:
         return filled.positions[:, column[name.casefold()]]
@@ -98,7 +102,7 @@ def motion_from_markers(
             marker_set=decided,
             filled=filled.filled,
             missing=filled.missing,
-            notes=(f"gaps of up to {MAX_GAP_S:g} s filled by linear interpolation", *notes, *recording.notes),
+            notes=(f"gaps of up to {MAX_GAP_S:g} s filled by linear interpolation", *rebuilt, *dropped, *notes, *recording.notes),
         ),
     )
     return assemble(raw, up=up, units=units, roles=roles, fps=fps)

@@ -25,7 +25,7 @@ from __future__ import annotations
 import os
 import tomllib
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from motionscope.errors import MotionFormatError, OptionError
@@ -108,6 +108,27 @@ class MarkerSet:
     def all_markers(self) -> tuple[str, ...]:
         extra = [m for joint in OPTIONAL_JOINTS if joint in self.joints for m in self.markers_of(joint)]
         return tuple(dict.fromkeys(list(self.required_markers()) + extra))
+
+    def rigid_groups(self) -> list[tuple[str, ...]]:
+        """Markers that move together, to rebuild one from the others (``rigid``): the
+        pelvis's and the head's (if it is a mean of three or more). Not the thorax's: the
+        spine bends (rebuilt T10 was 6 cm off on a CMU walk, against 3 mm for a head marker)."""
+        pelvis = tuple(dict.fromkeys(m for corner in PELVIS_CORNERS for m in self.pelvis[corner]))
+        head = self.joints["head"]
+        return [pelvis] + ([head.markers] if isinstance(head, Mean) and len(head.markers) >= 3 else [])
+
+    def without(self, absent: set[str]) -> tuple[MarkerSet, list[str]]:
+        """The set with markers never present in a take (``absent``, case-folded) left out of
+        the means that have others, and a note for each mean so changed."""
+        joints, notes = dict(self.joints), []
+        for joint, construction in self.joints.items():
+            if isinstance(construction, Mean):
+                kept = tuple(m for m in construction.markers if m.casefold() not in absent)
+                if kept and len(kept) < len(construction.markers):
+                    joints[joint] = Mean(kept)
+                    lost = ", ".join(m for m in construction.markers if m not in kept)
+                    notes.append(f"{joint}: {lost} never present in the take, the mean of {', '.join(kept)}")
+        return replace(self, joints=joints), notes
 
     def unmet(self, present: Iterable[str]) -> dict[str, tuple[str, ...]]:
         """Joint (or ``pelvis``) -> the markers it needs that are not in ``present``."""
