@@ -4,7 +4,9 @@
    with waist markers) and a sample of the UI-PRMD takes (every ``--every``-th file of
    ``correct/`` and ``incorrect/``), the spread of each bone's length over the take
    (std / mean, in per cent, over the frames where both ends are present) for the derived
-   joint centres and for a plain marker-to-marker stick figure (the markers nearest each
+   joint centres (the built-in sets: the lateral markers at the elbow, knee and ankle), for
+   the same with those markers moved medially (``Medial``, a marker set file ``extends``-ing
+   the built-in one), and for a plain marker-to-marker stick figure (the markers nearest each
    joint: ASI/FWT at the hip, KNE, ANK, TOE; SHO, ELB, WRA, FIN). A rigid bone keeps its
    length, so a smaller spread is a better joint-centre model.
 2. **Speed.** Deriving the body of the longest numediart take from its recording in memory
@@ -56,31 +58,46 @@ def spread_percent(a: np.ndarray, b: np.ndarray) -> float:
     return float(100 * length.std() / length.mean())
 
 
-def spreads(recording: MarkerRecording, motion: motionscope.Motion) -> dict[str, tuple[float, float]]:
-    """Bone -> (derived, stick figure) spread, both sides pooled (their mean)."""
+def medial_set(folder: Path, base: str, shank: str) -> Path:
+    """A marker set file: ``base`` with the elbow, knee and ankle markers moved medially."""
+    path = folder / f"{base}-medial.toml"
+    path.write_text(f'extends = "{base}"\n[joints]\n' + "".join(
+        f'{side}_{joint} = {{ lateral = "{s}{lateral}", above = "{s}{above}" }}\n'
+        for side, s in (("left", "L"), ("right", "R"))
+        for joint, lateral, above in (("elbow", "ELB", "UPA"), ("knee", "KNE", "THI"), ("ankle", "ANK", shank))
+    ))
+    return path
+
+
+def spreads(recording: MarkerRecording, folder: Path) -> dict[str, tuple[float, float, float]]:
+    """Bone -> (derived, derived with medial offsets, stick figure) spread, both sides
+    pooled (their mean)."""
     column = {base_label(label): k for k, label in enumerate(recording.labels)}
-    hip = "ASI" if "LASI" in column else "FWT"
+    base, hip, shank = ("plug-in-gait", "ASI", "TIB") if "LASI" in column else ("plug-in-gait-cmu", "FWT", "SHN")
+    motions = [motion_from_markers(recording), motion_from_markers(recording, markers=medial_set(folder, base, shank))]
     marker = lambda name: recording.positions[:, column[name]]  # noqa: E731
     result = {}
     for bone, ((a, b), (m, n)) in BONES.items():
-        derived = [spread_percent(motion.position(f"{side}_{a}"), motion.position(f"{side}_{b}")) for side in ("left", "right")]
+        derived = [
+            np.mean([spread_percent(motion.position(f"{side}_{a}"), motion.position(f"{side}_{b}")) for side in ("left", "right")])
+            for motion in motions
+        ]
         stick = [spread_percent(marker(m.format(s=s, h=hip)), marker(n.format(s=s, h=hip))) for s in "LR"]
-        result[bone] = (float(np.mean(derived)), float(np.mean(stick)))
+        result[bone] = (float(derived[0]), float(derived[1]), float(np.mean(stick)))
     return result
 
 
-def segment_lengths(every: int) -> tuple[list[str], dict[str, dict[str, tuple[float, float]]]]:
-    takes: dict[str, dict[str, tuple[float, float]]] = {}
-    for path in sorted((DATA / "c3d/numediart").glob("*.c3d")):
-        recording = c3d_recording(path)
-        takes[path.name] = spreads(recording, motion_from_markers(recording))
-    prmd = sorted((DATA / "ui-prmd/vicon").glob("*/*.txt.gz"))[::every]
-    pooled: dict[str, list[tuple[float, float]]] = {bone: [] for bone in BONES}
-    for path in prmd:
-        recording = ui_prmd_recording(path)
-        for bone, pair in spreads(recording, motion_from_markers(recording)).items():
-            pooled[bone].append(pair)
-    takes[f"UI-PRMD, {len(prmd)} takes (mean)"] = {bone: tuple(np.mean(pairs, axis=0)) for bone, pairs in pooled.items()}
+def segment_lengths(every: int) -> tuple[list[str], dict[str, dict[str, tuple[float, float, float]]]]:
+    takes: dict[str, dict[str, tuple[float, float, float]]] = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for path in sorted((DATA / "c3d/numediart").glob("*.c3d")):
+            takes[path.name] = spreads(c3d_recording(path), Path(folder))
+        prmd = sorted((DATA / "ui-prmd/vicon").glob("*/*.txt.gz"))[::every]
+        pooled: dict[str, list[tuple[float, float, float]]] = {bone: [] for bone in BONES}
+        for path in prmd:
+            for bone, spread in spreads(ui_prmd_recording(path), Path(folder)).items():
+                pooled[bone].append(spread)
+    takes[f"UI-PRMD, {len(prmd)} takes (mean)"] = {bone: tuple(np.mean(values, axis=0)) for bone, values in pooled.items()}
     return [p.name for p in prmd], takes
 
 
@@ -104,10 +121,10 @@ def speed(runs: int) -> dict[str, float]:
 
 
 def report(takes: dict, timing: dict, every: int) -> str:
-    header = ["take"] + [f"{bone} derived / stick" for bone in BONES]
-    rows = [[name] + [f"{d:.1f} / {s:.1f}" for d, s in spreads_.values()] for name, spreads_ in takes.items()]
+    header = ["take"] + list(BONES)
+    rows = [[name] + [f"{d:.1f} / {m:.1f} / {s:.1f}" for d, m, s in spreads_.values()] for name, spreads_ in takes.items()]
     mean = {bone: np.mean([t[bone] for t in takes.values()], axis=0) for bone in BONES}
-    rows.append(["mean of the rows"] + [f"**{d:.1f}** / {s:.1f}" for d, s in mean.values()])
+    rows.append(["mean of the rows"] + [f"**{d:.1f}** / {m:.1f} / {s:.1f}" for d, m, s in mean.values()])
     lines = [
         "# Markers",
         "",
@@ -116,9 +133,12 @@ def report(takes: dict, timing: dict, every: int) -> str:
         "",
         "## Segment lengths",
         "",
-        "Spread of each bone's length over the take (std / mean, %, left and right averaged), for the "
-        "derived joint centres against a plain marker-to-marker stick figure (ASI or FWT, KNE, ANK, TOE; "
-        f"SHO, ELB, WRA, FIN). UI-PRMD: every {every}th take of correct/ and incorrect/.",
+        "Spread of each bone's length over the take (std / mean, %, left and right averaged), each cell "
+        "*derived* / *derived with medial offsets* / *stick figure*: the derived joint centres (built-in sets: "
+        "Harrington hips, Rab shoulders, wrist pairs' midpoints, the lateral markers at elbow, knee and ankle), "
+        "the same with the elbow, knee and ankle markers moved medially (`Medial`), and a plain marker-to-marker "
+        f"stick figure (ASI or FWT, KNE, ANK, TOE; SHO, ELB, WRA, FIN). UI-PRMD: every {every}th take of "
+        "correct/ and incorrect/.",
         "",
         *markdown_table(header, rows),
         "",

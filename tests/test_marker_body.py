@@ -110,11 +110,26 @@ def cmu(data_dir) -> motionscope.Motion:
 JOINTS = [r for r in REQUIRED_ROLES if r != "waist"] + [f"{s}_{p}" for s in ("left", "right") for p in ("hand_tip", "toe")]
 
 
-def test_markers_placed_on_a_known_skeleton_give_back_its_joint_centres_and_directions(cmu):
+MEDIAL = 'extends = "plug-in-gait"\n[joints]\n' + "".join(
+    f'{side}_{joint} = {{ lateral = "{s}{lateral}", above = "{s}{above}" }}\n'
+    for side, s in (("left", "L"), ("right", "R"))
+    for joint, lateral, above in (("elbow", "ELB", "UPA"), ("knee", "KNE", "THI"), ("ankle", "ANK", "TIB"))
+)
+"""Plug-in Gait with the elbow, knee and ankle markers moved medially (``Medial``)."""
+
+
+@pytest.fixture(scope="module")
+def medial_set(tmp_path_factory):
+    path = tmp_path_factory.mktemp("sets") / "medial.toml"
+    path.write_text(MEDIAL)
+    return path
+
+
+def test_markers_placed_on_a_known_skeleton_give_back_its_joint_centres_and_directions(cmu, medial_set):
     """Exact placement: every joint centre within 1e-6 m (measured: 1e-15 m), hand
     directions and the body front within 1e-6 degrees of the skeleton's own."""
-    motion = motion_from_markers(plug_in_gait_from(cmu))
-    assert motion.source.markers.marker_set.value == "plug-in-gait"
+    motion = motion_from_markers(plug_in_gait_from(cmu), markers=medial_set)
+    assert motion.source.markers.marker_set == Decided("medial", "given", "from medial.toml")
     truth = joints_of(cmu)
     for role in JOINTS:
         error = np.linalg.norm(motion.position(role) - truth[role], axis=-1).max()
@@ -123,6 +138,14 @@ def test_markers_placed_on_a_known_skeleton_give_back_its_joint_centres_and_dire
         truth = _unit(cmu.position(f"{side}_hand_tip") - cmu.position(f"{side}_wrist"))
         assert _angle_deg(directions.hand_direction(motion, side), truth).max() < 1e-6
     assert _angle_deg(directions.body_front(motion), directions.body_front(cmu, "hips")).max() < 1e-6
+
+
+def test_the_built_in_set_takes_the_lateral_markers_as_the_elbows_knees_and_ankles(cmu):
+    recording = plug_in_gait_from(cmu)
+    motion = motion_from_markers(recording)
+    assert motion.source.markers.marker_set.value == "plug-in-gait"
+    for role, marker in (("left_knee", "LKNE"), ("right_ankle", "RANK"), ("left_elbow", "LELB")):
+        np.testing.assert_allclose(motion.position(role), recording.positions[:, recording.labels.index(f"Subject:{marker}")] / 1000)
 
 
 def test_forward_kinematics_of_the_derived_skeleton_is_the_joint_centres_and_survives_bvh(cmu, tmp_path):
@@ -135,13 +158,13 @@ def test_forward_kinematics_of_the_derived_skeleton_is_the_joint_centres_and_sur
     assert abs(again.height_m - motion.height_m) < 1e-9
 
 
-def test_noisy_markers_move_the_joint_centres_by_about_the_noise(cmu):
+def test_noisy_markers_move_the_joint_centres_by_about_the_noise(cmu, medial_set):
     """1 mm of marker noise (seeded): measured over all joints and frames, 95th percentile
     4.7 mm, largest 12.4 mm; per joint the means 1.4-2.9 mm (95th percentile), the medial
     offsets (elbows, knees, ankles) 5.9-7.2 mm: a lateral line 1 mm off turns the offset."""
     clean = plug_in_gait_from(cmu)
     noise = np.random.default_rng(7).normal(0.0, 1.0, clean.positions.shape)
-    motion = motion_from_markers(replace(clean, positions=clean.positions + noise))
+    motion = motion_from_markers(replace(clean, positions=clean.positions + noise), markers=medial_set)
     truth = joints_of(cmu)
     errors = np.concatenate([np.linalg.norm(motion.position(r) - truth[r], axis=-1) for r in JOINTS])
     assert np.percentile(errors, 95) < 0.006
@@ -278,7 +301,7 @@ def test_unknown_labels_name_the_joints_and_markers_they_lack_and_a_toml_maps_th
     assert "nearest: 'plug-in-gait-cmu'" in str(raised.value) and "--markers FILE.toml" in str(raised.value)
     mapping = tmp_path / "lab.toml"
     mapping.write_text('name = "our lab"\nextends = "plug-in-gait-cmu"\n[joints]\n'
-                       'left_knee = { lateral = "KNEE_L", above = "LTHI" }\nright_knee = { lateral = "KNEE_R", above = "RTHI" }\n')
+                       'left_knee = "KNEE_L"\nright_knee = ["KNEE_R"]\n')
     mapped = motion_from_markers(recording, markers=mapping)
     assert mapped.source.markers.marker_set.value == "our lab" and mapped.source.markers.marker_set.how == "given"
     assert np.abs(mapped.positions - motion_from_markers(walk).positions).max() < 1e-12

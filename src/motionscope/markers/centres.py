@@ -14,7 +14,8 @@
   shoulders) below the acromion marker,
   along the thorax's up (``neck - back``) (Rab G, Petuskey K, Bagley A, "A method for
   determination of upper extremity kinematics", Gait Posture 15(2):113-119, 2002).
-* **Medial offsets** (a single lateral marker at the knee, ankle or elbow): the marker moved by
+* **Medial offsets** (a marker set file's choice for a single lateral marker at the knee,
+  ankle or elbow; the built-in sets use the marker itself): the marker moved by
   a share of ``PW`` towards the proximal joint centre, square to the segment's lateral line
   (``above`` -> the marker), which lies along the segment on its outside.
 * **Means**: every other joint is the mean of its markers (a wrist of its two wrist markers).

@@ -7,7 +7,9 @@ every joint, a construction (``motionscope.markers.centres``):
   two wrist markers, a knee from its two epicondyle markers);
 * ``BelowAcromion(marker)``: a shoulder centre below the acromion marker (Rab et al. 2002);
 * ``Medial(lateral, above, share)``: a lateral marker (a knee, ankle or elbow marker) moved
-  towards the joint's middle by ``share`` of the pelvis width;
+  towards the joint's middle by ``share`` of the pelvis width (for marker set files: the
+  built-in sets use the lateral markers themselves, whose bone lengths vary less over a take:
+  benchmarks/RESULTS.md, "Markers");
 * ``HARRINGTON``: a hip centre from the pelvis (Harrington et al. 2007), the default for hips.
 
 Joints: ``back`` (thorax centre), ``neck`` (top of the thorax, where the collars start),
@@ -160,7 +162,7 @@ def base_label(label: str) -> str:
     return label.rsplit(":", 1)[-1].strip()
 
 
-def _plug_in_gait(name: str, corners: tuple[str, str, str, str], shank: str, description: str) -> MarkerSet:
+def _plug_in_gait(name: str, corners: tuple[str, str, str, str], description: str) -> MarkerSet:
     joints: dict[str, Construction] = {
         "back": Mean(("C7", "T10", "CLAV", "STRN")),
         "neck": Mean(("C7", "CLAV")),
@@ -169,12 +171,12 @@ def _plug_in_gait(name: str, corners: tuple[str, str, str, str], shank: str, des
     for side, s in (("left", "L"), ("right", "R")):
         joints |= {
             f"{side}_shoulder": BelowAcromion(f"{s}SHO"),
-            f"{side}_elbow": Medial(f"{s}ELB", f"{s}UPA", ELBOW_SHARE),
+            f"{side}_elbow": Mean((f"{s}ELB",)),
             f"{side}_wrist": Mean((f"{s}WRA", f"{s}WRB")),
             f"{side}_hand_tip": Mean((f"{s}FIN",)),
             f"{side}_hip": HARRINGTON,
-            f"{side}_knee": Medial(f"{s}KNE", f"{s}THI", KNEE_SHARE),
-            f"{side}_ankle": Medial(f"{s}ANK", f"{s}{shank}", ANKLE_SHARE),
+            f"{side}_knee": Mean((f"{s}KNE",)),
+            f"{side}_ankle": Mean((f"{s}ANK",)),
             f"{side}_toe": Mean((f"{s}TOE",)),
         }
     return MarkerSet(name, dict(zip(PELVIS_CORNERS, ((c,) for c in corners))), joints, description)
@@ -230,10 +232,10 @@ def _jyvaskyla() -> MarkerSet:
 BUILT_IN: dict[str, MarkerSet] = {
     s.name: s
     for s in (
-        _plug_in_gait("plug-in-gait", ("LASI", "RASI", "LPSI", "RPSI"), "TIB",
+        _plug_in_gait("plug-in-gait", ("LASI", "RASI", "LPSI", "RPSI"),
                       "Vicon Plug-in Gait full body (LFHD ... LASI RASI LPSI RPSI ... LTOE), UI-PRMD's order"),
-        _plug_in_gait("plug-in-gait-cmu", ("LFWT", "RFWT", "LBWT", "RBWT"), "SHN",
-                      "Plug-in Gait as CMU and HDM05 place it: waist LFWT RFWT LBWT RBWT, shank LSHN"),
+        _plug_in_gait("plug-in-gait-cmu", ("LFWT", "RFWT", "LBWT", "RBWT"),
+                      "Plug-in Gait as CMU and HDM05 place it: waist LFWT RFWT LBWT RBWT"),
         _qualisys_isb(),
         _jyvaskyla(),
     )
