@@ -32,10 +32,7 @@ so the rest pose is a T pose with the take's bone lengths, as other BVH tools ex
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from motionscope.skeleton import POSITION_CHANNELS, Skeleton
 
@@ -182,11 +179,14 @@ def _end_offset(joint: str, translations: np.ndarray) -> np.ndarray:
 
 
 def _euler(rotations: np.ndarray) -> np.ndarray:
-    """``(F, 3)`` ZXY Euler angles (degrees) of ``(F, 3, 3)`` rotations, NaN where they are."""
-    angles = np.full((len(rotations), 3), np.nan)
-    finite = np.isfinite(rotations).all(axis=(1, 2))
-    if finite.any():
-        with warnings.catch_warnings():  # at gimbal lock the angles still compose the rotation exactly
-            warnings.simplefilter("ignore", UserWarning)
-            angles[finite] = Rotation.from_matrix(rotations[finite]).as_euler("ZXY", degrees=True)
-    return angles
+    """``(F, 3)`` ZXY Euler angles (degrees) of ``(F, 3, 3)`` rotations ``R = Rz(a) Rx(b)
+    Ry(c)``, NaN where they are: ``b = atan2(R21, hypot(R01, R11))``, ``a = atan2(-R01, R11)``,
+    ``c = atan2(-R20, R22)``; at gimbal lock (``cos b = 0``) ``c = 0`` and
+    ``a = atan2(R10, R00)``, which compose the same rotation."""
+    r = rotations
+    cos_b = np.hypot(r[:, 0, 1], r[:, 1, 1])
+    locked = cos_b < 1e-12
+    a = np.where(locked, np.arctan2(r[:, 1, 0], r[:, 0, 0]), np.arctan2(-r[:, 0, 1], r[:, 1, 1]))
+    b = np.arctan2(r[:, 2, 1], cos_b)
+    c = np.where(locked, 0.0, np.arctan2(-r[:, 2, 0], r[:, 2, 2]))
+    return np.degrees(np.stack([a, b, c], axis=1))
