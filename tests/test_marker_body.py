@@ -14,7 +14,8 @@ from motionscope.assemble import assemble
 from motionscope.comparison.run import compare
 from motionscope.errors import MissingFramesError, MotionFormatError, OptionError
 from motionscope.features import directions
-from motionscope.keyframes import extract_keyframes
+from motionscope.features.table import feature_table
+from motionscope.keyframes import METHODS, extract_keyframes
 from motionscope.markers.body import motion_from_markers
 from motionscope.markers.centres import ACROMION_DROP
 from motionscope.markers.gaps import MAX_GAP_S, fill_gaps
@@ -261,9 +262,19 @@ def test_a_short_gap_is_filled_and_a_long_one_left_missing_and_reported(walk):
     assert np.isnan(left[300:360]).all() and np.isfinite(np.delete(left, range(300, 360), axis=0)).all()
     assert np.isfinite(right).all()
     assert np.isfinite(motion.position("left_elbow")).all()
-    with pytest.raises(MissingFramesError, match=r"frames 300-359 missing \(60 of 810\): keyframes needs every frame"):
-        extract_keyframes(motion)
-    with pytest.raises(MissingFramesError, match=r"frames 300-359 missing"):
+    names, table = feature_table(motion)  # NaN in the missing frames (and a speed's next frame), nowhere else
+    left = [k for k, name in enumerate(names) if "left_forearm" in name or name.startswith(("hand_dir_left", "back_to_hand_left"))]
+    assert np.isnan(table[300:360][:, left]).all()
+    assert np.isfinite(np.delete(table, range(300, 361), axis=0)).all()
+    assert np.isfinite(table[:, [k for k, name in enumerate(names) if "right" in name]]).all()
+    for method in METHODS:  # keyframes are found around the missing frames, as in the stretches on their own
+        found = extract_keyframes(motion, method)
+        alone = [extract_keyframes(motion.segment(a, b), method).frames + a for a, b in ((0, 300), (360, 810))]
+        assert np.array_equal(found.frames, np.concatenate(alone)) and not ((found.frames >= 300) & (found.frames < 360)).any()
+        assert found.notes[0] == ("frames 300-359 missing (markers lost too long to fill): "
+                                  "keyframes found in frames 0-299, 360-809 on their own")
+    assert len(extract_keyframes(motion, "simplify", count=20).frames) == 20  # shared by length: 8 + 12
+    with pytest.raises(MissingFramesError, match=r"frames 300-359 missing \(60 of 810\): comparing the reference needs every frame"):
         compare(motion, whole)
     with pytest.raises(MissingFramesError, match=r"writing BVH"):
         motionscope.save(motion, "never-written.bvh")

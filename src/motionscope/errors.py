@@ -76,14 +76,18 @@ class MissingFramesError(MotionscopeError, ValueError):
     def __init__(self, path: str | None, purpose: str, frames, n_frames: int) -> None:
         self.path = path
         self.frames = [int(f) for f in frames]
-        ranges = frame_ranges(self.frames)
-        shown = ", ".join(f"{a}-{b}" if b > a else f"{a}" for a, b in ranges[:5])
-        more = f" and {len(ranges) - 5} more stretches" if len(ranges) > 5 else ""
         super().__init__(
-            f"{path or '<motion>'}: frames {shown}{more} missing ({len(self.frames)} of {n_frames}): "
+            f"{path or '<motion>'}: frames {ranges_text(self.frames)} missing ({len(self.frames)} of {n_frames}): "
             f"{purpose} needs every frame; the markers there were missing too long to fill "
             "(motionscope info lists the gaps); cut the take to a stretch without them"
         )
+
+
+def ranges_text(frames, shown: int = 5) -> str:
+    """Sorted frames as runs: ``120-180, 300 and 2 more stretches``."""
+    runs = frame_ranges(frames)
+    text = ", ".join(f"{a}-{b}" if b > a else f"{a}" for a, b in runs[:shown])
+    return text + (f" and {len(runs) - shown} more stretches" if len(runs) > shown else "")
 
 
 def frame_ranges(frames) -> list[tuple[int, int]]:

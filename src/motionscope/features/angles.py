@@ -295,9 +295,12 @@ def bone_angle_rates(
     """Bone angles smoothed, with their velocity (deg/s) and acceleration (deg/s^2).
 
     ``bones`` as for ``bone_angles``; ``smoothing`` as described in the module docstring,
-    shrunk to what the take allows (the result's ``smoothing`` says what was applied).
+    shrunk to what the take allows (the result's ``smoothing`` says what was applied). Where
+    a joint is missing (a body from markers), a bone's angle, velocity and acceleration are NaN:
+    the gap is bridged for the filter, never reported.
     """
     names, raw = bone_angles(motion, bones)
+    lost = np.isnan(raw) & motion.missing_frames[:, None]
     measured = fill_gaps(raw)
     fps = motion.fps
     smoothing = _applicable(smoothing, len(raw), fps)
@@ -313,6 +316,8 @@ def bone_angle_rates(
             b, a = butter(smoothing.order, smoothing.cutoff_hz, fs=fps)
             smoothed = filtfilt(b, a, measured, axis=0, padlen=_padding(smoothing, fps, len(raw)))
         velocity, acceleration = _differences(smoothed, fps)
+    for values in (smoothed, velocity, acceleration):
+        values[lost] = np.nan
     return BoneAngles(names, smoothed, velocity, acceleration, raw, smoothing, fps)
 
 

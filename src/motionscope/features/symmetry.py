@@ -109,13 +109,14 @@ class FrontalPlane:
 
 def arm_length(motion: Motion) -> float:
     """Metres: the mean over both arms of shoulder->elbow + elbow->wrist, each arm's the median
-    over frames (rigid in a skeleton; the median guards against noise in marker data)."""
+    over frames (rigid in a skeleton; the median guards against noise in marker data), over the
+    frames where the arm is present (a body from markers may miss some)."""
 
     def bone(a: str, b: str) -> np.ndarray:
         return np.linalg.norm(motion.position(b) - motion.position(a), axis=1)
 
     arms = [
-        np.median(bone(f"{side}_shoulder", f"{side}_elbow") + bone(f"{side}_elbow", f"{side}_wrist"))
+        np.nanmedian(bone(f"{side}_shoulder", f"{side}_elbow") + bone(f"{side}_elbow", f"{side}_wrist"))
         for side in ("right", "left")
     ]
     return float(np.mean(arms))

@@ -24,13 +24,18 @@ def extract_keyframes(
     """Keyframes of ``motion`` by ``method``; ``rate`` (share of frames) or ``count`` set how
     many ``simplify`` keeps (default 10 %), and ``refine`` finds them nearer the least
     reconstruction error (slower; ``simplify_keyframes``); the other methods decide for
-    themselves. A motion with missing frames (a body from markers with gaps too long to fill)
-    is refused with ``MissingFramesError`` naming them."""
+    themselves. In a motion with missing frames (a body from markers with gaps too long to
+    fill) they are found in each stretch without them (``stretches``), and the notes say so."""
     if method not in METHODS:
         raise OptionError(f"keyframe method '{method}': expected one of {', '.join(METHODS)}")
     if method != "simplify" and (rate is not None or count is not None or refine):
         raise OptionError(f"--rate, --count and --refine go with method simplify, not {method}")
-    motion.require_complete("keyframes")
+    if motion.missing_frames.any():
+        from motionscope.keyframes.stretches import over_stretches
+
+        return over_stretches(
+            motion, lambda stretch, share: extract_keyframes(stretch, method, rate=rate, count=share, refine=refine), count
+        )
     if method == "paper":
         from motionscope.keyframes.paper import paper_keyframes
 
