@@ -122,7 +122,9 @@ def _check_positions(
     more than ``limit`` from the origin on an axis, naming the first such frame and joint; a
     NaN where the joint is ``missing`` (``(F, J)`` bool) is allowed."""
     with np.errstate(over="ignore", invalid="ignore"):
-        far = ~(np.abs(positions) * scale <= limit) & ~(np.isnan(positions) & missing[..., None])
+        far = ~(np.abs(positions) * scale <= limit)
+    if missing.any():
+        far &= ~(np.isnan(positions) & missing[..., None])
     if far.any():
         frame, joint, _ = (int(i[0]) for i in np.nonzero(far))
         value = "(" + ", ".join(f"{v:.4g}" for v in positions[frame, joint] * scale) + ")"
