@@ -1,0 +1,167 @@
+"""The body derived from markers (``motionscope.markers``, docs/markers.md), on real recordings.
+
+1. **Segment lengths.** For every C3D file of ``c3d/numediart`` (CMU and HDM05, Plug-in Gait
+   with waist markers) and a sample of the UI-PRMD takes (every ``--every``-th file of
+   ``correct/`` and ``incorrect/``), the spread of each bone's length over the take
+   (std / mean, in per cent, over the frames where both ends are present) for the derived
+   joint centres (the built-in sets: the lateral markers at the elbow, knee and ankle), for
+   the same with those markers moved medially (``Medial``, a marker set file ``extends``-ing
+   the built-in one), and for a plain marker-to-marker stick figure (the markers nearest each
+   joint: ASI/FWT at the hip, KNE, ANK, TOE; SHO, ELB, WRA, FIN). A rigid bone keeps its
+   length, so a smaller spread is a better joint-centre model.
+2. **Speed.** Deriving the body of the longest numediart take from its recording in memory
+   (gap filling, joint centres, the derived skeleton, ``assemble``), against loading the BVH
+   that ``save`` writes of it (the same frames and joints). Reading the C3D itself is the
+   readers' part.
+
+Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
+
+    python benchmarks/bench_markers.py [--every N] [--write-results]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from results import REPO, commit, markdown_table, write_section
+
+sys.path.insert(0, str(REPO))
+# The coordinator replaces these by motionscope.io's readers at merge.
+from tests.marker_recordings import c3d_recording, ui_prmd_recording  # noqa: E402
+
+import motionscope  # noqa: E402
+from motionscope.markers.body import motion_from_markers  # noqa: E402
+from motionscope.markers.recording import MarkerRecording  # noqa: E402
+from motionscope.markers.sets import base_label  # noqa: E402
+
+DATA = Path(os.environ.get("MOTIONSCOPE_DATA", REPO.parent / "shared" / "data"))
+BONES = {  # bone: (joint roles of the derived body, markers of the stick figure; {s} = L or R, {h} = the hip marker)
+    "thigh": (("hip", "knee"), ("{s}{h}", "{s}KNE")),
+    "shank": (("knee", "ankle"), ("{s}KNE", "{s}ANK")),
+    "foot": (("ankle", "toe"), ("{s}ANK", "{s}TOE")),
+    "upper arm": (("shoulder", "elbow"), ("{s}SHO", "{s}ELB")),
+    "forearm": (("elbow", "wrist"), ("{s}ELB", "{s}WRA")),
+    "hand": (("wrist", "hand_tip"), ("{s}WRA", "{s}FIN")),
+}
+
+
+def spread_percent(a: np.ndarray, b: np.ndarray) -> float:
+    """std / mean of ``|a - b|`` over the frames where both are present, per cent."""
+    length = np.linalg.norm(a - b, axis=-1)
+    length = length[np.isfinite(length)]
+    return float(100 * length.std() / length.mean())
+
+
+def medial_set(folder: Path, base: str, shank: str) -> Path:
+    """A marker set file: ``base`` with the elbow, knee and ankle markers moved medially."""
+    path = folder / f"{base}-medial.toml"
+    path.write_text(f'extends = "{base}"\n[joints]\n' + "".join(
+        f'{side}_{joint} = {{ lateral = "{s}{lateral}", above = "{s}{above}" }}\n'
+        for side, s in (("left", "L"), ("right", "R"))
+        for joint, lateral, above in (("elbow", "ELB", "UPA"), ("knee", "KNE", "THI"), ("ankle", "ANK", shank))
+    ))
+    return path
+
+
+def spreads(recording: MarkerRecording, folder: Path) -> dict[str, tuple[float, float, float]]:
+    """Bone -> (derived, derived with medial offsets, stick figure) spread, both sides
+    pooled (their mean)."""
+    column = {base_label(label): k for k, label in enumerate(recording.labels)}
+    base, hip, shank = ("plug-in-gait", "ASI", "TIB") if "LASI" in column else ("plug-in-gait-cmu", "FWT", "SHN")
+    motions = [motion_from_markers(recording), motion_from_markers(recording, markers=medial_set(folder, base, shank))]
+    marker = lambda name: recording.positions[:, column[name]]  # noqa: E731
+    result = {}
+    for bone, ((a, b), (m, n)) in BONES.items():
+        derived = [
+            np.mean([spread_percent(motion.position(f"{side}_{a}"), motion.position(f"{side}_{b}")) for side in ("left", "right")])
+            for motion in motions
+        ]
+        stick = [spread_percent(marker(m.format(s=s, h=hip)), marker(n.format(s=s, h=hip))) for s in "LR"]
+        result[bone] = (float(derived[0]), float(derived[1]), float(np.mean(stick)))
+    return result
+
+
+def segment_lengths(every: int) -> tuple[list[str], dict[str, dict[str, tuple[float, float, float]]]]:
+    takes: dict[str, dict[str, tuple[float, float, float]]] = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for path in sorted((DATA / "c3d/numediart").glob("*.c3d")):
+            takes[path.name] = spreads(c3d_recording(path), Path(folder))
+        prmd = sorted((DATA / "ui-prmd/vicon").glob("*/*.txt.gz"))[::every]
+        pooled: dict[str, list[tuple[float, float, float]]] = {bone: [] for bone in BONES}
+        for path in prmd:
+            for bone, spread in spreads(ui_prmd_recording(path), Path(folder)).items():
+                pooled[bone].append(spread)
+    takes[f"UI-PRMD, {len(prmd)} takes (mean)"] = {bone: tuple(np.mean(values, axis=0)) for bone, values in pooled.items()}
+    return [p.name for p in prmd], takes
+
+
+def speed(runs: int) -> dict[str, float]:
+    path = max((DATA / "c3d/numediart").glob("*.c3d"), key=lambda p: c3d_recording(p).n_frames)
+    recording = c3d_recording(path)
+    derive = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        motion = motion_from_markers(recording)
+        derive.append(time.perf_counter() - start)
+    with tempfile.TemporaryDirectory() as folder:
+        bvh = motionscope.save(motion, Path(folder) / "centres.bvh")
+        load = []
+        for _ in range(runs):
+            start = time.perf_counter()
+            motionscope.load(bvh)
+            load.append(time.perf_counter() - start)
+    return {"file": path.name, "frames": recording.n_frames, "markers": len(recording.labels),
+            "joints": motion.skeleton.n_joints, "derive_s": min(derive), "load_bvh_s": min(load)}
+
+
+def report(takes: dict, timing: dict, every: int) -> str:
+    header = ["take"] + list(BONES)
+    rows = [[name] + [f"{d:.1f} / {m:.1f} / {s:.1f}" for d, m, s in spreads_.values()] for name, spreads_ in takes.items()]
+    mean = {bone: np.mean([t[bone] for t in takes.values()], axis=0) for bone in BONES}
+    rows.append(["mean of the rows"] + [f"**{d:.1f}** / {m:.1f} / {s:.1f}" for d, m, s in mean.values()])
+    lines = [
+        "# Markers",
+        "",
+        f"`python benchmarks/bench_markers.py --every {every} --write-results` (commit {commit()}). "
+        "The body derived from markers (docs/markers.md).",
+        "",
+        "## Segment lengths",
+        "",
+        "Spread of each bone's length over the take (std / mean, %, left and right averaged), each cell "
+        "*derived* / *derived with medial offsets* / *stick figure*: the derived joint centres (built-in sets: "
+        "Harrington hips, Rab shoulders, wrist pairs' midpoints, the lateral markers at elbow, knee and ankle), "
+        "the same with the elbow, knee and ankle markers moved medially (`Medial`), and a plain marker-to-marker "
+        f"stick figure (ASI or FWT, KNE, ANK, TOE; SHO, ELB, WRA, FIN). UI-PRMD: every {every}th take of "
+        "correct/ and incorrect/.",
+        "",
+        *markdown_table(header, rows),
+        "",
+        "## Speed",
+        "",
+        f"Deriving the body of {timing['file']} ({timing['frames']} frames, {timing['markers']} markers, "
+        f"{timing['joints']} joints) from its recording in memory: {timing['derive_s']:.3f} s; loading the BVH "
+        f"`save` writes of it (same frames and joints): {timing['load_bvh_s']:.3f} s (best of 3).",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--every", type=int, default=10, help="every N-th UI-PRMD take (default 10)")
+    parser.add_argument("--write-results", action="store_true", help="write the Markers section of RESULTS.md")
+    args = parser.parse_args()
+    _, takes = segment_lengths(args.every)
+    text = report(takes, speed(3), args.every)
+    print(text)
+    if args.write_results:
+        write_section(text)
+
+
+if __name__ == "__main__":
+    main()
