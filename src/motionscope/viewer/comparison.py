@@ -87,11 +87,18 @@ def finding_span(comparison: Comparison, finding: Finding, own: np.ndarray, pair
     return [first, last]
 
 
+def figure_payload(motion: Motion, name: str, height_m: float) -> dict:
+    """One take as the comparison page draws it: ``viewer_payload`` without directions, with its
+    robust keyframes, its positions facing front, on the floor, ``height_m`` tall, and deflated
+    (the learner is drawn at the instructor's height)."""
+    return viewer_payload(motion, extract_keyframes(motion, "robust"), name, directions=False, deflated=True, faced_height_m=height_m)
+
+
 def comparison_payload(comparison: Comparison, names: tuple[str, str] | None = None) -> dict:
     """Everything the comparison page needs, JSON-ready.
 
     Keys: ``version``; ``name`` (the title: take against reference); ``reference`` and ``take``
-    (each a ``viewer_payload`` without directions, with its robust keyframes); ``alignment``
+    (each a ``figure_payload``); ``alignment``
     with ``take_at_reference`` ``(N,)``, the take's own frame shown with each reference frame,
     and ``reference_at_take`` ``(M,)``, the reference frame shown with each take frame (float32;
     each the middle of the pairs holding the frame); ``differences_deg`` reported part -> ``(M,)`` its
@@ -117,8 +124,8 @@ def comparison_payload(comparison: Comparison, names: tuple[str, str] | None = N
     return {
         "version": VERSION,
         "name": f"{names[1]} against {names[0]}",
-        "reference": viewer_payload(reference, extract_keyframes(reference, "robust"), names[0], directions=False),
-        "take": viewer_payload(take, extract_keyframes(take, "robust"), names[1], directions=False),
+        "reference": figure_payload(reference, names[0], reference.height_m),
+        "take": figure_payload(take, names[1], reference.height_m),
         "alignment": {
             "take_at_reference": packed(own[middle_pairs(comparison.alignment.reference, reference.n_frames)], "float32"),
             "reference_at_take": packed(comparison.alignment.reference[pair_at_take], "float32"),

@@ -109,7 +109,7 @@ def viewer_html(payload: dict, kind: str = "viewer") -> str:
         "title": html.escape(f"{payload['name']} · motionscope"),
         "style": _asset("viewer.css"),
         "payload": _script_safe_json(payload),
-        "script": f'"use strict";\n(() => {{\n{script}\n}})();',
+        "script": f'"use strict";\n(async () => {{\n{script}\n}})();',  # async: a page may await its payload
     }
     # One pass over the template: a part holding "{{...}}" (a file named so) stays as it is.
     return re.sub(r"\{\{(title|style|payload|script)\}\}", lambda match: parts[match.group(1)], _asset(PAGES[kind][0]))

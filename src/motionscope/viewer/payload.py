@@ -3,12 +3,15 @@
 Every array is little-endian, base64-encoded and tagged with its dtype and shape. Positions are
 int16 steps of ``step_m`` about the take's centre (1 mm for a take within 32 m, coarser beyond:
 at most half a step of error), unit vectors int16 steps of 1/32767, everything else float32.
-A 10,000-frame, 38-joint take packs into about 3.5 MB of base64 (its positions 3 MB).
+A 10,000-frame, 38-joint take packs into about 3.5 MB of base64 (its positions 3 MB); deflated
+(``packed_positions(..., deflated=True)``, the comparison page's), its positions take about
+0.5 MB.
 """
 
 from __future__ import annotations
 
 import base64
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +19,7 @@ import numpy as np
 from motionscope.errors import OptionError
 from motionscope.features.angles import pose_speed
 from motionscope.features.directions import body_front, hand_direction
-from motionscope.features.facing import facing_heading
+from motionscope.features.facing import face_front, facing_heading
 from motionscope.features.symmetry import frontal_plane, symmetry_summary
 from motionscope.io.jsontext import finite_or_none
 from motionscope.keyframes import Keyframes
@@ -28,6 +31,9 @@ FINEST_STEP_M = 0.001
 """Positions are stored in steps of 1 mm unless the take spans more than 65 m."""
 
 VERSION = 1
+DEFLATE_DELTA = "deflate-delta"
+"""The ``encoding`` of an int16 entry stored as each series' differences over the first axis,
+deflated (``deflated_steps``)."""
 
 
 def packed(values: np.ndarray, dtype: str, step: float | None = None, origin: np.ndarray | None = None) -> dict:
@@ -50,12 +56,28 @@ def packed(values: np.ndarray, dtype: str, step: float | None = None, origin: np
     return entry
 
 
-def packed_positions(points: np.ndarray) -> dict:
-    """``(..., 3)`` metres as int16 steps about the centre of their bounding box."""
+def deflated_steps(entry: dict) -> dict:
+    """An int16 ``packed`` entry of shape ``(F, ...)`` re-encoded with ``encoding``
+    ``DEFLATE_DELTA``: its ``(F, S)`` steps as ``S`` series over the first axis, each its first
+    value then its differences (modulo 2**16, so any jump survives), all the low bytes then all
+    the high bytes, deflated (zlib; the page inflates it with ``DecompressionStream("deflate")``).
+    Smooth motion differs by a few steps a frame: a take's positions shrink about sixfold."""
+    steps = np.frombuffer(base64.b64decode(entry["data"]), dtype="<i2").astype(np.int32)
+    series = steps.reshape(entry["shape"][0], -1).T
+    differences = np.diff(series, axis=1, prepend=0) & 0xFFFF
+    planes = np.concatenate([(differences & 0xFF).ravel(), (differences >> 8).ravel()]).astype(np.uint8)
+    data = base64.b64encode(zlib.compress(planes.tobytes(), 6)).decode("ascii")
+    return {**entry, "encoding": DEFLATE_DELTA, "data": data}
+
+
+def packed_positions(points: np.ndarray, deflated: bool = False) -> dict:
+    """``(..., 3)`` metres as int16 steps about the centre of their bounding box (``deflated``:
+    as ``deflated_steps``)."""
     flat = points.reshape(-1, 3)
     low, high = flat.min(axis=0), flat.max(axis=0)
     step = max(FINEST_STEP_M, float((high - low).max()) / (2 * INT16_MAX - 2))
-    return packed(points, "int16", step, (low + high) / 2)
+    entry = packed(points, "int16", step, (low + high) / 2)
+    return deflated_steps(entry) if deflated else entry
 
 
 def packed_units(vectors: np.ndarray) -> dict:
@@ -63,7 +85,23 @@ def packed_units(vectors: np.ndarray) -> dict:
     return packed(vectors, "int16", 1.0 / INT16_MAX)
 
 
-def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None, directions: bool = True) -> dict:
+def figure_positions(motion: Motion, height_m: float) -> np.ndarray:
+    """``(F, J, 3)`` metres: the take as the comparison page draws it, facing front
+    (``face_front``, centred on the waist), its floor (its lowest joint over the take) at 0,
+    scaled to ``height_m`` tall (across about the waist, up from the floor)."""
+    positions = face_front(motion).positions.copy()
+    positions[..., 2] -= positions[..., 2].min()
+    return positions * (height_m / motion.height_m)
+
+
+def viewer_payload(
+    motion: Motion,
+    keyframes: Keyframes,
+    name: str | None = None,
+    directions: bool = True,
+    deflated: bool = False,
+    faced_height_m: float | None = None,
+) -> dict:
     """Everything the page needs, JSON-ready.
 
     Keys: ``version``; ``name`` (the file name), ``format``, ``frames``, ``fps``,
@@ -74,10 +112,15 @@ def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None
     (F, 3) m in the facing frame and ``arm_length_m``; ``pose_speed_deg_s`` (F,) (3 Hz smoothing,
     as the keyframe figure); ``keyframes`` (``method``, ``frames``, ``kinds``); ``symmetry``
     (``symmetry_summary`` of the whole take). ``directions=False`` leaves ``directions`` out (the
-    comparison page draws no arrows and no sphere).
+    comparison page draws no arrows and no sphere); ``deflated=True`` stores the positions and
+    the frontal vectors as ``deflated_steps`` (the comparison page, which inflates them first);
+    ``faced_height_m``: ``positions`` are ``figure_positions`` at that height (``height_m``
+    too), marked ``positions_faced`` (the comparison page, which draws them as they are).
     """
     plane = frontal_plane(motion)
     source = motion.source
+    faced = {} if faced_height_m is None else {"positions_faced": True}
+    positions = motion.positions if faced_height_m is None else figure_positions(motion, faced_height_m)
     return {
         "version": VERSION,
         "name": name if name is not None else (Path(source.path).name if source.path else "motion"),
@@ -85,11 +128,12 @@ def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None
         "frames": motion.n_frames,
         "fps": motion.fps,
         "duration_s": motion.duration_s,
-        "height_m": motion.height_m,
+        "height_m": motion.height_m if faced_height_m is None else faced_height_m,
         "joints": list(motion.joint_names),
         "roles": {role: motion.roles.index(role) for role in motion.roles},
         "bones": body_bones(motion).tolist(),
-        "positions": packed_positions(motion.positions),
+        "positions": packed_positions(positions, deflated),
+        **faced,
         "heading_rad": packed(facing_heading(motion, "per_frame"), "float32"),
         **({"directions": {
             "right": packed_units(hand_direction(motion, "right")),
@@ -97,8 +141,8 @@ def viewer_payload(motion: Motion, keyframes: Keyframes, name: str | None = None
             "front": packed_units(body_front(motion)),
         }} if directions else {}),
         "frontal": {
-            "right": packed_positions(plane.right),
-            "left": packed_positions(plane.left),
+            "right": packed_positions(plane.right, deflated),
+            "left": packed_positions(plane.left, deflated),
             "arm_length_m": plane.arm_length_m,
         },
         "pose_speed_deg_s": packed(pose_speed(motion), "float32"),

@@ -1,5 +1,5 @@
 // The theme's colours, read from the CSS custom properties (light or dark, as the system is).
-// provides: COLOUR_NAMES, readColours, fitCanvas, drawLabel, drawArrow
+// provides: COLOUR_NAMES, readColours, fitCanvases, fitCanvas, drawLabel, drawArrow
 // uses:
 
 const COLOUR_NAMES = ["bg", "panel", "fg", "muted", "line", "grid", "bone", "shadow", "right", "left", "front", "static", "action", "shape", "loop", "accent"];
@@ -11,19 +11,26 @@ function readColours() {
   return colours;
 }
 
-/** A canvas sized to its box in device pixels; returns its 2-D context scaled to CSS pixels,
- * and the size in CSS pixels. */
-function fitCanvas(canvas) {
+/** Canvases sized to their boxes in device pixels; returns, for each, its 2-D context scaled to
+ * CSS pixels and the size in CSS pixels. All boxes are read before any canvas is resized, so
+ * the layout is computed once, not once a canvas. */
+function fitCanvases(...canvases) {
   const ratio = window.devicePixelRatio || 1;
-  const width = Math.max(1, canvas.clientWidth), height = Math.max(1, canvas.clientHeight);
-  if (canvas.width !== Math.round(width * ratio) || canvas.height !== Math.round(height * ratio)) {
-    canvas.width = Math.round(width * ratio);
-    canvas.height = Math.round(height * ratio);
-  }
-  const ctx = canvas.getContext("2d");
-  ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
-  return { ctx, width, height };
+  const sizes = canvases.map((canvas) => [Math.max(1, canvas.clientWidth), Math.max(1, canvas.clientHeight)]);
+  return canvases.map((canvas, i) => {
+    const [width, height] = sizes[i];
+    if (canvas.width !== Math.round(width * ratio) || canvas.height !== Math.round(height * ratio)) {
+      canvas.width = Math.round(width * ratio);
+      canvas.height = Math.round(height * ratio);
+    }
+    const ctx = canvas.getContext("2d");
+    ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
+    return { ctx, width, height };
+  });
 }
+
+/** One canvas sized to its box (fitCanvases). */
+const fitCanvas = (canvas) => fitCanvases(canvas)[0];
 
 /** Text at (x, y) with a halo of the background, readable over the lines beneath it. */
 function drawLabel(ctx, text, x, y, colour, halo) {

@@ -4,15 +4,15 @@
 // that differ coloured on the learner; the timeline and heat strip in the learner's time; the
 // findings to click; and window.motionscope for scripts and tests.
 // provides: data, reference, learner, alignment, differences, COMPARE_MARGIN, colours, overlay,
-//   ownTime, sameHeight, figures, takeAt, referenceAt, players, shown, leadSide, clampFrame, across,
+//   ownTime, figures, takeAt, referenceAt, players, shown, leadSide, clampFrame, across,
 //   framesShown, seekSide, setLoop, loopShown, play, pause, learnerClock, keyframeFrom, setOwnTime,
 //   setOverlay, scaledFrontal, frontal, camera, timeline, heat, selected, boneColoursAt, clockText,
 //   render, showFinding, fillHeader, wire
 // uses: $, FrontalPlot, HeatStrip, OrbitCamera, Player, Timeline, attachOrbitControls, decodeArray,
-//   drawFigure, drawHeatLegend, fact, fitCanvas, frameFrom, framingDistance, heatColour, keyHandler,
-//   loadTake, playerKeys, readColours, readout
+//   drawFigure, drawHeatLegend, fact, fitCanvas, fitCanvases, frameFrom, framingDistance, heatColour, inflated,
+//   keyHandler, loadTake, playerKeys, readColours, readout
 
-const data = JSON.parse($("motionscope-data").textContent);
+const data = await inflated(JSON.parse($("motionscope-data").textContent));
 const reference = loadTake(data.reference);
 const learner = loadTake(data.take);
 const alignment = {};
@@ -23,17 +23,7 @@ let colours = readColours();
 let overlay = false;
 let ownTime = false;
 
-/** `take` faced front with its floor at 0, scaled by `factor` (across about the waist, up from
- * the floor): its faced positions changed in place (the page shows no others). */
-function sameHeight(take, factor) {
-  const faced = take.positions.faced;
-  for (let i = 0; i < faced.length; i += 3) {
-    faced[i] *= factor; faced[i + 1] *= factor; faced[i + 2] = (faced[i + 2] - take.floorZ) * factor;
-  }
-  return { ...take, positions: { world: faced, faced }, heightM: take.heightM * factor, floorZ: 0, topZ: (take.topZ - take.floorZ) * factor };
-}
-
-const figures = { reference: sameHeight(reference, 1), take: sameHeight(learner, reference.heightM / learner.heightM) };
+const figures = { reference, take: learner };  // the payload's positions: both facing front, on the floor, the instructor's height
 const takeAt = (r) => alignment.take_at_reference[r];
 const referenceAt = (k) => alignment.reference_at_take[k];
 const players = { reference: new Player(reference, () => render()), take: new Player(learner, () => render()) };
@@ -126,7 +116,11 @@ function setOverlay(value) {
 /** The instructor's back-to-hand vectors scaled to the learner's arm length, for the frontal plane. */
 function scaledFrontal() {
   const factor = learner.frontal.armLengthM / reference.frontal.armLengthM;
-  const scaled = (vectors) => vectors.map((value) => value * factor);
+  const scaled = (vectors) => {
+    const out = new Float32Array(vectors.length);
+    for (let i = 0; i < vectors.length; i++) out[i] = vectors[i] * factor;
+    return out;
+  };
   return { right: scaled(reference.frontal.right), left: scaled(reference.frontal.left) };
 }
 
@@ -162,17 +156,19 @@ function render() {
   const frames = framesShown(), lead = players[leadSide()];
   const common = { faced: true, camera, colours, arrows: false };
   const boneColours = boneColoursAt(frames.take);
+  const views = ["take-figure", "frontal", "timeline-canvas", "heat", ...(overlay ? [] : ["reference-figure"])];
+  const [takeView, frontalView, timelineView, heatView, referenceView] = fitCanvases(...views.map($));
   if (overlay) {
-    drawFigure({ ...fitCanvas($("take-figure")), ...common, take: figures.take, frame: frames.take, boneColours,
+    drawFigure({ ...takeView, ...common, take: figures.take, frame: frames.take, boneColours,
       ghost: { take: figures.reference, frame: frames.reference } });
   } else {
-    drawFigure({ ...fitCanvas($("reference-figure")), ...common, take: figures.reference, frame: frames.reference });
-    drawFigure({ ...fitCanvas($("take-figure")), ...common, take: figures.take, frame: frames.take, boneColours });
+    drawFigure({ ...referenceView, ...common, take: figures.reference, frame: frames.reference });
+    drawFigure({ ...takeView, ...common, take: figures.take, frame: frames.take, boneColours });
   }
-  frontal.draw({ ...fitCanvas($("frontal")), frame: frames.take, ghostFrame: frames.reference, colours });
-  timeline.draw({ ...fitCanvas($("timeline-canvas")), frame: frames.take, colours });
+  frontal.draw({ ...frontalView, frame: frames.take, ghostFrame: frames.reference, colours });
+  timeline.draw({ ...timelineView, frame: frames.take, colours });
   timeline.mark.set(frames.take);
-  heat.draw({ ...fitCanvas($("heat")), frame: frames.take, colours });
+  heat.draw({ ...heatView, frame: frames.take, colours });
   $("reference-clock").textContent = `${clockText(frames.reference / reference.fps)} · frame ${frames.reference}`;
   $("take-clock").textContent = `${clockText(frames.take / learner.fps)} · frame ${frames.take}`;
   $("clock").replaceChildren(readout("learner ", `${(frames.take / learner.fps).toFixed(2)} s`), ` / ${learner.durationS.toFixed(2)} s · `,

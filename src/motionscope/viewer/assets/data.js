@@ -1,6 +1,6 @@
 // The payload (see motionscope/viewer/payload.py) decoded into typed arrays, and the
 // facing-normalized copies of the figure and the directions.
-// provides: base64Bytes, decodeArray, normalized, turnedToFront, loadTake, jointAt, vectorAt
+// provides: base64Bytes, inflated, summedSteps, decodeArray, normalized, turnedToFront, loadTake, jointAt, vectorAt
 // uses:
 
 /** The bytes of base64 `text`: natively where the browser can (Chromium 140+, Firefox 133+,
@@ -13,11 +13,43 @@ function base64Bytes(text) {
   return bytes;
 }
 
-/** Float32Array of an entry {dtype, shape, data[, step, origin]}: int16 as origin + step * q. */
+/** `payload` with the bytes of each of its deflated entries ({encoding: "deflate-delta"},
+ * payload.py's deflated_steps) inflated into the entry's `bytes` (a promise: the browser's
+ * DecompressionStream, which reads a Blob in memory, no request). */
+function inflated(payload) {
+  const entries = [], visit = (value) => {
+    if (value === null || typeof value !== "object") return;
+    if (value.encoding === "deflate-delta") entries.push(value);
+    else Object.values(value).forEach(visit);
+  };
+  visit(payload);
+  return Promise.all(entries.map((entry) => {
+    const stream = new Blob([base64Bytes(entry.data)]).stream().pipeThrough(new DecompressionStream("deflate"));
+    return new Response(stream).arrayBuffer().then((buffer) => { entry.bytes = new Uint8Array(buffer); });
+  })).then(() => payload);
+}
+
+/** Float32Array of an inflated "deflate-delta" entry, in its (F, S) order: S series over F
+ * frames, each a first value and its differences modulo 2**16 (low bytes, then high bytes). */
+function summedSteps(entry) {
+  const bytes = entry.bytes, count = bytes.length >> 1, frames = entry.shape[0], series = count / frames;
+  const out = new Float32Array(count), width = entry.origin.length, step = entry.step;
+  for (let s = 0; s < series; s++) {
+    const origin = entry.origin[s % width];
+    let value = 0;
+    for (let f = 0, i = s * frames; f < frames; f++, i++) {
+      value = ((value + (bytes[i] | (bytes[count + i] << 8))) << 16) >> 16;
+      out[f * series + s] = origin + step * value;
+    }
+  }
+  return out;
+}
+
+/** Float32Array of an entry {dtype, shape, data[, step, origin, encoding]}: int16 as origin + step * q. */
 function decodeArray(entry) {
-  const bytes = base64Bytes(entry.data);
-  if (entry.dtype === "float32") return new Float32Array(bytes.buffer);
-  const steps = new Int16Array(bytes.buffer);
+  if (entry.dtype === "float32") return new Float32Array(base64Bytes(entry.data).buffer);
+  if (entry.encoding === "deflate-delta") return summedSteps(entry);
+  const steps = new Int16Array(base64Bytes(entry.data).buffer);
   const out = new Float32Array(steps.length);
   const width = entry.origin.length, step = entry.step, origin = entry.origin;
   for (let i = 0; i < steps.length; i += width) {
@@ -53,7 +85,8 @@ function turnedToFront(points, heading, perFrame, centre) {
   return out;
 }
 
-/** The take: metres, canonical frame (Z up), flat arrays indexed [frame][joint][xyz]. */
+/** The take: metres, canonical frame (Z up), flat arrays indexed [frame][joint][xyz] (positions
+ * the payload marks `positions_faced` are already facing front: both copies are those). */
 function loadTake(payload) {
   const frames = payload.frames, joints = payload.joints.length;
   const world = decodeArray(payload.positions);
@@ -72,7 +105,7 @@ function loadTake(payload) {
     name: payload.name, format: payload.format, frames, fps: payload.fps,
     durationS: payload.duration_s, heightM: payload.height_m,
     jointNames: payload.joints, roles: payload.roles, bones: payload.bones, joints,
-    positions: { world, faced: turnedToFront(world, heading, joints, waistAt) }, heading,
+    positions: { world, faced: payload.positions_faced ? world : turnedToFront(world, heading, joints, waistAt) }, heading,
     directions: { world: directions, faced: facedDirections },
     frontal: {
       right: decodeArray(payload.frontal.right), left: decodeArray(payload.frontal.left),

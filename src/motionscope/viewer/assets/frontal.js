@@ -12,12 +12,15 @@ class FrontalPlot {
   constructor(take, ghost = null) {
     this.take = take; this.ghost = ghost;
     this.cache = null;  // {canvas, key}
-    let low = [Infinity, Infinity], high = [-Infinity, -Infinity];
+    const low = [Infinity, Infinity], high = [-Infinity, -Infinity];  // over both hands and the left's mirror
     for (const { right, left } of ghost ? [take.frontal, ghost] : [take.frontal]) {
-      for (let i = 0; i < right.length; i += 3) {
-        for (const [y, z] of [[right[i + 1], right[i + 2]], [left[i + 1], left[i + 2]], [-left[i + 1], left[i + 2]]]) {
-          low = [Math.min(low[0], y), Math.min(low[1], z)];
-          high = [Math.max(high[0], y), Math.max(high[1], z)];
+      for (const [vectors, sign] of [[right, 1], [left, 1], [left, -1]]) {
+        for (let i = 0; i < vectors.length; i += 3) {
+          const y = sign * vectors[i + 1], z = vectors[i + 2];
+          if (y < low[0]) low[0] = y;
+          if (y > high[0]) high[0] = y;
+          if (z < low[1]) low[1] = z;
+          if (z > high[1]) high[1] = z;
         }
       }
     }
@@ -39,11 +42,17 @@ class FrontalPlot {
     return map;
   }
 
+  /** The path of frames first..last, leaving out a point within half a pixel of the last one
+   * drawn (a long take's whole trace has a few of them to a pixel). */
   trace(ctx, map, vectors, first, last, sign) {
     ctx.beginPath();
+    let drawn = null;
     for (let f = first; f <= last; f++) {
       const p = map(sign * vectors[f * 3 + 1], vectors[f * 3 + 2]);
-      if (f === first) ctx.moveTo(p[0], p[1]); else ctx.lineTo(p[0], p[1]);
+      if (f === first) ctx.moveTo(p[0], p[1]);
+      else if (f === last || Math.abs(p[0] - drawn[0]) + Math.abs(p[1] - drawn[1]) >= 0.5) ctx.lineTo(p[0], p[1]);
+      else continue;
+      drawn = p;
     }
     ctx.stroke();
   }

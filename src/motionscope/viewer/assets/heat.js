@@ -54,15 +54,19 @@ class HeatStrip {
     const ctx = canvas.getContext("2d");
     ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
     const x0 = frameX(this.frames, 0, width, this.margin), x1 = frameX(this.frames, this.frames - 1, width, this.margin);
-    const columns = Math.max(1, Math.round(x1 - x0)), image = ctx.createImageData(columns, this.rows.length);
+    // Each pixel column (no more of them than frames) shows the largest difference in its frames.
+    const columns = Math.max(1, Math.min(this.frames, Math.round(x1 - x0))), image = ctx.createImageData(columns, this.rows.length);
+    const peaks = new Float32Array(columns);
     this.rows.forEach(({ values }, row) => {
-      for (let c = 0; c < columns; c++) {  // each pixel column shows the largest difference in it
-        const first = Math.floor((c / columns) * this.frames), last = Math.max(first + 1, Math.floor(((c + 1) / columns) * this.frames));
-        let peak = 0;
-        for (let f = first; f < last && f < this.frames; f++) peak = Math.max(peak, values[f]);
+      peaks.fill(0);
+      for (let f = 0; f < this.frames; f++) {
+        const c = Math.floor((f * columns) / this.frames);
+        if (values[f] > peaks[c]) peaks[c] = values[f];
+      }
+      peaks.forEach((peak, c) => {
         const [r, g, b] = heatRgb(peak), i = (row * columns + c) * 4;
         image.data[i] = r; image.data[i + 1] = g; image.data[i + 2] = b; image.data[i + 3] = 255;
-      }
+      });
     });
     const scratch = document.createElement("canvas");
     scratch.width = columns; scratch.height = this.rows.length;

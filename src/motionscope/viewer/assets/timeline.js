@@ -46,7 +46,7 @@ class Timeline {
    * plot's, in CSS px. */
   constructor(take, canvas, markers, player, margin = TIMELINE_MARGIN) {
     this.take = take; this.canvas = canvas; this.player = player; this.cache = null; this.margin = margin;
-    const sorted = Array.from(take.poseSpeed).sort((a, b) => a - b);
+    const sorted = Float32Array.from(take.poseSpeed).sort();
     this.top = Math.max(1, 1.1 * (sorted[Math.floor(0.995 * (sorted.length - 1))] || 1));
     this.markers = take.keyframes.map(({ frame, kind }) => {
       const button = document.createElement("button");
@@ -106,9 +106,14 @@ class Timeline {
     }
     ctx.globalAlpha = 1; ctx.strokeStyle = colours.fg; ctx.lineWidth = 1.2; ctx.lineJoin = "round";
     ctx.beginPath();
-    for (let f = 0; f < take.frames; f++) {
-      const x = this.xOf(f, width), y = yOf(take.poseSpeed[f]);
-      if (f === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
+    const perColumn = Math.max(1, (take.frames - 1) / plot);  // a long take: each pixel column's first, lowest, highest and last
+    for (let column = 0, first = 0; first < take.frames; first = Math.floor(++column * perColumn)) {
+      const end = Math.min(take.frames, Math.max(first + 1, Math.floor((column + 1) * perColumn)));
+      let low = take.poseSpeed[first], high = low;
+      for (let f = first + 1; f < end; f++) { low = Math.min(low, take.poseSpeed[f]); high = Math.max(high, take.poseSpeed[f]); }
+      const x = this.xOf(first, width);
+      if (first === 0) ctx.moveTo(x, yOf(take.poseSpeed[0])); else ctx.lineTo(x, yOf(take.poseSpeed[first]));
+      if (end - first > 1) { ctx.lineTo(x, yOf(low)); ctx.lineTo(x, yOf(high)); ctx.lineTo(x, yOf(take.poseSpeed[end - 1])); }
     }
     ctx.stroke();
     this.cache = { canvas, key };
