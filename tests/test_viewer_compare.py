@@ -139,16 +139,24 @@ def test_a_click_on_a_finding_seeks_both_to_it_and_loops_its_span(lowered, lower
         reference, take = shown(lowered_page)
         assert take == finding.frame
         assert reference in references_of[take]
-        loop = lowered_page.evaluate("() => motionscope.loop")
-        assert loop[0] <= finding.frame <= loop[1] and loop[1] > loop[0], (finding.sentence, loop)
-        if hasattr(finding, "end_frame"):  # a timing finding loops its span
-            assert abs(loop[0] - finding.frame) <= 2 and abs(loop[1] - finding.end_frame) <= 2, (loop, finding)
+        # it loops exactly its episode, which holds its moment (a timing finding's: its own span)
+        assert lowered_page.evaluate("() => motionscope.loop") == [finding.start_frame, finding.end_frame], finding
+        assert finding.start_frame <= finding.frame <= finding.end_frame, finding
+        if finding.quantity == "timing":
+            assert (finding.start_s, finding.end_s) == (finding.time_s, finding.end_time_s), finding
+    assert {finding.quantity for finding in lowered.findings} == {"direction", "timing"}
     top = lowered.findings[0]
     assert top.part == "left forearm"
     # the pose finding's loop covers the lowered forearm's bump: 0.7 s centred on 4 s of the reference
     buttons.nth(0).click()
     loop = lowered_page.evaluate("() => motionscope.loop")
     assert (loop[1] - loop[0]) / lowered.take_fps > 0.3
+    # in the learner's own time too (its clock then leads and loops the span itself)
+    lowered_page.evaluate("() => { motionscope.inStep = false; }")
+    assert lowered_page.evaluate("() => motionscope.loop") == [top.start_frame, top.end_frame]
+    buttons.nth(len(lowered.findings) - 1).click()
+    last = lowered.findings[-1]
+    assert lowered_page.evaluate("() => motionscope.loop") == [last.start_frame, last.end_frame]
     assert_clean(lowered_page)
 
 

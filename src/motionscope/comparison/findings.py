@@ -40,7 +40,10 @@ class Finding:
     """One difference worth saying: at ``time_s`` (take's time, seconds; ``frame`` the take's
     own frame there) ``part``'s ``quantity`` differs by ``value`` (``unit``) in ``direction``;
     ``keyframe`` is the index of the reference keyframe it belongs to (``comparison.timing``),
-    ``context`` says where it is from it in words (``4th action state``)."""
+    ``context`` says where it is from it in words (``4th action state``). ``start_s`` to
+    ``end_s`` (the take's own frames ``start_frame`` to ``end_frame``, inclusive) is its
+    episode, which holds ``time_s``: for a part, the run of matched pairs around the peak where
+    it differs by more than ``FINDING_DEG``; ``None`` for a finding made without one."""
 
     time_s: float
     frame: int
@@ -51,6 +54,10 @@ class Finding:
     direction: str
     keyframe: int | None = None
     context: str = ""
+    start_s: float | None = None
+    end_s: float | None = None
+    start_frame: int | None = None
+    end_frame: int | None = None
 
     @property
     def sentence(self) -> str:
@@ -65,7 +72,8 @@ class Finding:
         return {
             "time_s": self.time_s, "frame": self.frame, "part": self.part, "quantity": self.quantity,
             "value": self.value, "unit": self.unit, "direction": self.direction, "keyframe": self.keyframe,
-            "text": self.sentence,
+            "text": self.sentence, "start_s": self.start_s, "end_s": self.end_s, "start_frame": self.start_frame,
+            "end_frame": self.end_frame,
         }
 
 
@@ -97,9 +105,10 @@ def part_peaks(
     part: str, angle: np.ndarray, shift: np.ndarray, reference: np.ndarray, take: np.ndarray, ref_frames: np.ndarray,
     take_frames: np.ndarray, fps: float, parent: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
     spread: tuple[np.ndarray, np.ndarray] | None = None,
-) -> tuple[np.ndarray, list[tuple[int, float, str]]]:
+) -> tuple[np.ndarray, list[tuple[int, float, str, tuple[int, int]]]]:
     """``part``'s differences with its episodes bridged, ``(P,)`` degrees, and each episode's
-    peak as ``(pair, degrees, direction word)``. An episode is bridged over its pairs and
+    peak as ``(pair, degrees, direction word, (first, last))``, the last its episode: the pairs
+    (inclusive) around the peak where the bridged difference exceeds ``FINDING_DEG``. An episode is bridged over its pairs and
     ``BRIDGE_S`` on either side (``stretches``): where the tolerance of the path took most off,
     at a fast bone's middle, the part may differ by less than ``FINDING_DEG`` on the path.
 
@@ -145,7 +154,8 @@ def part_peaks(
                 carried = degrees_between(matched[top : top + 1], back)
             if carried[0] < FINDING_DEG:
                 continue  # it differs because its parent does: the parent's finding says so
-        peaks.append((start + top, float(values[top]), direction_word(part, moved[top])))
+        first, stop = next((a, b) for a, b in episodes(values, FINDING_DEG) if a <= top < b)
+        peaks.append((start + top, float(values[top]), direction_word(part, moved[top]), (start + first, start + stop - 1)))
     return angle, peaks
 
 

@@ -102,9 +102,12 @@ def compare(
         }
         if spread is not None:
             measures[name]["spread_deg"] = spread.mean_radius(name, ref_frames)
-        for top, value, word in peaks:
-            when = _when(take_frames[top], ref.fps, take_fps)
-            found.append(Finding(when["time_s"], when["frame"], name, "direction", value, "deg", word))
+        for top, value, word, (first, last) in peaks:
+            when, start, end = (_when(take_frames[pair], ref.fps, take_fps) for pair in (top, first, last))
+            found.append(Finding(
+                when["time_s"], when["frame"], name, "direction", value, "deg", word, start_s=start["time_s"],
+                end_s=end["time_s"], start_frame=start["frame"], end_frame=end["frame"],
+            ))
             found[-1] = at_keyframe(found[-1], int(ref_frames[top]), keyframes, ref.fps)
     for name, reach in ref.reaches.items():
         side_parts = [p for p in reported if p.startswith(name.split()[0]) and "arm" in p]

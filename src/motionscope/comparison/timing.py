@@ -91,10 +91,9 @@ class TimingFinding(Finding):
     ``end_frame``) in which the learner's lag changes by ``value`` seconds (``direction``
     ``late``: it grows; ``early``: it shrinks), reaching ``lag_s`` at its end, at keyframe
     ``keyframe`` (``None``: the reference's end); ``segment`` says which part of the movement
-    it is, in words."""
+    it is, in words. Its episode (``start_s`` to ``end_s``) is that span."""
 
     end_time_s: float = 0.0
-    end_frame: int = 0
     lag_s: float = 0.0
     segment: str = ""
 
@@ -111,7 +110,7 @@ class TimingFinding(Finding):
         return f"{span}: {self.value:.1f} s {change} {self.segment}, {reached}"
 
     def as_dict(self) -> dict:
-        return {**super().as_dict(), "end_time_s": self.end_time_s, "end_frame": self.end_frame, "lag_s": self.lag_s}
+        return {**super().as_dict(), "end_time_s": self.end_time_s, "lag_s": self.lag_s}
 
 
 def ordinal(number: int) -> str:
@@ -190,6 +189,7 @@ def timing_findings(matches: list[KeyframeMatch], path: Alignment, reference: Mo
             time_s=first.take_time_s, frame=int(round(first.take_time_s * take_fps)), part="whole body", quantity="timing",
             value=abs(change), unit="s", direction="late" if change > 0 else "early", keyframe=last.index,
             end_time_s=last.take_time_s, end_frame=int(round(last.take_time_s * take_fps)), lag_s=float(lags[end]),
+            start_s=first.take_time_s, end_s=last.take_time_s, start_frame=int(round(first.take_time_s * take_fps)),
             segment=_segment_words(reference, first, last, consecutive=end == start + 1),
         ))
     return found

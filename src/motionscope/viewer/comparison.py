@@ -14,10 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from motionscope.comparison.findings import FINDING_DEG, Finding, episodes
+from motionscope.comparison.findings import FINDING_DEG, Finding
 from motionscope.comparison.parts import PARTS
 from motionscope.comparison.result import Comparison
-from motionscope.comparison.timing import TimingFinding
 from motionscope.errors import OptionError
 from motionscope.io.atomic import atomic_output
 from motionscope.io.jsontext import finite_or_none
@@ -29,9 +28,6 @@ from motionscope.viewer.payload import VERSION, packed, viewer_payload
 
 DIFFERENCE_STEP_DEG = 0.01
 """Differences travel as int16 hundredths of a degree."""
-POSE_SPAN_S = 0.5
-"""A pose finding whose part is not above ``FINDING_DEG`` around it (a spread-adjusted one)
-loops this long either side of its moment."""
 
 
 def take_frames(comparison: Comparison, take: Motion) -> np.ndarray:
@@ -67,24 +63,11 @@ def part_bones(motion: Motion) -> dict[str, list[int]]:
     return found
 
 
-def finding_span(comparison: Comparison, finding: Finding, own: np.ndarray, pair: int) -> list[int]:
-    """``[first, last]`` take frames a finding loops: a timing finding's span; a pose finding's
-    run of pairs where its part differs by more than ``FINDING_DEG`` (``POSE_SPAN_S`` either
-    side of its moment when there is none), at least two frames."""
-    last_frame = int(own[-1])
-    if isinstance(finding, TimingFinding):
-        first, last = int(finding.frame), int(finding.end_frame)
-    else:
-        run = [(a, b) for a, b in episodes(comparison.differences_deg.get(finding.part, np.zeros(0)), FINDING_DEG) if a <= pair < b]
-        if run:
-            first, last = int(own[run[0][0]]), int(own[run[0][1] - 1])
-        else:
-            half = int(round(POSE_SPAN_S * comparison.take_fps))
-            first, last = finding.frame - half, finding.frame + half
-    first, last = max(0, min(first, finding.frame)), min(last_frame, max(last, finding.frame))
-    if last <= first:
-        first, last = max(0, first - 1), min(last_frame, last + 1)
-    return [first, last]
+def finding_span(finding: Finding) -> list[int]:
+    """``[first, last]`` take frames a finding loops: its episode (``start_frame`` to
+    ``end_frame``), or its own frame for a finding made without one."""
+    first = finding.frame if finding.start_frame is None else finding.start_frame
+    return [first, finding.frame if finding.end_frame is None else finding.end_frame]
 
 
 def figure_payload(motion: Motion, name: str, height_m: float) -> dict:
@@ -104,7 +87,7 @@ def comparison_payload(comparison: Comparison, names: tuple[str, str] | None = N
     each the middle of the pairs holding the frame); ``differences_deg`` reported part -> ``(M,)`` its
     difference at each take frame (int16 hundredths); ``finding_deg``; ``part_bones`` part ->
     the take's bones to colour; ``findings`` (``Finding.as_dict()`` in compare's order, with
-    ``span`` ``[first, last]`` take frames and ``end_frame`` for timing ones); ``keyframes``
+    ``span`` ``[first, last]`` take frames: ``finding_span``); ``keyframes``
     (``KeyframeMatch.as_dict()``); ``parts``, ``left_out``, ``score``, ``distance``,
     ``tempo_ratio``, ``mirror``, ``references``.
     """
@@ -114,13 +97,7 @@ def comparison_payload(comparison: Comparison, names: tuple[str, str] | None = N
     names = names or (_name(reference, "reference"), _name(take, "take"))
     own = take_frames(comparison, take)
     pair_at_take = middle_pairs(own, take.n_frames)
-    findings = []
-    for finding in comparison.findings:
-        entry = finding.as_dict()
-        entry["span"] = finding_span(comparison, finding, own, int(pair_at_take[finding.frame]))
-        if isinstance(finding, TimingFinding):
-            entry["end_frame"] = int(finding.end_frame)
-        findings.append(entry)
+    findings = [{**finding.as_dict(), "span": finding_span(finding)} for finding in comparison.findings]
     return {
         "version": VERSION,
         "name": f"{names[1]} against {names[0]}",

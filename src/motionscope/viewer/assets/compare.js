@@ -4,7 +4,7 @@
 // that differ coloured on the learner; the timeline and heat strip in the learner's time; the
 // findings to click; and window.motionscope for scripts and tests.
 // provides: data, reference, learner, alignment, differences, COMPARE_MARGIN, colours, overlay,
-//   ownTime, figures, takeAt, referenceAt, players, shown, leadSide, clampFrame, across,
+//   ownTime, figures, takeAt, referenceAt, players, shown, loopAsked, leadSide, clampFrame, across,
 //   framesShown, seekSide, setLoop, loopShown, play, pause, learnerClock, keyframeFrom, setOwnTime,
 //   setOverlay, scaledFrontal, frontal, camera, timeline, heat, selected, boneColoursAt, clockText,
 //   render, showFinding, fillHeader, wire
@@ -28,6 +28,7 @@ const takeAt = (r) => alignment.take_at_reference[r];
 const referenceAt = (k) => alignment.reference_at_take[k];
 const players = { reference: new Player(reference, () => render()), take: new Player(learner, () => render()) };
 let shown = "take";  // the side whose player holds the frame shown; the other side follows it
+let loopAsked = null;  // {loop, span}: the leading clock's loop as set, and the learner's span it was set for
 const leadSide = () => (ownTime ? "take" : "reference");
 const clampFrame = (side, frame) => Math.max(0, Math.min(players[side].take.frames - 1, Math.round(Number(frame))));
 
@@ -55,15 +56,19 @@ function seekSide(side, frame) {
 /** Loop the learner's frames span[0]..span[1] (the leading clock loops the aligned span), or none. */
 function setLoop(span) {
   const lead = leadSide();
+  loopAsked = null;
   if (span === null) { players[lead].setLoop(null); return; }
-  const [a, b] = span.map((f) => across("take", lead, clampFrame("take", f)));
+  const frames = span.map((f) => clampFrame("take", f)), [a, b] = frames.map((f) => across("take", lead, f));
   players[lead].setLoop([a, Math.max(b, a + 1)]);
+  loopAsked = { loop: players[lead].loop, span: frames };
 }
 
-/** The loop in the learner's frames, or null. */
+/** The loop in the learner's frames, or null: the span asked for while the leading clock loops
+ * what it was set to (the alignment's lookups there and back need not give the same frames). */
 function loopShown() {
   const lead = leadSide(), loop = players[lead].loop;
-  return loop ? loop.map((f) => across(lead, "take", f)) : null;
+  if (!loop) return null;
+  return loopAsked && loopAsked.loop === loop ? loopAsked.span : loop.map((f) => across(lead, "take", f));
 }
 
 function play() {
