@@ -13,9 +13,11 @@ the table ``#parts`` and the texts ``#take-name``, ``#reference-name``.
 
 from __future__ import annotations
 
+import base64
 import json
 import re
 import shutil
+import zlib
 from collections import defaultdict
 from pathlib import Path
 
@@ -23,9 +25,12 @@ import numpy as np
 import pytest
 
 import motionscope
+from motionscope.features.facing import face_front
+from motionscope.features.symmetry import frontal_plane
 from motionscope.injected import retimed
 from motionscope.view import write_comparison
 from motionscope.viewer import page
+from motionscope.viewer.payload import packed_positions
 from tests.command import motionscope as run_cli
 from tests.command import one_line_error
 from tests.test_compare import RAISE, with_bone_lowered
@@ -221,6 +226,41 @@ def test_the_payload_carries_the_alignment_and_the_differences_at_each_take_fram
     assert [f["text"] for f in payload["findings"]] == [f.sentence for f in lowered.findings]
     assert all(payload["part_bones"][name] for name in ("left forearm", "right upper arm", "left thigh"))
     assert "directions" not in payload["take"]  # the page draws no arrows
+
+
+def inflated_steps(entry: dict) -> np.ndarray:
+    """The int16 steps of a ``deflate-delta`` entry, read back as docs/compare-viewer.md says they
+    travel: each series' first value and differences modulo 2**16, low bytes then high, deflated."""
+    planes = np.frombuffer(zlib.decompress(base64.b64decode(entry["data"])), dtype=np.uint8)
+    low, high = planes[: planes.size // 2].astype(np.uint16), planes[planes.size // 2 :].astype(np.uint16)
+    differences = (low | (high << 8)).reshape(-1, entry["shape"][0])
+    steps = np.cumsum(differences, axis=1, dtype=np.uint16).view(np.int16)  # the sum wraps as the differences did
+    return steps.T.reshape(entry["shape"])
+
+
+def test_the_takes_travel_faced_at_one_height_and_deflated_without_loss(lowered, lowered_html):
+    payload = payload_of(lowered_html.read_text())
+    height_m = lowered.reference_motion.height_m
+    for side, motion in (("reference", lowered.reference_motion), ("take", lowered.take_motion)):
+        entry = payload[side]["positions"]
+        assert entry["encoding"] == "deflate-delta" and payload[side]["positions_faced"] is True
+        faced = face_front(motion).positions  # facing front, centred on the waist
+        expected = (faced - [0.0, 0.0, faced[..., 2].min()]) * (height_m / motion.height_m)  # on the floor, one height
+        got = np.asarray(entry["origin"]) + entry["step"] * inflated_steps(entry)
+        assert np.abs(got - expected).max() <= entry["step"] / 2 + 1e-9, side
+        assert payload[side]["height_m"] == height_m
+        frontal = payload[side]["frontal"]["right"]
+        assert frontal["encoding"] == "deflate-delta"
+        decoded = np.asarray(frontal["origin"]) + frontal["step"] * inflated_steps(frontal)
+        assert np.abs(decoded - frontal_plane(motion).right).max() <= frontal["step"] / 2 + 1e-9, side
+    # smaller than the steps themselves (2 bytes each, 4/3 in base64) by far
+    assert len(payload["take"]["positions"]["data"]) < 0.5 * lowered.take_motion.positions.size * 2 * 4 / 3
+    # a jump across the whole int16 range survives the differences' wrap
+    jump = np.zeros((4, 1, 3))
+    jump[1], jump[2] = 40.0, -40.0
+    entry = packed_positions(jump, deflated=True)
+    assert np.abs(entry["origin"] + entry["step"] * inflated_steps(entry) - jump).max() <= entry["step"] / 2 + 1e-9
+    assert np.ptp(inflated_steps(entry).astype(int)) > 2 * 32767 - 4  # a difference no int16 holds
 
 
 def test_the_lowered_forearm_is_coloured_on_the_learner(lowered, lowered_page):

@@ -18,7 +18,7 @@ function base64Bytes(text) {
  * DecompressionStream, which reads a Blob in memory, no request). */
 function inflated(payload) {
   const entries = [], visit = (value) => {
-    if (value === null || typeof value !== "object") return;
+    if (value === null || typeof value !== "object" || Array.isArray(value)) return;  // entries sit in objects only
     if (value.encoding === "deflate-delta") entries.push(value);
     else Object.values(value).forEach(visit);
   };
