@@ -44,7 +44,9 @@ def packed(values: np.ndarray, dtype: str, step: float | None = None, origin: np
     if dtype == "int16":
         if step is None:
             raise OptionError("packed: an int16 array needs its step")
-        origin = np.zeros(values.shape[-1]) if origin is None else np.asarray(origin, dtype=np.float64)
+        if origin is None:  # none: 0 for each of the last axis' values (a 1-D array: one 0 for all)
+            origin = np.zeros(values.shape[-1] if values.ndim > 1 else 1)
+        origin = np.asarray(origin, dtype=np.float64)
         steps = np.rint((values - origin) / step)
         data = np.clip(steps, -INT16_MAX, INT16_MAX).astype("<i2")
         entry.update(step=float(step), origin=origin.tolist())
