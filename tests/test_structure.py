@@ -86,7 +86,7 @@ def test_the_layers_are_one_way():
 
 LAYERS = [
     "errors", "kinematics", "skeleton", "channels", "roles", "motion", "canonical", "raw", "assemble",
-    "transform", "stick", "io", "features", "keyframes", "comparison", "figures", "viewer", "view", "summary",
+    "transform", "stick", "markers", "io", "features", "keyframes", "comparison", "figures", "viewer", "view", "summary",
     "demo", "synthetic", "injected", "cli", "",
 ]
 """The README's Layout line, bottom first ("" is the package itself)."""

@@ -29,6 +29,7 @@ from motionscope.errors import MotionscopeError, OptionError
 from motionscope.io import load, save
 from motionscope.io.asf_amc import SkeletonNeeded, default_asf
 from motionscope.io.atomic import protected_inputs
+from motionscope.io.compressed import format_suffix
 from motionscope.io.jsontext import json_text
 from motionscope.io.save import save_format
 from motionscope.io.table import write_table
@@ -45,7 +46,9 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
-MotionPath = Annotated[Path, typer.Argument(help="A motion file: .bvh, or .amc (with its .asf).")]
+MotionPath = Annotated[
+    Path, typer.Argument(help="A motion file: .bvh, .amc (with its .asf), or markers: .c3d, .trc, .tsv, .txt/.csv; any as .gz.")
+]
 SkeletonOption = Annotated[
     Path | None, typer.Option("--skeleton", help="The .asf skeleton of an .amc (default: the one beside it).")
 ]
@@ -57,6 +60,12 @@ UnitsOption = Annotated[
     str | None, typer.Option("--units", help="The source's length unit (cm, m, mm, in, asf) or metres per unit.")
 ]
 FpsOption = Annotated[float | None, typer.Option("--fps", help="Frames per second instead of the file's.")]
+MarkersOption = Annotated[
+    str | None,
+    typer.Option("--markers", metavar="NAME|FILE.toml", help="For marker files: the marker set (e.g. plug-in-gait) or a TOML "
+                 "file, instead of recognising it; for a headerless .txt/.csv table also its column order, e.g. "
+                 "--markers plug-in-gait --fps 100 --units mm (docs/markers.md)."),
+]
 
 
 def user_errors(command):
@@ -98,11 +107,12 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
 NO_LOAD_OPTIONS: Mapping[str, Any] = MappingProxyType({})
 """What a command's ``load_options`` default to; ``reads_motion`` always passes them."""
 
-LOAD_OPTIONS = {"skeleton": SkeletonOption, "roles": RolesOption, "up": UpOption, "units": UnitsOption, "fps": FpsOption}
+LOAD_OPTIONS = {"skeleton": SkeletonOption, "roles": RolesOption, "up": UpOption, "units": UnitsOption, "fps": FpsOption,
+                "markers": MarkersOption}
 
 
 def reads_motion(command):
-    """Give a command the options of ``load`` (``--skeleton --roles --up --units --fps``); it
+    """Give a command the options of ``load`` (``--skeleton --roles --up --units --fps --markers``); it
     receives them gathered as ``load_options``, for ``load(path, **load_options)``."""
     return _reading(command, {"": "path"})
 
@@ -155,9 +165,11 @@ def _reading(command, sides: Mapping[str, str]):
 
 def input_files(path: Path, load_options: dict) -> list[Path]:
     """The files a command reads, which no output may replace: the motion, its skeleton (an
-    AMC's ``.asf``, given or the one ``load`` finds) and the roles file."""
+    AMC's ``.asf``, given or the one ``load`` finds), the roles file and a marker set file."""
     files = [Path(path)] + [Path(load_options[name]) for name in ("skeleton", "roles") if load_options.get(name)]
-    if Path(path).suffix.lower() == ".amc" and not load_options.get("skeleton"):
+    if load_options.get("markers") and Path(load_options["markers"]).is_file():
+        files.append(Path(load_options["markers"]))
+    if format_suffix(path) == ".amc" and not load_options.get("skeleton"):
         with contextlib.suppress(MotionscopeError):  # no skeleton: load says so
             files.append(default_asf(path))
     return files
@@ -459,7 +471,7 @@ def compare(
 
     With --reference, the learner is aligned to REFERENCE and told only what lies beyond the references' own variation.
 
-    --skeleton --roles --up --units --fps read both takes; --reference-... and --take-... one only, over the plain ones.
+    --skeleton --roles --up --units --fps --markers read both takes; --reference-... and --take-... one only, over the plain ones.
 
     E.g. an instructor's BVH in cm with Y up and a learner's AMC: --reference-units cm --reference-up y --take-skeleton learner.asf
     """

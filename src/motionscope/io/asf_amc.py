@@ -30,6 +30,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, OptionError
+from motionscope.io.compressed import read_text
 from motionscope.motion import Decided
 from motionscope.raw import RawMotion, implausible_fps, shown
 from motionscope.skeleton import ROTATION_CHANNELS, Skeleton
@@ -95,9 +96,7 @@ class _Bone:
 
 
 def _lines(path: Path, what: str) -> list[str]:
-    if not path.is_file():
-        raise MotionFileNotFoundError(path, f"no such {what} file")
-    return path.read_text(encoding="utf-8-sig", errors="replace").splitlines()
+    return read_text(path, f"{what} ").splitlines()
 
 
 def read_asf(path: str | os.PathLike[str]) -> AsfSkeleton:

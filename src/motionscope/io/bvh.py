@@ -17,8 +17,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from motionscope.channels import local_rotations, local_translations
-from motionscope.errors import MotionFileNotFoundError, MotionFormatError
+from motionscope.errors import MotionFormatError
 from motionscope.io.atomic import atomic_output
+from motionscope.io.compressed import read_bytes
 from motionscope.motion import Decided
 from motionscope.raw import RawMotion, implausible_fps, shown
 from motionscope.skeleton import CHANNEL_NAMES, POSITION_CHANNELS, Skeleton
@@ -36,9 +37,7 @@ _WHITESPACE[[9, 10, 11, 12, 13, 32]] = True
 def read_bvh(path: str | os.PathLike[str]) -> RawMotion:
     """Read a BVH file as its skeleton and ``(F, C)`` channel values (source units, degrees)."""
     path = Path(path)
-    if not path.is_file():
-        raise MotionFileNotFoundError(path, "no such file")
-    data = _normalised(path.read_bytes())
+    data = _normalised(read_bytes(path))
     motion = _MOTION_LINE.search(data)
     if motion is None:
         lines = data.count(b"\n") + (not data.endswith(b"\n"))

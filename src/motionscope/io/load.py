@@ -12,10 +12,14 @@ from motionscope.assemble import assemble
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
 from motionscope.io.asf_amc import SkeletonNeeded, read_asf_amc
 from motionscope.io.bvh import read_bvh
+from motionscope.io.compressed import format_suffix
+from motionscope.io.marker_table import marker_layout, names_a_marker_set
+from motionscope.io.markers import MARKER_FORMATS, is_marker_table, read_markers
 from motionscope.motion import Motion
 from motionscope.raw import shown
 
-FORMATS = {".bvh": "BVH", ".amc": "ASF/AMC"}
+FORMATS = {".bvh": "BVH", ".amc": "ASF/AMC"} | MARKER_FORMATS
+"""Motion file suffixes (each also as ``.gz``: ``take.bvh.gz``, ``walk.c3d.gz``) -> the format's name."""
 
 
 def load(
@@ -26,11 +30,13 @@ def load(
     up: str | None = None,
     units: str | float | None = None,
     fps: float | None = None,
+    markers: str | os.PathLike[str] | None = None,
 ) -> Motion:
     """Read a motion file into the canonical frame (Z up, metres).
 
     Args:
-        path: a ``.bvh`` or ``.amc`` file.
+        path: a ``.bvh`` or ``.amc`` file, or a marker file: ``.c3d``, ``.trc``, ``.tsv``
+            (Qualisys), ``.txt``/``.csv`` (a plain table); any of them gzip-compressed (``.gz``).
         skeleton: the ``.asf`` for an AMC (default: the longest ``.asf`` beside it whose name
             starts the AMC's, else the only one there).
         roles: role -> joint name overrides, or a TOML/JSON file of them.
@@ -39,6 +45,9 @@ def load(
             metres per unit, instead of inferring it.
         fps: frames per second instead of the file's (AMC stores none: 120 by default);
             0.01 to 10,000.
+        markers: for a marker file, a marker set's name or TOML file instead of recognising the
+            set from the labels; for a plain table it is also the layout (``"plug-in-gait"``,
+            or a TOML file with ``markers = [...]``) that names the columns (docs/markers.md).
 
     Raises:
         MotionFileNotFoundError: the file (or its skeleton) does not exist.
@@ -51,7 +60,14 @@ def load(
         raise MotionFormatError(path, f"is a folder: expected a motion file in it ({_known()})")
     if not path.is_file():
         raise MotionFileNotFoundError(path, "no such file")
-    suffix = path.suffix.lower()
+    suffix = format_suffix(path)
+    if suffix in MARKER_FORMATS:
+        layout = marker_layout(markers, units=units, up=up, fps=fps) if is_marker_table(path) else None
+        recording = read_markers(path, layout=layout)
+        from motionscope.markers.body import motion_from_markers
+
+        body_set = markers if markers is not None and names_a_marker_set(markers) else None
+        return motion_from_markers(recording, markers=body_set, up=up, units=units, roles=_roles(roles), fps=fps)
     if suffix == ".bvh":
         raw = read_bvh(path)
     elif suffix == ".amc":
@@ -64,9 +80,12 @@ def load(
         )
     else:
         raise MotionFormatError(path, f"unknown file type '{shown(suffix)}': expected one of {_known()}")
-    if roles is not None and not isinstance(roles, Mapping):
-        roles = read_roles_file(roles)
-    return assemble(raw, up=up, units=units, roles=roles, fps=fps)
+    return assemble(raw, up=up, units=units, roles=_roles(roles), fps=fps)
+
+
+def _roles(roles: Mapping[str, str] | str | os.PathLike[str] | None) -> Mapping[str, str] | None:
+    """Role overrides as given, or read from their file."""
+    return read_roles_file(roles) if roles is not None and not isinstance(roles, Mapping) else roles
 
 
 def _known() -> str:
