@@ -294,7 +294,8 @@ def test_a_folder_is_named_as_a_folder_with_what_to_pass(data_dir):
     folder = data_dir / "bvh/cmu"
     with pytest.raises(MotionFormatError) as caught:
         motionscope.load(folder)
-    assert str(caught.value) == f"{folder}: is a folder: expected a motion file in it (.bvh (BVH), .amc (ASF/AMC))"
+    assert str(caught.value) == (f"{folder}: is a folder: expected a motion file in it (.bvh (BVH), .amc (ASF/AMC), "
+                                 ".c3d (C3D), .trc (TRC), .tsv (Qualisys TSV), .txt (marker table), .csv (marker table))")
     assert not isinstance(caught.value, FileNotFoundError)
 
 

@@ -13,6 +13,7 @@ read, and said in the notes. No up axis is taken from the file: ``POINT:X_SCREEN
 
 from __future__ import annotations
 
+import math
 import os
 import struct
 from pathlib import Path
@@ -26,6 +27,7 @@ from motionscope.io.marker_file import stated_rate, stated_units, zeros_as_gaps
 from motionscope.markers.recording import MarkerRecording
 
 BLOCK = 512
+MAX_DIMENSIONS = 7  # the C3D format's limit for a parameter's dimensions
 MAGIC = 0x50
 PROCESSORS = {84: "<", 85: "<", 86: ">"}  # Intel, DEC (little-endian words), MIPS/SGI (big-endian)
 _HEADER_WORDS = struct.Struct("HHHHH4sH")  # points, analog samples/frame, first, last, max gap, scale, data start
@@ -92,8 +94,8 @@ def _check_header(path: Path, plain: Path) -> None:
 
 def _check_parameters(path: Path, plain: Path) -> None:
     """Walk the parameter section record by record, as ezc3d will, and refuse one that does not
-    hold together (a record past the section's end, an unknown type, a dimension past 255
-    bytes): ezc3d trusts them, and a corrupt one can crash or hang it. Then POINT:USED must be
+    hold together (a record or its data past the next record, an unknown type, more than 7
+    dimensions): ezc3d trusts them, and a corrupt one can crash it. Then POINT:USED must be
     the header's point count."""
     with plain.open("rb") as file:
         header = file.read(BLOCK)
@@ -137,8 +139,8 @@ def _records(path: Path, section: bytes, order: str) -> dict[tuple[str, str], tu
             kind, dims = struct.unpack_from("bB", section, described)
             shape = section[described + 2:described + 2 + dims]
             data = described + 2 + dims
-            size = abs(kind) * int(np.prod(list(shape), dtype=np.int64))
-            if kind not in (-1, 1, 2, 4) or len(shape) != dims:
+            size = abs(kind) * math.prod(shape)
+            if kind not in (-1, 1, 2, 4) or dims > MAX_DIMENSIONS or len(shape) != dims:
                 raise _corrupt(path, at)
             found[(groups.get(number, ""), name)] = (kind, section[data:data + size])
             described = data + size

@@ -37,8 +37,9 @@ def stated_rate(path: str | os.PathLike[str], fps: float, where: str, *, line: i
 
 
 def zeros_as_gaps(positions: np.ndarray) -> np.ndarray:
-    """``(F, M, 3)`` positions with every point exactly (0, 0, 0) made NaN: how C3D and Qualisys
-    write a marker that was not seen."""
+    """``(F, M, 3)`` positions with every point exactly (0, 0, 0) made NaN: how C3D, Qualisys and
+    Vicon's exports (UI-PRMD's tables among them) write a marker that was not seen; no marker
+    seen lies exactly at the lab's origin."""
     positions = positions.copy()
     positions[(positions == 0).all(axis=-1)] = np.nan
     return positions

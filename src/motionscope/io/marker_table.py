@@ -6,7 +6,8 @@ name ends ``.gz``), with or without a header row. A header row names the markers
 ``LFHD_X, LFHD_Y, LFHD_Z`` (or ``LFHD X``, ``LFHD.x``, ``X_LFHD``, ...), after optional
 leading columns such as ``Frame`` and ``Time`` (a ``Time`` column in seconds gives the rate).
 Without a header, a ``MarkerLayout`` names them: its marker order, and the units, up axis and
-rate the file does not state. A blank cell is a gap (NaN); a zero is a coordinate.
+rate the file does not state. A blank cell, ``NaN``, or a point exactly (0, 0, 0) is a gap
+(NaN): Vicon's exports, UI-PRMD's among them, write a marker not seen as 0 0 0.
 
 Layouts: the built-in ``plug-in-gait`` (``LAYOUTS``: the 39 Vicon Plug-in Gait markers in
 UI-PRMD's order, mm, Z up, 100 Hz), or a TOML file::
@@ -33,6 +34,7 @@ import numpy as np
 from motionscope.canonical import parse_units, parse_up_axis
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, OptionError
 from motionscope.io.compressed import read_text
+from motionscope.io.marker_file import zeros_as_gaps
 from motionscope.io.text_table import numbered_lines, numeric_rows, split_cells
 from motionscope.markers.recording import MarkerRecording
 from motionscope.motion import Decided
@@ -195,7 +197,7 @@ def read_marker_table(path: str | os.PathLike[str], layout: MarkerLayout | None 
     units, metres = _units(layout)
     return MarkerRecording(
         labels=names,
-        positions=values[:, leading:].reshape(len(values), len(names), 3),
+        positions=zeros_as_gaps(values[:, leading:].reshape(len(values), len(names), 3)),
         fps=_rate(path, layout, None if times is None else values[:, times]),
         path=str(path),
         format="marker table",

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import io
 import os
+import warnings
 
 import numpy as np
 
@@ -36,6 +38,9 @@ def numeric_rows(
         MotionFormatError: a row with another number of cells, or a cell that is not a number
             (file, line, what was expected).
     """
+    quick = _read_whole(lines, delimiter, width)
+    if quick is not None:
+        return quick
     rows = [split_cells(line, delimiter) for _, line in lines]
     for (number, _), cells in zip(lines, rows):
         if len(cells) == width + 1 and not cells[-1].strip():
@@ -52,6 +57,19 @@ def numeric_rows(
                 path, f"cell {column + 1} is '{shown(cells[column].strip())}': expected a number or a blank", line=number
             ) from None
     return values
+
+
+def _read_whole(lines: list[tuple[int, str]], delimiter: str | None, width: int) -> np.ndarray | None:
+    """The rows read by numpy's C parser in one pass, or None when they are not all ``width``
+    numbers (a blank cell, a trailing delimiter, a bad row): then they are read cell by cell."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "input contained no data": the caller says what is wrong
+        try:
+            values = np.loadtxt(io.StringIO("\n".join(line for _, line in lines)), dtype=np.float64, delimiter=delimiter,
+                                comments=None, ndmin=2)
+        except ValueError:
+            return None
+    return values if values.shape == (len(lines), width) else None
 
 
 def _is_number(cell: str) -> bool:

@@ -12,7 +12,8 @@ The layout read::
 Line 3's values match line 2's keys (whitespace between them, however many tabs); the rate is
 ``DataRate`` (else ``CameraRate``), the unit ``Units``; the marker names are line 4's cells
 after ``Frame#`` and ``Time``. Each row is a frame: frame number, time, then X Y Z per marker;
-a blank cell is a gap (NaN). The Frame# and Time columns are not used: frames are taken in
+a blank cell (or ``NaN``, or a point exactly (0, 0, 0), as some exporters write a marker
+not seen) is a gap (NaN). The Frame# and Time columns are not used: frames are taken in
 order at the rate. TRC states no up axis: OpenSim's convention, Y up, is the default
 (``how="default"``), for the body to confirm or overrule.
 """
@@ -24,7 +25,7 @@ from pathlib import Path
 
 from motionscope.errors import MotionFormatError
 from motionscope.io.compressed import read_text
-from motionscope.io.marker_file import header_count, header_number, stated_rate, stated_units
+from motionscope.io.marker_file import header_count, header_number, stated_rate, stated_units, zeros_as_gaps
 from motionscope.io.text_table import numbered_lines, numeric_rows
 from motionscope.markers.recording import MarkerRecording
 from motionscope.motion import Decided
@@ -68,7 +69,7 @@ def read_trc(path: str | os.PathLike[str]) -> MarkerRecording:
     units, metres, unit_notes = stated_units(header.get("Units", ""), "Units")
     return MarkerRecording(
         labels=tuple(names),
-        positions=values[:, 2:].reshape(len(values), count, 3),
+        positions=zeros_as_gaps(values[:, 2:].reshape(len(values), count, 3)),
         fps=rate,
         path=str(path),
         format="trc",
