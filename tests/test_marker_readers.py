@@ -157,6 +157,20 @@ def test_a_c3d_parameter_of_too_many_dimensions_is_refused_before_ezc3d_crashes_
         read_c3d(copy)
 
 
+def test_a_c3d_parameter_turned_group_is_refused_before_ezc3d_crashes_on_it(data_dir, tmp_path):
+    """MODEL_PARAMS's group id made negative (found by mutation): the record now reads as a
+    group whose description ends long before the next record, and ezc3d ends the process with
+    a segmentation fault. Every writer makes records contiguous: one that is not is refused."""
+    data = bytearray((data_dir / "c3d/numediart/85_02.c3d").read_bytes())
+    at = data.index(b"MODEL_PARAMS", 512) - 1  # the group id, before the name
+    assert data[at] == 2
+    data[at] = 140  # -116 as int8
+    copy = tmp_path / "group.c3d"
+    copy.write_bytes(bytes(data))
+    with pytest.raises(MotionFormatError, match="corrupt parameters"):
+        read_c3d(copy)
+
+
 def test_c3d_without_ezc3d_says_how_to_install_it(data_dir, monkeypatch):
     monkeypatch.setitem(sys.modules, "ezc3d", None)  # import ezc3d now raises ImportError
     with pytest.raises(C3dSupportMissing, match=r'pip install "motionscope\[c3d\]"') as missing:
@@ -458,3 +472,13 @@ def test_ezc3d_temporary_is_removed_when_reading_fails(data_dir, tmp_path, monke
     with pytest.raises(MotionFormatError, match=r"Optotrak\.c3d\.gz: truncated: the header promises 1149 frames"):
         read_markers(packed)
     assert list((tmp_path / "tmp").iterdir()) == []
+
+
+def test_the_layout_file_documented_in_docs_reads_as_it_says(tmp_path):
+    text = (Path(__file__).resolve().parents[1] / "docs/markers.md").read_text(encoding="utf-8")
+    block = text.split("```toml\n", 1)[1].split("```", 1)[0]
+    layout_file = tmp_path / "documented.toml"
+    layout_file.write_text(block)
+    layout = marker_layout(layout_file)
+    assert layout.names == ("LFHD", "RFHD", "LBHD", "RBHD", "C7")
+    assert (layout.units, layout.up, layout.fps) == ("mm", "+Z", 100.0)

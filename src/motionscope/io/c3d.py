@@ -94,8 +94,9 @@ def _check_header(path: Path, plain: Path) -> None:
 
 def _check_parameters(path: Path, plain: Path) -> None:
     """Walk the parameter section record by record, as ezc3d will, and refuse one that does not
-    hold together (a record or its data past the next record, an unknown type, more than 7
-    dimensions): ezc3d trusts them, and a corrupt one can crash it. Then POINT:USED must be
+    hold together (each record, with its data and description, ending where the next begins, as
+    every writer makes them; a known type; at most 7 dimensions): ezc3d trusts them, and a
+    corrupt one can hang or crash it. Then POINT:USED must be
     the header's point count."""
     with plain.open("rb") as file:
         header = file.read(BLOCK)
@@ -144,7 +145,10 @@ def _records(path: Path, section: bytes, order: str) -> dict[tuple[str, str], tu
                 raise _corrupt(path, at)
             found[(groups.get(number, ""), name)] = (kind, section[data:data + size])
             described = data + size
-        if described + 1 > following or described + 1 + section[described] > following:
+        if described + 1 > following:
+            raise _corrupt(path, at)
+        end = described + 1 + section[described]
+        if end > following or (step and end != following):  # writers make records contiguous; ezc3d relies on it
             raise _corrupt(path, at)
         if number < 0:
             groups[-number] = name
