@@ -12,6 +12,7 @@ import struct
 import sys
 from pathlib import Path
 
+import ezc3d  # the test extra installs it, as the c3d extra does for users
 import numpy as np
 import pytest
 
@@ -21,8 +22,6 @@ from motionscope.io.marker_table import PLUG_IN_GAIT, marker_layout, names_a_mar
 from motionscope.io.markers import read_markers
 from motionscope.io.qualisys_tsv import read_qualisys_tsv
 from motionscope.io.trc import read_trc
-
-ezc3d = pytest.importorskip("ezc3d")
 
 C3D_FILES = ["ezc3d/Qualisys.c3d", "ezc3d/Vicon.c3d", "numediart/135_02.c3d", "numediart/85_02.c3d",
              "numediart/HDM_bd_05-01_01_120.c3d", "numediart/HDM_mm_01-02_03_120.c3d"]  # fmt: skip
@@ -482,3 +481,12 @@ def test_the_layout_file_documented_in_docs_reads_as_it_says(tmp_path):
     layout = marker_layout(layout_file)
     assert layout.names == ("LFHD", "RFHD", "LBHD", "RBHD", "C7")
     assert (layout.units, layout.up, layout.fps) == ("mm", "+Z", 100.0)
+
+
+def test_a_c3d_header_pointing_at_block_0_is_no_c3d(data_dir, tmp_path):
+    data = bytearray((data_dir / "c3d/numediart/85_02.c3d").read_bytes())
+    data[0] = 0  # the parameter section's block: 1-based, so 0 is nowhere
+    copy = tmp_path / "nowhere.c3d"
+    copy.write_bytes(bytes(data))
+    with pytest.raises(MotionFormatError, match=r"nowhere\.c3d: not a C3D file"):
+        read_c3d(copy)

@@ -54,8 +54,7 @@ def read_c3d(path: str | os.PathLike[str]) -> MarkerRecording:
         raise C3dSupportMissing('reading C3D needs ezc3d: pip install "motionscope[c3d]"') from None
     path = Path(path)
     with plain_file(path) as plain:
-        _check_header(path, plain)
-        _check_parameters(path, plain)
+        _check(path, plain)
         try:
             c3d = ezc3d.c3d(str(plain))
         except (RuntimeError, OSError, ValueError, IndexError, MemoryError) as error:  # ezc3d's own refusals
@@ -63,60 +62,47 @@ def read_c3d(path: str | os.PathLike[str]) -> MarkerRecording:
     return _recording(path, c3d)
 
 
-def _check_header(path: Path, plain: Path) -> None:
-    """Refuse a file that is no C3D, or whose point data is shorter than the header promises."""
+def _check(path: Path, plain: Path) -> None:
+    """Refuse, before ezc3d opens it, a file that is no C3D, whose point data is shorter than
+    its header promises, or whose parameter section does not hold together."""
     size = plain.stat().st_size
     with plain.open("rb") as file:
         header = file.read(BLOCK)
-        if len(header) < 24 or header[1] != MAGIC:
+        if len(header) < 24 or header[1] != MAGIC or header[0] == 0:
             raise MotionFormatError(path, f"not a C3D file: expected a 512-byte header whose second byte is {MAGIC}")
-        parameters = (header[0] - 1) * BLOCK
-        file.seek(parameters + 3)
-        processor = file.read(1)
-    if not processor or processor[0] not in PROCESSORS:
-        raise MotionFormatError(path, f"not a C3D file: no parameter section at byte {parameters} (block {header[0]})")
-    order = PROCESSORS[processor[0]]
+        file.seek((header[0] - 1) * BLOCK)
+        section = file.read(4)
+        if len(section) < 4 or section[3] not in PROCESSORS:
+            raise MotionFormatError(path, f"not a C3D file: no parameter section at byte {(header[0] - 1) * BLOCK:,} "
+                                    f"(block {header[0]})")
+        section += file.read(max(section[2], 1) * BLOCK - 4)
+    order = PROCESSORS[section[3]]
     points, analog, first, last, _, scale, start = struct.Struct(order + _HEADER_WORDS.format).unpack_from(header, 2)
     if points == 0:
         raise MotionFormatError(path, "has no 3D points (analog data only): expected labelled markers")
-    floats = _negative(scale, processor[0])
-    per_frame = (4 * points + analog) * (4 if floats else 2)
-    promised = last - first + 1
-    held = max(size - (start - 1) * BLOCK, 0) // per_frame
-    if promised > held:
+    per_frame = (4 * points + analog) * (4 if _negative(scale, section[3]) else 2)
+    promised, data = last - first + 1, max(size - (start - 1) * BLOCK, 0)
+    if promised > data // per_frame:
         raise MotionFormatError(
             path,
             f"truncated: the header promises {promised} frames ({first} to {last}) of {points} points, "
-            f"the file holds {held} ({size - (start - 1) * BLOCK:,} bytes of data from byte {(start - 1) * BLOCK:,}, "
+            f"the file holds {data // per_frame} ({data:,} bytes of data from byte {(start - 1) * BLOCK:,}, "
             f"{per_frame:,} per frame)",
         )
-
-
-def _check_parameters(path: Path, plain: Path) -> None:
-    """Walk the parameter section record by record, as ezc3d will, and refuse one that does not
-    hold together (each record, with its data and description, ending where the next begins, as
-    every writer makes them; a known type; at most 7 dimensions): ezc3d trusts them, and a
-    corrupt one can hang or crash it. Then POINT:USED must be
-    the header's point count."""
-    with plain.open("rb") as file:
-        header = file.read(BLOCK)
-        file.seek((header[0] - 1) * BLOCK)
-        start = file.read(4)
-        section = start + file.read(max(start[2] if len(start) == 4 else 0, 1) * BLOCK - 4)
-    order = PROCESSORS[section[3]]
-    records = _records(path, section, order)
-    used = records.get(("POINT", "USED"))
-    points = struct.unpack_from(order + "H", header, 2)[0]
+    used = _records(path, section, order).get(("POINT", "USED"))
     if used is None or used[0] != 2 or len(used[1]) < 2 or struct.unpack_from(order + "H", used[1])[0] != points:
         raise MotionFormatError(path, f"corrupt parameters: POINT:USED is not the header's {points} points")
 
 
 def _records(path: Path, section: bytes, order: str) -> dict[tuple[str, str], tuple[int, bytes]]:
-    """(group, parameter) -> (type, data bytes) for every parameter of the section.
+    """(group, parameter) -> (type, data bytes) for every parameter of the section, walked
+    record by record as ezc3d will; a record that does not hold together is refused, since
+    ezc3d trusts them and a corrupt one can hang or crash it.
 
     A record: name length and group id (int8 each; a negative id is a group), the name, the
     offset to the next record (int16, 0 for the last), then for a parameter its type (-1 char,
-    1 byte, 2 int16, 4 float), dimensions and data; then a description (length, text).
+    1 byte, 2 int16, 4 float), dimensions (at most 7) and data; then a description (length,
+    text). Every writer makes the records contiguous: each ends where the next begins.
     """
     groups: dict[int, str] = {}
     found: dict[tuple[str, str], tuple[int, bytes]] = {}
