@@ -364,9 +364,16 @@ def test_a_bad_layout_file_is_an_option_error(tmp_path, text, complaint):
         marker_layout(layout_file)
 
 
-def test_an_unknown_layout_name_is_an_option_error():
-    with pytest.raises(OptionError, match="marker layout 'pig' is neither one of plug-in-gait nor a .toml file"):
-        marker_layout("pig")
+def test_a_marker_set_name_that_is_no_layout_names_no_columns(data_dir, tmp_path):
+    """``--markers qualisys-isb`` names the body's marker set: for a table whose header names
+    the markers it is no error, for a headerless one it says which layouts there are."""
+    with pytest.raises(MotionFormatError, match=r"no layout names them \(marker set 'qualisys-isb', which is no layout; "
+                       r"built in: plug-in-gait\): give the marker order"):
+        read_marker_table(data_dir / UI_PRMD, marker_layout("qualisys-isb"))
+    table = tmp_path / "named.csv"
+    table.write_text("Time,A_X,A_Y,A_Z\n0,1,2,3\n0.01,1,2,4\n")
+    recording = read_marker_table(table, marker_layout("qualisys-isb"))
+    assert recording.labels == ("A",) and recording.fps.value == pytest.approx(100)
 
 
 def test_a_table_with_a_header_row_names_its_markers_and_its_time_gives_the_rate(data_dir, tmp_path):

@@ -73,7 +73,7 @@ class MarkerLayout:
     units: str | float | None = None
     up: str | None = None
     fps: float | None = None
-    source: str = "no layout"
+    source: str = "none given"
 
 
 LAYOUTS = {
@@ -91,9 +91,11 @@ def marker_layout(
 ) -> MarkerLayout | None:
     """The layout that ``--markers`` (a built-in layout's name or a TOML file) and ``--units``,
     ``--up``, ``--fps`` give, the options over the layout's; None when nothing is given.
+    Another name is a marker set's (for a table whose header names the markers): it gives no
+    column order.
 
     Raises:
-        OptionError: ``markers`` is neither a built-in layout nor a TOML file; a bad TOML file.
+        OptionError: a bad TOML file.
     """
     if markers is None:
         base = MarkerLayout()
@@ -102,7 +104,7 @@ def marker_layout(
     elif Path(markers).suffix.lower() == ".toml" or Path(markers).is_file():
         base = read_layout(markers)
     else:
-        raise OptionError(f"marker layout '{shown(str(markers))}' is neither one of {', '.join(LAYOUTS)} nor a .toml file")
+        base = MarkerLayout(source=f"marker set '{shown(str(markers))}', which is no layout")
     given = [name for name, value in (("units", units), ("up", up), ("fps", fps)) if value is not None]
     if markers is None and not given:
         return None
@@ -212,7 +214,8 @@ def _named_by_layout(path: Path, layout: MarkerLayout) -> tuple[str, ...]:
     if layout.names is None:
         raise MotionFormatError(
             path,
-            "has no header row naming the markers, and no layout was given: give the marker order, e.g. "
+            f"has no header row naming the markers, and no layout names them ({layout.source}; built in: "
+            f"{', '.join(LAYOUTS)}): give the marker order, e.g. "
             "--markers plug-in-gait --fps 100 --units mm (load(..., markers='plug-in-gait')), or a TOML file "
             "with markers = [...] (docs/markers.md, 'Reading marker files')",
             line=1,
