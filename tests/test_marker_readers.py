@@ -497,3 +497,14 @@ def test_a_c3d_header_pointing_at_block_0_is_no_c3d(data_dir, tmp_path):
     copy.write_bytes(bytes(data))
     with pytest.raises(MotionFormatError, match=r"nowhere\.c3d: not a C3D file"):
         read_c3d(copy)
+
+
+def test_an_infinite_coordinate_is_refused_with_its_line(data_dir, tmp_path):
+    lines = gzip.decompress((data_dir / UI_PRMD).read_bytes()).decode().splitlines()
+    cells = lines[3].split(",")
+    cells[9] = "1e999"  # overflows to inf: no coordinate
+    lines[3] = ",".join(cells)
+    table = tmp_path / "far.txt"
+    table.write_text("\n".join(lines) + "\n")
+    with pytest.raises(MotionFormatError, match=r"far\.txt line 4: cell 10 is inf: expected a finite number or a blank"):
+        read_markers(table, layout=marker_layout("plug-in-gait"))

@@ -162,6 +162,10 @@ def _recording(path: Path, c3d: Any) -> MarkerRecording:
     positions = np.asarray(data[:3], dtype=np.float64).transpose(2, 1, 0)
     positions[np.asarray(residuals[0]).T < 0] = np.nan
     positions = zeros_as_gaps(positions)
+    infinite = np.argwhere(np.isinf(positions))
+    if len(infinite):
+        frame, marker, _ = infinite[0]
+        raise MotionFormatError(path, f"point {marker + 1} is not finite: expected coordinates or a gap", frame=int(frame))
     labels, notes = _labels(point, positions.shape[1])
     rate = float(_first(point, "RATE", c3d["header"]["points"]["frame_rate"]))
     units, metres, unit_notes = stated_units(str(_first(point, "UNITS", "")), "POINT:UNITS")

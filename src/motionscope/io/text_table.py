@@ -25,7 +25,8 @@ def numeric_rows(
     expected: str,
 ) -> np.ndarray:
     """``(len(lines), width)`` float64 from rows of ``width`` cells each; a blank cell is NaN, and
-    one more blank cell at the end of a row (a trailing delimiter) is ignored.
+    one more blank cell at the end of a row (a trailing delimiter) is ignored; an infinite value
+    (``inf``, ``1e999``) is refused.
 
     Args:
         path: the file, for errors.
@@ -36,11 +37,22 @@ def numeric_rows(
 
     Raises:
         MotionFormatError: a row with another number of cells, or a cell that is not a number
-            (file, line, what was expected).
+            (file, line, what was expected), or an infinite one.
     """
-    quick = _read_whole(lines, delimiter, width)
-    if quick is not None:
-        return quick
+    values = _read_whole(lines, delimiter, width)
+    if values is None:
+        values = _read_cells(path, lines, delimiter, width, expected)
+    infinite = np.argwhere(np.isinf(values))
+    if len(infinite):
+        row, column = infinite[0]
+        raise MotionFormatError(path, f"cell {column + 1} is {values[row, column]}: expected a finite number or a blank",
+                                line=lines[row][0])
+    return values
+
+
+def _read_cells(path: str | os.PathLike[str], lines: list[tuple[int, str]], delimiter: str | None, width: int,
+                expected: str) -> np.ndarray:
+    """The rows read cell by cell (blank cells, a trailing delimiter), the first bad one named."""
     rows = [split_cells(line, delimiter) for _, line in lines]
     for (number, _), cells in zip(lines, rows):
         if len(cells) == width + 1 and not cells[-1].strip():
