@@ -508,3 +508,45 @@ def test_an_infinite_coordinate_is_refused_with_its_line(data_dir, tmp_path):
     table.write_text("\n".join(lines) + "\n")
     with pytest.raises(MotionFormatError, match=r"far\.txt line 4: cell 10 is inf: expected a finite number or a blank"):
         read_markers(table, layout=marker_layout("plug-in-gait"))
+
+
+MUTATED = 60  # mutated copies per format; scripts in /tmp found the C3D faults above with a few hundred
+
+
+def mutated(data: bytes, rng: np.random.Generator, header_end: int) -> bytes:
+    """``data`` with one mutation: bytes flipped (in the first ``header_end`` bytes, where a
+    C3D's header and parameters are), a cut, an inserted token, a line deleted or repeated."""
+    kind = rng.integers(5)
+    copy = bytearray(data)
+    if kind == 0:
+        for at in rng.integers(0, min(header_end, len(copy)), size=rng.choice([1, 3, 10])):
+            copy[at] = int(rng.integers(256))
+        return bytes(copy)
+    if kind == 1:
+        return bytes(copy[: int(rng.integers(len(copy)))])
+    if kind == 2:
+        at = int(rng.integers(len(copy)))
+        return bytes(copy[:at]) + [b"\t", b",", b"nan", b"1e999", b"\n", b"-", b"\x00"][int(rng.integers(7))] + bytes(copy[at:])
+    lines = bytes(copy).split(b"\n")
+    at = int(rng.integers(len(lines)))
+    lines[at:at + 1] = [] if kind == 3 else [lines[at], lines[at]]
+    return b"\n".join(lines)
+
+
+@pytest.mark.parametrize("name", FORMAT_FILES)
+def test_a_mutated_marker_file_reads_or_is_one_clear_error(data_dir, tmp_path, name):
+    data = (data_dir / name).read_bytes()
+    if name.endswith(".gz"):
+        data = gzip.decompress(data)
+    header_end = 512 * 18 if name.endswith(".c3d") else 2000
+    rng = np.random.default_rng(12)
+    copy = tmp_path / Path(name).name.removesuffix(".gz")
+    for _ in range(MUTATED):
+        copy.write_bytes(mutated(data, rng, header_end))
+        try:
+            recording = read_markers(copy, layout=marker_layout("plug-in-gait") if name == UI_PRMD else None)
+        except MotionFormatError as error:
+            assert str(error).startswith(str(copy)) and "\n" not in str(error)
+            continue
+        assert recording.positions.shape == (recording.n_frames, len(recording.labels), 3)
+        assert_gaps_only_where_missing(recording)

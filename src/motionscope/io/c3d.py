@@ -23,7 +23,7 @@ import numpy as np
 
 from motionscope.errors import MotionFormatError, MotionscopeError
 from motionscope.io.compressed import plain_file
-from motionscope.io.marker_file import stated_rate, stated_units, zeros_as_gaps
+from motionscope.io.marker_file import stated_rate, stated_units, with_gaps
 from motionscope.markers.recording import MarkerRecording
 
 BLOCK = 512
@@ -161,7 +161,7 @@ def _recording(path: Path, c3d: Any) -> MarkerRecording:
     residuals = c3d["data"]["meta_points"]["residuals"]  # (1, M, F)
     positions = np.asarray(data[:3], dtype=np.float64).transpose(2, 1, 0)
     positions[np.asarray(residuals[0]).T < 0] = np.nan
-    positions = zeros_as_gaps(positions)
+    positions = with_gaps(positions)
     infinite = np.argwhere(np.isinf(positions))
     if len(infinite):
         frame, marker, _ = infinite[0]

@@ -1,5 +1,5 @@
 """What every marker reader shares: the unit and rate a file states, as decided facts, and the
-gap rule of the formats that write a missing marker as the point (0, 0, 0)."""
+gap rule: a point written (0, 0, 0) or with a coordinate missing is a gap, all three NaN."""
 
 from __future__ import annotations
 
@@ -36,12 +36,13 @@ def stated_rate(path: str | os.PathLike[str], fps: float, where: str, *, line: i
     return Decided(float(fps), "read", f"{where} {fps:g}")
 
 
-def zeros_as_gaps(positions: np.ndarray) -> np.ndarray:
-    """``(F, M, 3)`` positions with every point exactly (0, 0, 0) made NaN: how C3D, Qualisys and
-    Vicon's exports (UI-PRMD's tables among them) write a marker that was not seen; no marker
-    seen lies exactly at the lab's origin."""
+def with_gaps(positions: np.ndarray) -> np.ndarray:
+    """``(F, M, 3)`` positions with every gap made a whole NaN point: a point exactly (0, 0, 0),
+    which is how C3D, Qualisys and Vicon's exports (UI-PRMD's tables among them) write a marker
+    not seen (no marker seen lies exactly at the lab's origin), and a point with any coordinate
+    NaN (a blank cell, a ``NaN``): a point is seen whole or not at all."""
     positions = positions.copy()
-    positions[(positions == 0).all(axis=-1)] = np.nan
+    positions[(positions == 0).all(axis=-1) | np.isnan(positions).any(axis=-1)] = np.nan
     return positions
 
 

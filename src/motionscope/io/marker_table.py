@@ -34,7 +34,7 @@ import numpy as np
 from motionscope.canonical import parse_units, parse_up_axis
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, OptionError
 from motionscope.io.compressed import read_text
-from motionscope.io.marker_file import zeros_as_gaps
+from motionscope.io.marker_file import with_gaps
 from motionscope.io.text_table import numbered_lines, numeric_rows, split_cells
 from motionscope.markers.recording import MarkerRecording
 from motionscope.motion import Decided
@@ -199,7 +199,7 @@ def read_marker_table(path: str | os.PathLike[str], layout: MarkerLayout | None 
     units, metres = _units(layout)
     return MarkerRecording(
         labels=names,
-        positions=zeros_as_gaps(values[:, leading:].reshape(len(values), len(names), 3)),
+        positions=with_gaps(values[:, leading:].reshape(len(values), len(names), 3)),
         fps=_rate(path, layout, None if times is None else values[:, times]),
         path=str(path),
         format="marker table",

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from motionscope.errors import MotionFormatError
 from motionscope.io.compressed import read_text
-from motionscope.io.marker_file import header_count, header_number, stated_rate, zeros_as_gaps
+from motionscope.io.marker_file import header_count, header_number, stated_rate, with_gaps
 from motionscope.io.text_table import numbered_lines, numeric_rows
 from motionscope.markers.recording import MarkerRecording
 from motionscope.motion import Decided
@@ -71,7 +71,7 @@ def read_qualisys_tsv(path: str | os.PathLike[str]) -> MarkerRecording:
         notes.append(f"{analog} analog channels ignored")
     return MarkerRecording(
         labels=tuple(names),
-        positions=zeros_as_gaps(values[:, leading:].reshape(len(values), count, 3)),
+        positions=with_gaps(values[:, leading:].reshape(len(values), count, 3)),
         fps=rate,
         path=str(path),
         format="qualisys tsv",

@@ -25,7 +25,7 @@ from pathlib import Path
 
 from motionscope.errors import MotionFormatError
 from motionscope.io.compressed import read_text
-from motionscope.io.marker_file import header_count, header_number, stated_rate, stated_units, zeros_as_gaps
+from motionscope.io.marker_file import header_count, header_number, stated_rate, stated_units, with_gaps
 from motionscope.io.text_table import numbered_lines, numeric_rows
 from motionscope.markers.recording import MarkerRecording
 from motionscope.motion import Decided
@@ -69,7 +69,7 @@ def read_trc(path: str | os.PathLike[str]) -> MarkerRecording:
     units, metres, unit_notes = stated_units(header.get("Units", ""), "Units")
     return MarkerRecording(
         labels=tuple(names),
-        positions=zeros_as_gaps(values[:, 2:].reshape(len(values), count, 3)),
+        positions=with_gaps(values[:, 2:].reshape(len(values), count, 3)),
         fps=rate,
         path=str(path),
         format="trc",
