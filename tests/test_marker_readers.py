@@ -482,7 +482,8 @@ def test_ezc3d_temporary_is_removed_when_reading_fails(data_dir, tmp_path, monke
 
 def test_the_layout_file_documented_in_docs_reads_as_it_says(tmp_path):
     text = (Path(__file__).resolve().parents[1] / "docs/markers.md").read_text(encoding="utf-8")
-    block = text.split("```toml\n", 1)[1].split("```", 1)[0]
+    blocks = [part.split("```", 1)[0] for part in text.split("```toml\n")[1:]]
+    block = next(b for b in blocks if b.startswith("markers = ["))  # the layout's, among the marker sets'
     layout_file = tmp_path / "documented.toml"
     layout_file.write_text(block)
     layout = marker_layout(layout_file)
