@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -31,16 +30,16 @@ from pathlib import Path
 import numpy as np
 from results import REPO, commit, markdown_table, write_section
 
-sys.path.insert(0, str(REPO))
-# The coordinator replaces these by motionscope.io's readers at merge.
-from tests.marker_recordings import c3d_recording, ui_prmd_recording  # noqa: E402
-
-import motionscope  # noqa: E402
-from motionscope.markers.body import motion_from_markers  # noqa: E402
-from motionscope.markers.recording import MarkerRecording  # noqa: E402
-from motionscope.markers.sets import base_label  # noqa: E402
+import motionscope
+from motionscope.io.marker_table import LAYOUTS
+from motionscope.io.markers import read_markers
+from motionscope.markers.body import motion_from_markers
+from motionscope.markers.recording import MarkerRecording
+from motionscope.markers.sets import base_label
 
 DATA = Path(os.environ.get("MOTIONSCOPE_DATA", REPO.parent / "shared" / "data"))
+PLUG_IN_GAIT = LAYOUTS["plug-in-gait"]
+"""UI-PRMD's layout (its README): the order of its 39 markers, mm, Z up, 100 Hz."""
 BONES = {  # bone: (joint roles of the derived body, markers of the stick figure; {s} = L or R, {h} = the hip marker)
     "thigh": (("hip", "knee"), ("{s}{h}", "{s}KNE")),
     "shank": (("knee", "ankle"), ("{s}KNE", "{s}ANK")),
@@ -91,19 +90,19 @@ def segment_lengths(every: int) -> tuple[list[str], dict[str, dict[str, tuple[fl
     takes: dict[str, dict[str, tuple[float, float, float]]] = {}
     with tempfile.TemporaryDirectory() as folder:
         for path in sorted((DATA / "c3d/numediart").glob("*.c3d")):
-            takes[path.name] = spreads(c3d_recording(path), Path(folder))
+            takes[path.name] = spreads(read_markers(path), Path(folder))
         prmd = sorted((DATA / "ui-prmd/vicon").glob("*/*.txt.gz"))[::every]
         pooled: dict[str, list[tuple[float, float, float]]] = {bone: [] for bone in BONES}
         for path in prmd:
-            for bone, spread in spreads(ui_prmd_recording(path), Path(folder)).items():
+            for bone, spread in spreads(read_markers(path, layout=PLUG_IN_GAIT), Path(folder)).items():
                 pooled[bone].append(spread)
     takes[f"UI-PRMD, {len(prmd)} takes (mean)"] = {bone: tuple(np.mean(values, axis=0)) for bone, values in pooled.items()}
     return [p.name for p in prmd], takes
 
 
 def speed(runs: int) -> dict[str, float]:
-    path = max((DATA / "c3d/numediart").glob("*.c3d"), key=lambda p: c3d_recording(p).n_frames)
-    recording = c3d_recording(path)
+    path = max((DATA / "c3d/numediart").glob("*.c3d"), key=lambda p: read_markers(p).n_frames)
+    recording = read_markers(path)
     derive = []
     for _ in range(runs):
         start = time.perf_counter()

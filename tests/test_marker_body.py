@@ -3,6 +3,7 @@ marker sets, and every recording of the data folder."""
 
 from __future__ import annotations
 
+import os
 from dataclasses import replace
 
 import numpy as np
@@ -15,6 +16,8 @@ from motionscope.comparison.run import compare
 from motionscope.errors import MissingFramesError, MotionFormatError, OptionError
 from motionscope.features import directions
 from motionscope.features.table import feature_table
+from motionscope.io.marker_table import LAYOUTS
+from motionscope.io.markers import read_markers
 from motionscope.keyframes import METHODS, extract_keyframes
 from motionscope.markers.body import motion_from_markers
 from motionscope.markers.centres import ACROMION_DROP
@@ -25,10 +28,15 @@ from motionscope.motion import Decided
 from motionscope.raw import RawMotion
 from motionscope.roles import REQUIRED_ROLES
 from motionscope.summary import motion_info
-from tests.marker_recordings import c3d_recording, qualisys_tsv_recording, ui_prmd_recording
 
 CMU_BVH = "bvh/cmu/01_01.bvh"
 FRAMES = 600
+PLUG_IN_GAIT = LAYOUTS["plug-in-gait"]
+"""UI-PRMD's layout (its README): the order of its 39 markers, mm, Z up, 100 Hz."""
+
+
+def read_prmd(path: os.PathLike[str]) -> MarkerRecording:
+    return read_markers(path, layout=PLUG_IN_GAIT)
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -173,16 +181,16 @@ def test_noisy_markers_move_the_joint_centres_by_about_the_noise(cmu, medial_set
 
 
 RECORDINGS = [
-    ("c3d/numediart/85_02.c3d", c3d_recording, "plug-in-gait-cmu"),
-    ("c3d/numediart/135_02.c3d", c3d_recording, "plug-in-gait-cmu"),
-    ("c3d/numediart/HDM_bd_05-01_01_120.c3d", c3d_recording, "plug-in-gait-cmu"),
-    ("c3d/numediart/HDM_mm_01-02_03_120.c3d", c3d_recording, "plug-in-gait-cmu"),
-    ("c3d/ezc3d/Qualisys.c3d", c3d_recording, "qualisys-isb"),
-    ("tsv/qualisys/man_heaven_six.tsv", qualisys_tsv_recording, "jyvaskyla"),
-    ("ui-prmd/vicon/correct/m01_s01_e01_positions.txt.gz", ui_prmd_recording, "plug-in-gait"),
-    ("ui-prmd/vicon/incorrect/m07_s03_e01_positions_inc.txt.gz", ui_prmd_recording, "plug-in-gait"),
-    ("ui-prmd/vicon/correct/m10_s05_e03_positions.txt.gz", ui_prmd_recording, "plug-in-gait"),
-    ("ui-prmd/vicon/correct/m02_s05_e01_positions.txt.gz", ui_prmd_recording, "plug-in-gait"),  # STRN never present
+    ("c3d/numediart/85_02.c3d", read_markers, "plug-in-gait-cmu"),
+    ("c3d/numediart/135_02.c3d", read_markers, "plug-in-gait-cmu"),
+    ("c3d/numediart/HDM_bd_05-01_01_120.c3d", read_markers, "plug-in-gait-cmu"),
+    ("c3d/numediart/HDM_mm_01-02_03_120.c3d", read_markers, "plug-in-gait-cmu"),
+    ("c3d/ezc3d/Qualisys.c3d", read_markers, "qualisys-isb"),
+    ("tsv/qualisys/man_heaven_six.tsv", read_markers, "jyvaskyla"),
+    ("ui-prmd/vicon/correct/m01_s01_e01_positions.txt.gz", read_prmd, "plug-in-gait"),
+    ("ui-prmd/vicon/incorrect/m07_s03_e01_positions_inc.txt.gz", read_prmd, "plug-in-gait"),
+    ("ui-prmd/vicon/correct/m10_s05_e03_positions.txt.gz", read_prmd, "plug-in-gait"),
+    ("ui-prmd/vicon/correct/m02_s05_e01_positions.txt.gz", read_prmd, "plug-in-gait"),  # STRN never present
 ]
 
 
@@ -204,7 +212,7 @@ def test_every_marker_recording_gives_a_body_with_roles_height_and_only_reported
 def test_a_pelvis_marker_lost_at_the_start_is_rebuilt_from_the_other_three(data_dir):
     """UI-PRMD writes a lost marker as (0, 0, 0): m07_s03_e01_inc's RASI for frames 0-21,
     rebuilt from LASI, LPSI and RPSI (the pelvis is rigid)."""
-    motion = motion_from_markers(ui_prmd_recording(data_dir / RECORDINGS[7][0]))
+    motion = motion_from_markers(read_prmd(data_dir / RECORDINGS[7][0]))
     info = motion.source.markers
     assert ("RASI", 0, 21) in info.filled and not info.missing and not motion.missing_frames.any()
     assert "RASI: 22 frames rebuilt from its rigid group" in info.notes
@@ -214,7 +222,7 @@ def test_a_pelvis_marker_lost_at_the_start_is_rebuilt_from_the_other_three(data_
 
 def test_two_pelvis_markers_lost_at_the_start_leave_the_body_missing_there_and_say_so(data_dir):
     """m10_s03_e01 lacks LASI and RASI in frames 0-9: two of four cannot place the pelvis."""
-    motion = motion_from_markers(ui_prmd_recording(data_dir / "ui-prmd/vicon/correct/m10_s03_e01_positions.txt.gz"))
+    motion = motion_from_markers(read_prmd(data_dir / "ui-prmd/vicon/correct/m10_s03_e01_positions.txt.gz"))
     assert motion.source.markers.missing == (("LASI", 0, 9), ("RASI", 0, 9))
     assert np.flatnonzero(motion.missing_frames).tolist() == list(range(10))
     assert np.isnan(motion.position("waist")[:10]).all() and np.isfinite(motion.positions[10:]).all()
@@ -238,7 +246,7 @@ def test_a_marker_rebuilt_from_its_rigid_group_lies_near_where_it_was(walk, grou
 
 @pytest.fixture(scope="module")
 def walk(data_dir) -> MarkerRecording:
-    return c3d_recording(data_dir / "c3d/numediart/85_02.c3d")
+    return read_markers(data_dir / "c3d/numediart/85_02.c3d")
 
 
 def _with_gap(recording: MarkerRecording, marker: str, first: int, last: int) -> MarkerRecording:
@@ -327,7 +335,7 @@ def test_a_given_marker_set_the_labels_do_not_fit_says_what_is_missing(walk):
 
 
 def test_a_body_from_markers_compares_with_itself_at_100_and_has_its_features(data_dir):
-    motion = motion_from_markers(ui_prmd_recording(data_dir / "ui-prmd/vicon/correct/m07_s01_e01_positions.txt.gz"))
+    motion = motion_from_markers(read_prmd(data_dir / "ui-prmd/vicon/correct/m07_s01_e01_positions.txt.gz"))
     assert compare(motion, motion).score == pytest.approx(100.0)
     raised = directions.hand_direction(motion, "right")[:, 2]  # m07 raises the right arm sideways
     assert raised.min() < -0.9 and raised.max() > 0.8
@@ -337,7 +345,7 @@ def test_a_body_from_markers_compares_with_itself_at_100_and_has_its_features(da
 
 
 def test_info_shows_the_marker_set_coverage_and_how_the_hands_were_made(data_dir):
-    motion = motion_from_markers(qualisys_tsv_recording(data_dir / "tsv/qualisys/man_heaven_six.tsv"))
+    motion = motion_from_markers(read_markers(data_dir / "tsv/qualisys/man_heaven_six.tsv"))
     facts = motion_info(motion)
     assert facts["format"] == "qualisys tsv markers"
     assert facts["markers"]["marker_set"]["value"] == "jyvaskyla"
