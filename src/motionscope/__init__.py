@@ -10,7 +10,8 @@ References cited in the modules:
   simplification.
 """
 
-from motionscope.canonical import UnitsWarning
+from typing import TYPE_CHECKING
+
 from motionscope.errors import (
     MotionFileNotFoundError,
     MotionFormatError,
@@ -19,9 +20,26 @@ from motionscope.errors import (
     OptionError,
     RoleError,
 )
-from motionscope.io import load, save
-from motionscope.motion import Decided, Motion, SourceInfo
-from motionscope.skeleton import Skeleton
+
+if TYPE_CHECKING:
+    from motionscope.canonical import UnitsWarning
+    from motionscope.corpus import batch
+    from motionscope.io import load, save
+    from motionscope.motion import Decided, Motion, SourceInfo
+    from motionscope.skeleton import Skeleton
+
+LAZY = {
+    "UnitsWarning": "motionscope.canonical",
+    "batch": "motionscope.corpus",
+    "load": "motionscope.io",
+    "save": "motionscope.io",
+    "Decided": "motionscope.motion",
+    "Motion": "motionscope.motion",
+    "SourceInfo": "motionscope.motion",
+    "Skeleton": "motionscope.skeleton",
+}
+"""Public name -> the module that defines it, imported when the name is first used, so that
+``import motionscope`` (and so every ``motionscope`` command's start) does not pay for numpy."""
 
 __all__ = [
     "Decided",
@@ -35,6 +53,7 @@ __all__ = [
     "Skeleton",
     "SourceInfo",
     "UnitsWarning",
+    "batch",
     "compare",
     "load",
     "repetitions",
@@ -52,11 +71,15 @@ def compare(reference, take, **options):
 
 
 def __getattr__(name: str):
-    """``motionscope.view`` (``write_viewer``, ``write_comparison``), imported when first used,
-    so that ``import motionscope`` stays light."""
-    if name == "view":
-        import importlib
+    """The names of ``LAZY``, and ``motionscope.view`` (``write_viewer``, ``write_comparison``),
+    imported when first used, so that ``import motionscope`` stays light."""
+    import importlib
 
+    if name in LAZY:
+        value = getattr(importlib.import_module(LAZY[name]), name)
+        globals()[name] = value
+        return value
+    if name == "view":
         return importlib.import_module("motionscope.view")
     raise AttributeError(f"module 'motionscope' has no attribute {name!r}")
 
@@ -68,3 +91,7 @@ def repetitions(reference, take, **options):
     from motionscope.comparison.repetitions import repetitions as find
 
     return find(reference, take, **options)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(LAZY) | {"view"})

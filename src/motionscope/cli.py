@@ -619,5 +619,47 @@ def demo(
     show(written.viewer, open_page)
 
 
+@app.command()
+@user_errors
+def batch(
+    inputs: Annotated[list[str], typer.Argument(metavar="INPUTS...", help="Motion files, folders (read recursively) and globs.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="NAME.parquet; NAME.segments.parquet and NAME.errors.parquet beside it.")],
+    workers: Annotated[int | None, typer.Option("--workers", help="Worker processes started here (default: one per core).")] = None,
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="An existing Dask scheduler to run on, e.g. tcp://HOST:8786.")
+    ] = None,
+    method: Annotated[str, typer.Option("--method", help="Keyframe method: paper, robust or simplify.")] = "robust",
+    time_limit: Annotated[
+        float | None, typer.Option("--time-limit", help="Seconds a take may take; longer is reported as a timeout.")
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar, only the summary line.")] = False,
+    roles: RolesOption = None,
+    up: UpOption = None,
+    units: UnitsOption = None,
+    fps: FpsOption = None,
+) -> None:
+    """Analyse a whole corpus on Dask into Parquet tables: one row per take, per segment, per failure (docs/corpus.md).
+
+    A rerun with the same output reuses the takes whose file and options are unchanged.
+    """
+    from motionscope.corpus import batch as run
+
+    corpus = run(inputs, output, workers=workers, scheduler=scheduler, method=method, time_limit_s=time_limit,
+                 progress=not quiet, roles=roles, up=up, units=units, fps=fps)
+    for error in corpus.errors.to_pylist()[:SHOWN_ERRORS]:
+        typer.echo(f"motionscope: failed: {error['path']}: {error['kind']}: {error['error']}", err=True)
+    if corpus.errors.num_rows > SHOWN_ERRORS:
+        typer.echo(f"motionscope: ... and {corpus.errors.num_rows - SHOWN_ERRORS} more failures", err=True)
+    takes, segments, errors = corpus.written
+    passed = f"; {_counted(corpus.passed_over, 'other file')} in the folders passed over" if corpus.passed_over else ""
+    typer.echo(f"wrote {takes} ({_counted(corpus.takes.num_rows, 'take')}, {corpus.reused} reused unchanged), "
+               f"{segments} ({_counted(corpus.segments.num_rows, 'segment')}), "
+               f"{errors} ({_counted(corpus.errors.num_rows, 'failure')}){passed}")
+
+
+SHOWN_ERRORS = 5
+"""How many failures ``batch`` prints; all are in the errors table."""
+
+
 def main() -> None:
     app()

@@ -27,7 +27,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError, OptionError
 from motionscope.motion import Decided
@@ -89,6 +88,8 @@ class _Bone:
         """``C``, ``(3, 3)``: the axis angles as fixed-axis rotations in ``axis_order``."""
         if self.axis_angles is None:
             return np.eye(3)
+        from scipy.spatial.transform import Rotation  # only an ASF's axes: a BVH is read without scipy
+
         by_axis = dict(zip("XYZ", self.axis_angles))
         angles = [by_axis[a] for a in self.axis_order]
         return Rotation.from_euler(self.axis_order.lower(), angles, degrees=degrees).as_matrix()

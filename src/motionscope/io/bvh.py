@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import NoReturn
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from motionscope.channels import local_rotations, local_translations
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
@@ -332,6 +331,8 @@ def bvh_layout(skeleton: Skeleton, channel_values: np.ndarray) -> tuple[Skeleton
     rotations = local_rotations(skeleton, channel_values)
     translations = local_translations(skeleton, channel_values)
     frames = channel_values.shape[0]
+    from scipy.spatial.transform import Rotation  # writing only: reading a BVH never needs scipy
+
     columns: list[np.ndarray] = []
     channels: list[tuple[str, ...]] = []
     for joint in range(skeleton.n_joints):

@@ -1,0 +1,158 @@
+"""The takes run on Dask: a ``LocalCluster`` of worker processes by default, or an existing
+cluster at a scheduler's address.
+
+At most as many takes are handed out as the workers have threads, so each take starts when it
+is handed out and its time limit is counted from then. A take over its limit is reported as
+``timeout`` and its worker restarted (the cluster's nanny starts a new one). A take whose
+worker dies is handed out once more, then reported as ``worker``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import time
+import uuid
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from motionscope.corpus.take import Outcome, analyse_take, one_line
+from motionscope.errors import OptionError
+
+if TYPE_CHECKING:
+    from distributed import Client, Future
+
+INSTALL = 'the batch runs on Dask, which is not installed: pip install "motionscope[corpus]"'
+CONNECT_TIMEOUT_S = 30.0
+"""How long to wait for a scheduler to answer, and for its first worker to join."""
+RETRIES = 1
+"""How many more times a take whose worker died is handed out."""
+
+
+@dataclass
+class Running:
+    """A take handed out: its path, when (``time.monotonic()``), and how many times before."""
+
+    path: str
+    started: float
+    retried: int
+
+
+def distributed_module():
+    """``dask.distributed``, or an ``OptionError`` saying how to install it."""
+    try:
+        import dask.distributed
+    except ImportError:
+        raise OptionError(INSTALL) from None
+    return dask.distributed
+
+
+@contextlib.contextmanager
+def dask_client(workers: int | None, scheduler: str | None) -> Iterator[Client]:
+    """A client of the cluster at ``scheduler`` (``tcp://HOST:8786``), else of a new
+    ``LocalCluster`` of ``workers`` processes (default: one per core) with one thread each,
+    closed on leaving.
+
+    Raises:
+        OptionError: Dask is not installed, the scheduler does not answer or has no worker,
+            ``workers`` is below 1, or both are given.
+    """
+    distributed = distributed_module()
+    import dask
+
+    if workers is not None and workers < 1:
+        raise OptionError(f"--workers {workers}: expected 1 or more")
+    if scheduler is not None and workers is not None:
+        raise OptionError("--workers starts workers on this machine; with --scheduler the cluster has its own: give one of them")
+    # A take whose worker dies is failed at once by the scheduler (KilledWorker) and retried
+    # here, once: the scheduler's default would kill three more workers with it first.
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        if scheduler is None:
+            cluster = distributed.LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+            )
+            with cluster, distributed.Client(cluster) as client:
+                yield client
+            return
+        try:
+            client = distributed.Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, ValueError) as error:
+            raise OptionError(f"--scheduler {scheduler}: cannot reach the scheduler ({one_line(str(error))})") from None
+        with client:
+            try:
+                client.wait_for_workers(1, timeout=CONNECT_TIMEOUT_S)
+            except (OSError, TimeoutError):
+                raise OptionError(f"--scheduler {scheduler}: no worker joined within {CONNECT_TIMEOUT_S:g} s") from None
+            yield client
+
+
+def run_takes(
+    client: Client,
+    paths: Sequence[str],
+    method: str,
+    load_options: Mapping[str, Any],
+    time_limit_s: float | None,
+    on_outcome: Callable[[Outcome], None],
+) -> None:
+    """Analyse every take of ``paths`` on ``client``'s cluster, calling ``on_outcome`` with
+    each take's ``Outcome`` as it ends (in no set order)."""
+    distributed = distributed_module()
+    waiting = list(reversed(paths))
+    running: dict[Future, Running] = {}
+
+    def hand_out(path: str, retried: int) -> None:
+        future = client.submit(analyse_take, path, method, dict(load_options), key=f"motionscope-take-{uuid.uuid4().hex}")
+        running[future] = Running(path, time.monotonic(), retried)
+
+    while waiting or running:
+        slots = max(1, sum(client.nthreads().values()))
+        while waiting and len(running) < slots:
+            hand_out(waiting.pop(), 0)
+        timeout = None
+        if time_limit_s is not None:
+            timeout = max(0.0, min(job.started for job in running.values()) + time_limit_s - time.monotonic())
+        try:
+            done = distributed.wait(list(running), timeout=timeout, return_when="FIRST_COMPLETED").done
+        except TimeoutError:
+            done = set()
+        for future in done:
+            job = running.pop(future)
+            outcome = _outcome(future, job)
+            if outcome is None:  # its worker died: once more
+                hand_out(job.path, job.retried + 1)
+            else:
+                on_outcome(outcome)
+        if time_limit_s is not None:
+            _stop_overdue(client, running, time_limit_s, on_outcome)
+
+
+def _outcome(future: Future, job: Running) -> Outcome | None:
+    """The take's ``Outcome``; None if its worker died and it may be handed out again."""
+    if future.status == "finished":
+        return future.result()
+    from distributed import KilledWorker
+
+    error = future.exception() if future.status == "error" else None
+    if error is None or isinstance(error, KilledWorker):
+        if job.retried < RETRIES:
+            return None
+        return Outcome(job.path, kind="worker", error=f"its worker died {job.retried + 1} times while analysing it")
+    return Outcome(job.path, kind="worker", error=one_line(f"the worker could not run it: {type(error).__name__}: {error}"))
+
+
+def _stop_overdue(client: Client, running: dict[Future, Running], time_limit_s: float, on_outcome: Callable[[Outcome], None]) -> None:
+    """Report the takes running longer than ``time_limit_s`` as ``timeout``, and restart the
+    workers they hold."""
+    now = time.monotonic()
+    overdue = [future for future, job in running.items() if now - job.started >= time_limit_s]
+    if not overdue:
+        return
+    keys = {future.key for future in overdue}
+    held = [worker for worker, processing in client.processing().items() if keys & set(processing)]
+    for future in overdue:
+        job = running.pop(future)
+        future.cancel()
+        on_outcome(Outcome(job.path, kind="timeout", error=f"took longer than the time limit of {time_limit_s:g} s"))
+    if held:
+        client.restart_workers(held, raise_for_error=False)
