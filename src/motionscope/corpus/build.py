@@ -103,7 +103,7 @@ def batch(
                for path in found.unsupported]
 
     if todo:
-        with progress_bar(len(todo), progress) as advance, dask_client(workers, scheduler) as client:
+        with dask_client(workers, scheduler) as client, progress_bar(len(todo), progress) as advance:
 
             def collect(outcome: Outcome) -> None:
                 if outcome.row is None:

@@ -1,0 +1,204 @@
+"""``motionscope batch``: a folder of good, bad and unsupported files analysed on Dask into three
+tables, the same with 1 and 2 workers and on a real scheduler with a worker started apart,
+resumed, and every bad input told in one line."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+import motionscope
+from motionscope.corpus.tables import companions
+from tests.command import SRC, one_line_error
+from tests.command import motionscope as run_cli
+
+pytest.importorskip("dask.distributed")
+
+GOOD_BVH = ("dataset-2_raise-up-left-hand_active_001.bvh", "dataset-2_raise-up-both-hands_active_001.bvh")
+AMC = "HDM_bk_hopBothLegs1hops_020_120.amc"
+ASF = "HDM_bk.asf"
+
+
+@pytest.fixture(scope="module")
+def corpus_folder(data_dir: Path, tmp_path_factory) -> Path:
+    """Two Bandai takes and an HDM05 clip with its skeleton (good), a truncated copy and a file
+    of noise (bad), and a label file and an FBX (unsupported), some in a sub-folder."""
+    folder = tmp_path_factory.mktemp("corpus")
+    (folder / "deeper").mkdir()
+    for name in GOOD_BVH:
+        shutil.copy(data_dir / "bvh" / "bandai-2" / name, folder / name)
+    shutil.copy(data_dir / "asf_amc" / "hdm05" / AMC, folder / "deeper" / AMC)
+    shutil.copy(data_dir / "asf_amc" / "hdm05" / ASF, folder / "deeper" / ASF)
+    whole = (data_dir / "bvh" / "bandai-2" / GOOD_BVH[0]).read_bytes()
+    (folder / "truncated.bvh").write_bytes(whole[: len(whole) // 2])
+    (folder / "deeper" / "noise.amc").write_bytes(bytes(range(256)) * 8)
+    (folder / "labels.json").write_text('{"label": "raise"}')
+    (folder / "take.fbx").write_bytes(b"Kaydara FBX Binary  \x00")
+    return folder
+
+
+@pytest.fixture(scope="module")
+def one_worker(corpus_folder: Path, tmp_path_factory) -> tuple[Path, motionscope.corpus.Corpus]:
+    output = tmp_path_factory.mktemp("one") / "corpus.parquet"
+    return output, motionscope.batch([corpus_folder, corpus_folder / "take.fbx"], output, workers=1)
+
+
+def test_the_good_takes_have_rows_and_each_bad_file_one_error(corpus_folder, one_worker):
+    output, corpus = one_worker
+    takes = corpus.takes.to_pylist()
+    assert [row["path"] for row in takes] == sorted(str(corpus_folder / name) for name in (f"deeper/{AMC}", *GOOD_BVH))
+    assert [row["format"] for row in takes] == ["asf/amc" if row["path"].endswith(".amc") else "bvh" for row in takes]
+    for row in takes:
+        motion = motionscope.load(row["path"])
+        assert row["frames"] == motion.n_frames and row["fps"] == pytest.approx(motion.fps)
+        assert 1.0 < row["height_m"] < 2.4 and {"left_wrist", "right_wrist", "waist"} <= set(row["roles"])
+        assert 0 <= row["symmetry_index"] <= 1
+        assert row["keyframes"] == len(row["keyframe_frames"]) == len(row["keyframe_times_s"]) == row["static"] + row["action"]
+        assert row["keyframe_times_s"] == pytest.approx([f / motion.fps for f in row["keyframe_frames"]])
+    segments = corpus.segments.to_pylist()
+    for row in takes:  # the segments tile each take between its first and last static state
+        own = [s for s in segments if s["path"] == row["path"]]
+        assert len(own) == row["segments"] >= 1
+        assert all(a["end_frame"] == b["start_frame"] for a, b in zip(own, own[1:]))
+    errors = {Path(row["path"]).name: row for row in corpus.errors.to_pylist()}
+    assert set(errors) == {"truncated.bvh", "noise.amc", "take.fbx"}
+    assert errors["take.fbx"]["kind"] == "unsupported"
+    assert errors["truncated.bvh"]["kind"] == errors["noise.amc"]["kind"] == "unreadable"
+    assert "truncated.bvh" in errors["truncated.bvh"]["error"] and "\n" not in errors["truncated.bvh"]["error"]
+    assert corpus.passed_over == 3  # in the folder: labels.json, the skeleton and the FBX (named on its own too)
+    for path, table in zip(corpus.written, (corpus.takes, corpus.segments, corpus.errors)):
+        assert pq.read_table(path).equals(table)
+    assert corpus.written == (output, *companions(output))
+
+
+def test_two_workers_give_the_same_tables(corpus_folder, one_worker, tmp_path):
+    _, one = one_worker
+    two = motionscope.batch([corpus_folder, corpus_folder / "take.fbx"], tmp_path / "two.parquet", workers=2)
+    assert two.takes.equals(one.takes) and two.segments.equals(one.segments) and two.errors.equals(one.errors)
+
+
+def test_a_rerun_reuses_the_unchanged_takes_and_analyses_a_changed_one(corpus_folder, one_worker, tmp_path):
+    output, first = one_worker
+    shutil.copytree(corpus_folder, tmp_path / "copy")
+    resumed = tmp_path / "resumed.parquet"
+    motionscope.batch([tmp_path / "copy"], resumed, workers=1)
+    again = motionscope.batch([tmp_path / "copy"], resumed, workers=1)
+    assert again.reused == 3 and again.takes.equals(pq.read_table(resumed))
+    changed = tmp_path / "copy" / GOOD_BVH[1]
+    stat = changed.stat()
+    changed.write_bytes(changed.read_bytes().replace(b"\n", b"\r\n", 1))  # another file, same motion
+    os.utime(changed, ns=(stat.st_atime_ns, stat.st_mtime_ns))  # even with its old time
+    third = motionscope.batch([tmp_path / "copy"], resumed, workers=1)
+    assert third.reused == 2
+    now, before, at_first = (by_name(corpus) for corpus in (third, again, first))
+    assert now[GOOD_BVH[1]]["sha256"] != before[GOOD_BVH[1]]["sha256"]
+    assert now[GOOD_BVH[1]]["keyframe_frames"] == at_first[GOOD_BVH[1]]["keyframe_frames"]
+    other_method = motionscope.batch([tmp_path / "copy"], resumed, workers=1, method="paper")
+    assert other_method.reused == 0 and set(other_method.takes.column("method").to_pylist()) == {"paper"}
+
+
+def by_name(corpus) -> dict[str, dict]:
+    return {Path(row["path"]).name: row for row in corpus.takes.to_pylist()}
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def test_a_real_scheduler_and_worker_started_apart_give_the_same_tables(corpus_folder, one_worker, tmp_path):
+    port = free_port()
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(SRC), os.environ.get("PYTHONPATH")])))
+    dask = [sys.executable, "-m", "dask"]
+    started = [subprocess.Popen([*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        started.append(subprocess.Popen([*dask, "worker", f"tcp://127.0.0.1:{port}", "--nworkers", "1", "--nthreads", "1",
+                                         "--no-dashboard"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        _, local = one_worker
+        remote = motionscope.batch([corpus_folder, corpus_folder / "take.fbx"], tmp_path / "remote.parquet",
+                                   scheduler=f"tcp://127.0.0.1:{port}")
+        assert remote.takes.equals(local.takes) and remote.segments.equals(local.segments) and remote.errors.equals(local.errors)
+    finally:
+        for process in reversed(started):
+            process.terminate()
+        for process in reversed(started):
+            try:
+                process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+
+
+def test_a_take_over_the_time_limit_is_reported_and_the_batch_goes_on(corpus_folder, tmp_path):
+    corpus = motionscope.batch([corpus_folder / GOOD_BVH[0], corpus_folder / GOOD_BVH[1]], workers=1, time_limit_s=1e-6)
+    assert corpus.takes.num_rows == 0
+    assert corpus.errors.column("kind").to_pylist() == ["timeout", "timeout"]
+    assert all("time limit of 1e-06 s" in error for error in corpus.errors.column("error").to_pylist())
+
+
+def test_the_command_writes_the_tables_and_says_what_it_did(corpus_folder, tmp_path):
+    output = tmp_path / "out.parquet"
+    result = run_cli("batch", corpus_folder / GOOD_BVH[0], corpus_folder / "take.fbx", "-o", output, "--workers", "1", "--quiet")
+    assert result.returncode == 0, result.stderr[-2000:]
+    segments = pq.read_table(output.with_name("out.segments.parquet")).num_rows
+    assert result.stdout.splitlines() == [
+        f"wrote {output} (1 take, 0 reused unchanged), {output.with_name('out.segments.parquet')} "
+        f"({segments} segment{'' if segments == 1 else 's'}), {output.with_name('out.errors.parquet')} (1 failure)"
+    ]
+    assert result.stderr.splitlines() == [f"motionscope: failed: {corpus_folder / 'take.fbx'}: unsupported: take.fbx: "
+                                          "not a motion file motionscope reads"]
+
+
+@pytest.mark.parametrize(
+    "case", ["empty folder", "glob matching nothing", "unwritable output", "output in no folder", "not parquet", "missing input"]
+)
+def test_bad_input_is_one_line_and_nothing_is_written(case, tmp_path, corpus_folder):
+    (tmp_path / "empty").mkdir()
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    inputs, output, expected = {
+        "empty folder": ([tmp_path / "empty"], tmp_path / "c.parquet", "no motion file in this folder"),
+        "glob matching nothing": ([str(tmp_path / "*.bvh")], tmp_path / "c.parquet", "the pattern matches no file"),
+        "unwritable output": ([corpus_folder], locked / "c.parquet", "is not writable"),
+        "output in no folder": ([corpus_folder], corpus_folder / "labels.json" / "c.parquet", "to write it in"),
+        "not parquet": ([corpus_folder], tmp_path / "c.csv", "expected a .parquet file"),
+        "missing input": ([tmp_path / "nowhere.bvh"], tmp_path / "c.parquet", "no such file or folder"),
+    }[case]
+    if case == "unwritable output" and os.access(locked, os.W_OK):
+        pytest.skip("root writes into any folder")
+    line = one_line_error(run_cli("batch", *inputs, "-o", output))
+    assert expected in line
+    assert not output.exists()
+
+
+def test_without_dask_batch_says_how_to_install_it(tmp_path, corpus_folder):
+    blocked = "import sys; sys.modules['dask'] = sys.modules['distributed'] = None; from motionscope.cli import main; main()"
+    env = dict(os.environ, PYTHONPATH=str(SRC))
+    result = subprocess.run([sys.executable, "-c", blocked, "batch", corpus_folder, "-o", tmp_path / "c.parquet"],
+                            capture_output=True, text=True, env=env, timeout=120, check=False)
+    assert one_line_error(result) == 'motionscope: error: the batch runs on Dask, which is not installed: pip install "motionscope[corpus]"'
+
+
+def test_starting_motionscope_imports_none_of_the_heavy_libraries():
+    code = ("import sys, motionscope; light = 'numpy' not in sys.modules; import motionscope.cli; "
+            "print(light, sorted({m.split('.')[0] for m in sys.modules} & {'matplotlib', 'scipy', 'pyarrow', 'dtaidistance', 'dask'}))")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env={"PYTHONPATH": str(SRC)})
+    assert result.stdout.strip() == "True []"
+
+
+def test_every_public_name_still_resolves():
+    for name in motionscope.__all__:
+        assert getattr(motionscope, name) is not None
+    assert motionscope.load.__module__ == "motionscope.io.load" and "batch" in dir(motionscope)
+    with pytest.raises(AttributeError):
+        motionscope.no_such_name  # noqa: B018
