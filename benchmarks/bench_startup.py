@@ -1,0 +1,88 @@
+"""Start-up: ``motionscope --help`` and ``motionscope info`` on a small BVH, each as a new
+process, against ``python -c pass`` (issue 13: at most 0.3 s of wall time).
+
+Runs the commands in turn (pass, --help, info, pass, ...) so that a drift of the machine's speed
+falls on all alike; reports median wall and CPU seconds (the children's user + system time
+from ``os.wait4``) and the medians of the ratios run by run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from bench_load import machine
+from results import write_section
+
+REPO = Path(__file__).resolve().parents[1]
+SMALL_BVH = Path("bvh/bandai-2/dataset-2_raise-up-left-hand_normal_001.bvh")
+MOTIONSCOPE = "from motionscope.cli import main; main()"
+
+
+def timed(command: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """Wall and CPU seconds of one run of ``command``, its output thrown away."""
+    started = time.perf_counter()
+    process = subprocess.Popen(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(process.pid, 0)
+    wall = time.perf_counter() - started
+    process.returncode = os.waitstatus_to_exitcode(status)
+    if process.returncode != 0:
+        raise SystemExit(f"{command} exited {process.returncode}")
+    return wall, usage.ru_utime + usage.ru_stime
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--runs", type=int, default=10)
+    parser.add_argument("--data", type=Path, default=Path(os.environ.get("MOTIONSCOPE_DATA", REPO.parent / "shared" / "data")))
+    parser.add_argument("--write-results", action="store_true", help="add the table to benchmarks/RESULTS.md")
+    args = parser.parse_args()
+    env = dict(os.environ, PYTHONPATH=str(REPO / "src"))
+    commands = {
+        "python -c pass": [sys.executable, "-c", "pass"],
+        "motionscope --help": [sys.executable, "-c", MOTIONSCOPE, "--help"],
+        f"motionscope info {SMALL_BVH.name}": [sys.executable, "-c", MOTIONSCOPE, "info", str(args.data / SMALL_BVH)],
+    }
+    for command in commands.values():  # warm-up: the files in the page cache
+        timed(command, env)
+    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
+    for _ in range(args.runs):
+        for name, command in commands.items():
+            runs[name].append(timed(command, env))
+    base = runs["python -c pass"]
+    rows = []
+    for name, measured in runs.items():
+        wall = statistics.median(w for w, _ in measured)
+        cpu = statistics.median(c for _, c in measured)
+        ratio = statistics.median(w / b for (w, _), (b, _) in zip(measured, base))
+        rows.append(f"| {name} | {wall:.3f} | {cpu:.3f} | {ratio:.1f} |")
+    info = machine()
+    load = os.getloadavg()[0]
+    text = "\n".join([
+        "# Start-up benchmark",
+        "",
+        f"`python benchmarks/bench_startup.py {' '.join(sys.argv[1:])}`, {info['date']}: each command a new process, "
+        f"{args.runs} runs each in turn after a warm-up; medians; ratio = the run's wall time / the `python -c pass` "
+        "run beside it (median of the ratios). Goal (issue 13): `--help` and `info` on a small BVH in at most 0.3 s of wall time.",
+        "",
+        "| command | wall s | CPU s | / python -c pass |",
+        "|---|---:|---:|---:|",
+        *rows,
+        "",
+        f"- Load average {load:.1f} on {info['cores']} cores during the run: on a shared machine the absolute "
+        "times are indicative only, the ratios hold better.",
+        f"- Python {info['python']}, numpy {info['numpy']}; {info['cpu']}, {info['os']}.",
+        "",
+    ])  # fmt: skip
+    print(text)
+    if args.write_results:
+        write_section(text)
+
+
+if __name__ == "__main__":
+    main()
