@@ -202,3 +202,52 @@ def test_every_public_name_still_resolves():
     assert motionscope.load.__module__ == "motionscope.io.load" and "batch" in dir(motionscope)
     with pytest.raises(AttributeError):
         motionscope.no_such_name  # noqa: B018
+
+
+# ---------------------------------------------------------------- match: retrieval by compare's distance
+
+QUERY = "dataset-2_raise-up-left-hand_normal_001.bvh"
+OTHERS = ("dataset-2_raise-up-both-hands_normal_001.bvh", "dataset-2_wave-right-hand_normal_001.bvh")
+
+
+@pytest.fixture(scope="module")
+def match_folder(data_dir: Path, tmp_path_factory) -> Path:
+    """A query take, its exact copy, a copy played 1.3x slower, and two takes of other movements."""
+    from motionscope.injected import played_slower
+
+    folder = tmp_path_factory.mktemp("match")
+    query = data_dir / "bvh" / "bandai-2" / QUERY
+    shutil.copy(query, folder / QUERY)
+    shutil.copy(query, folder / "copy.bvh")
+    motionscope.save(played_slower(motionscope.load(query), 1.3), folder / "slower.bvh")
+    for name in OTHERS:
+        shutil.copy(data_dir / "bvh" / "bandai-2" / name, folder / name)
+    return folder
+
+
+def test_match_finds_the_takes_own_copy_first_and_its_time_stretched_copy_next(match_folder):
+    result = run_cli("match", match_folder / QUERY, match_folder, "-k", "3", "--json", "--workers", "1")
+    assert result.returncode == 0, result.stderr[-2000:]
+    import json
+
+    found = json.loads(result.stdout)
+    assert found["query"] == str(match_folder / QUERY) and found["errors"] == []
+    assert [Path(m["path"]).name for m in found["matches"][:2]] == ["copy.bvh", "slower.bvh"]
+    assert [m["rank"] for m in found["matches"]] == [1, 2, 3]
+    distances = [m["distance"] for m in found["matches"]]
+    assert distances == sorted(distances) and distances[0] == pytest.approx(0, abs=1e-9)
+    assert distances[2] == pytest.approx(motionscope.compare(match_folder / QUERY, found["matches"][2]["path"]).distance)
+
+
+def test_match_all_gives_every_pair_once(match_folder, tmp_path):
+    from motionscope.corpus.match import match_all
+
+    output = tmp_path / "distances.parquet"
+    table = match_all([match_folder], output, workers=2)
+    rows = table.to_pylist()
+    names = sorted(str(path) for path in match_folder.iterdir())
+    assert [(r["reference"], r["take"]) for r in rows] == [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]
+    assert all(r["error"] is None and r["distance"] >= 0 for r in rows)
+    pair = {frozenset((Path(r["reference"]).name, Path(r["take"]).name)): r["distance"] for r in rows}
+    assert pair[frozenset((QUERY, "slower.bvh"))] < min(pair[frozenset((QUERY, other))] for other in OTHERS)
+    assert pq.read_table(output).equals(table)

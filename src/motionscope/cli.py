@@ -661,5 +661,54 @@ SHOWN_ERRORS = 5
 """How many failures ``batch`` prints; all are in the errors table."""
 
 
+@app.command()
+@user_errors
+def match(
+    inputs: Annotated[list[str], typer.Argument(metavar="QUERY CORPUS...", help="The query take, then the corpus: files, folders, globs.")],
+    k: Annotated[int, typer.Option("-k", help="How many of the nearest takes to list.")] = 5,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the matches as JSON.")] = False,
+    every_pair: Annotated[
+        bool, typer.Option("--all", help="No query: the distance of every pair of the corpus, written to -o OUT.parquet.")
+    ] = False,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="With --all: the pairs' table, OUT.parquet.")] = None,
+    workers: Annotated[int | None, typer.Option("--workers", help="Worker processes started here (default: one per core).")] = None,
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="An existing Dask scheduler to run on, e.g. tcp://HOST:8786.")
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar.")] = False,
+    roles: RolesOption = None,
+    up: UpOption = None,
+    units: UnitsOption = None,
+    fps: FpsOption = None,
+) -> None:
+    """The takes of a corpus nearest to a query by compare's distance, ranked; or with --all every pair's distance (docs/corpus.md)."""
+    from motionscope.corpus.match import match as nearest
+    from motionscope.corpus.match import match_all
+
+    options = {"roles": roles, "up": up, "units": units, "fps": fps}
+    if every_pair:
+        if output is None:
+            raise OptionError("--all writes every pair's distance: give -o OUT.parquet")
+        table = match_all(inputs, output, workers=workers, scheduler=scheduler, progress=not quiet, **options)
+        typer.echo(f"wrote {output} ({_counted(table.num_rows, 'pair')})")
+        return
+    if output is not None:
+        raise OptionError("-o writes the --all table: without --all the matches are printed (--json for JSON)")
+    if len(inputs) < 2:
+        raise OptionError("match QUERY CORPUS...: give the query take, then the corpus")
+    found = nearest(inputs[0], inputs[1:], k, workers=workers, scheduler=scheduler, progress=not quiet and not as_json, **options)
+    for error in found.errors[:SHOWN_ERRORS]:
+        typer.echo(f"motionscope: failed: {error['path']}: {error['kind']}: {error['error']}", err=True)
+    if as_json:
+        typer.echo(json_text(found.as_dict(), indent=2))
+        return
+    table = Table(title=f"nearest to {Path(found.query).name} by compare's distance", title_justify="left")
+    for column, justify in (("rank", "right"), ("take", "left"), ("distance", "right")):
+        table.add_column(column, justify=cast(Literal["left", "right"], justify))
+    for each in found.nearest:
+        table.add_row(str(each.rank), each.path, f"{each.distance:.4f}")
+    Console().print(table)
+
+
 def main() -> None:
     app()

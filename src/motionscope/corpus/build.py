@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -21,7 +22,7 @@ from motionscope.corpus.tables import (
     takes_schema,
     write_tables,
 )
-from motionscope.corpus.take import Outcome
+from motionscope.corpus.take import Outcome, analyse_take
 from motionscope.errors import OptionError
 
 if TYPE_CHECKING:
@@ -113,7 +114,8 @@ def batch(
                     segments.extend(outcome.segments)
                 advance(outcome.row is None)
 
-            run_takes(client, todo, method, load_options, time_limit_s, collect)
+            jobs = {path: functools.partial(analyse_take, path, method, dict(load_options)) for path in todo}
+            run_takes(client, jobs, time_limit_s, collect)
     corpus = Corpus(table_of(rows, takes_schema()), table_of(segments, segments_schema()), table_of(errors, errors_schema()),
                     reused=len(reused), passed_over=found.passed_over)
     if target is None:

@@ -1,8 +1,9 @@
 """The takes run on Dask: a ``LocalCluster`` of worker processes by default, or an existing
 cluster at a scheduler's address.
 
-At most as many takes are handed out as the workers have threads, so each take starts when it
-is handed out and its time limit is counted from then. A take over its limit is reported as
+Two takes per worker thread are handed out at a time, so a worker never waits for the client;
+with a time limit, one per thread, so each take starts when it is handed out and its limit is
+counted from then. A take over its limit is reported as
 ``timeout`` and its worker restarted (the cluster's nanny starts a new one). A take whose
 worker dies is handed out once more, then reported as ``worker``.
 """
@@ -13,11 +14,11 @@ import contextlib
 import logging
 import time
 import uuid
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-from motionscope.corpus.take import Outcome, analyse_take, one_line
+from motionscope.corpus.take import Outcome, one_line
 from motionscope.errors import OptionError
 
 if TYPE_CHECKING:
@@ -26,6 +27,8 @@ if TYPE_CHECKING:
 INSTALL = 'the batch runs on Dask, which is not installed: pip install "motionscope[corpus]"'
 CONNECT_TIMEOUT_S = 30.0
 """How long to wait for a scheduler to answer, and for its first worker to join."""
+QUEUED = 2
+"""Takes handed out per worker thread when there is no time limit."""
 RETRIES = 1
 """How many more times a take whose worker died is handed out."""
 
@@ -89,25 +92,28 @@ def dask_client(workers: int | None, scheduler: str | None) -> Iterator[Client]:
 
 def run_takes(
     client: Client,
-    paths: Sequence[str],
-    method: str,
-    load_options: Mapping[str, Any],
+    jobs: Mapping[str, Callable[[], Outcome]],
     time_limit_s: float | None,
     on_outcome: Callable[[Outcome], None],
 ) -> None:
-    """Analyse every take of ``paths`` on ``client``'s cluster, calling ``on_outcome`` with
+    """Run each take's job (path -> a call that must pickle: a ``functools.partial`` of a
+    module's function) on ``client``'s cluster, in the order given, calling ``on_outcome`` with
     each take's ``Outcome`` as it ends (in no set order)."""
     distributed = distributed_module()
-    waiting = list(reversed(paths))
+    waiting = list(reversed(list(jobs)))
     running: dict[Future, Running] = {}
 
     def hand_out(path: str, retried: int) -> None:
-        future = client.submit(analyse_take, path, method, dict(load_options), key=f"motionscope-take-{uuid.uuid4().hex}")
+        future = client.submit(jobs[path], key=f"motionscope-take-{uuid.uuid4().hex}")
         running[future] = Running(path, time.monotonic(), retried)
 
+    # Without a time limit each thread has one take running and one waiting, so that no worker
+    # waits for the round trip to the client between two takes; with one, a take is handed
+    # out only when a thread is free, so that it starts when it is handed out.
+    per_thread = 1 if time_limit_s is not None else QUEUED
+    slots = _threads(client)
     while waiting or running:
-        slots = max(1, sum(client.nthreads().values()))
-        while waiting and len(running) < slots:
+        while waiting and len(running) < slots * per_thread:
             hand_out(waiting.pop(), 0)
         timeout = None
         if time_limit_s is not None:
@@ -119,12 +125,18 @@ def run_takes(
         for future in done:
             job = running.pop(future)
             outcome = _outcome(future, job)
-            if outcome is None:  # its worker died: once more
+            if outcome is None:  # its worker died: once more, on the workers there are now
                 hand_out(job.path, job.retried + 1)
+                slots = _threads(client)
             else:
                 on_outcome(outcome)
-        if time_limit_s is not None:
-            _stop_overdue(client, running, time_limit_s, on_outcome)
+        if time_limit_s is not None and _stop_overdue(client, running, time_limit_s, on_outcome):
+            slots = _threads(client)
+
+
+def _threads(client: Client) -> int:
+    """How many threads the cluster's workers have (at least 1: a restarting worker comes back)."""
+    return max(1, sum(client.nthreads().values()))
 
 
 def _outcome(future: Future, job: Running) -> Outcome | None:
@@ -141,13 +153,13 @@ def _outcome(future: Future, job: Running) -> Outcome | None:
     return Outcome(job.path, kind="worker", error=one_line(f"the worker could not run it: {type(error).__name__}: {error}"))
 
 
-def _stop_overdue(client: Client, running: dict[Future, Running], time_limit_s: float, on_outcome: Callable[[Outcome], None]) -> None:
+def _stop_overdue(client: Client, running: dict[Future, Running], time_limit_s: float, on_outcome: Callable[[Outcome], None]) -> bool:
     """Report the takes running longer than ``time_limit_s`` as ``timeout``, and restart the
-    workers they hold."""
+    workers they hold; whether there were any."""
     now = time.monotonic()
     overdue = [future for future, job in running.items() if now - job.started >= time_limit_s]
     if not overdue:
-        return
+        return False
     keys = {future.key for future in overdue}
     held = [worker for worker, processing in client.processing().items() if keys & set(processing)]
     for future in overdue:
@@ -156,3 +168,4 @@ def _stop_overdue(client: Client, running: dict[Future, Running], time_limit_s: 
         on_outcome(Outcome(job.path, kind="timeout", error=f"took longer than the time limit of {time_limit_s:g} s"))
     if held:
         client.restart_workers(held, raise_for_error=False)
+    return True

@@ -26,7 +26,8 @@ class Outcome:
 
     Attributes:
         path: the take's file, as a string.
-        row: its row of the takes table (column -> value), or None when it failed.
+        row: its result: its row of the takes table (column -> value), or for ``match``
+            take -> distance; None when it failed.
         segments: its rows of the segments table.
         kind: when it failed, why in one word (``unreadable``, ``internal``; the engine adds
             ``timeout`` and ``worker``); else None.
