@@ -190,10 +190,13 @@ def test_without_dask_batch_says_how_to_install_it(tmp_path, corpus_folder):
 
 
 def test_starting_motionscope_imports_none_of_the_heavy_libraries():
-    code = ("import sys, motionscope; light = 'numpy' not in sys.modules; import motionscope.cli; "
-            "print(light, sorted({m.split('.')[0] for m in sys.modules} & {'matplotlib', 'scipy', 'pyarrow', 'dtaidistance', 'dask'}))")
+    """``import motionscope`` and the command's start (``--help``, parsing options) import no
+    numpy, scipy, matplotlib, pyarrow, dtaidistance or Dask: each command imports what it needs."""
+    heavy = "{'numpy', 'scipy', 'matplotlib', 'pyarrow', 'dtaidistance', 'dask'}"
+    code = ("import sys, motionscope; first = sorted({m.split('.')[0] for m in sys.modules} & HEAVY); import motionscope.cli; "
+            "print(first, sorted({m.split('.')[0] for m in sys.modules} & HEAVY))").replace("HEAVY", heavy)
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env={"PYTHONPATH": str(SRC)})
-    assert result.stdout.strip() == "True []"
+    assert result.stdout.strip() == "[] []"
 
 
 def test_every_public_name_still_resolves():

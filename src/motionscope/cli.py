@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import importlib
 import inspect
 import os
 import typing
@@ -26,17 +27,31 @@ from rich.console import Console
 from rich.table import Table
 
 from motionscope.errors import MotionscopeError, OptionError
-from motionscope.io import load, save
-from motionscope.io.asf_amc import SkeletonNeeded, default_asf
-from motionscope.io.atomic import protected_inputs
-from motionscope.io.jsontext import json_text
-from motionscope.io.save import save_format
-from motionscope.io.table import write_table
-from motionscope.motion import Motion
-from motionscope.summary import motion_info
 
 if typing.TYPE_CHECKING:
     from motionscope.comparison.result import Comparison
+    from motionscope.motion import Motion
+
+
+def api(module: str, name: str) -> Any:
+    """The function ``module.name`` of the Python API, imported when first called, so that
+    ``--help`` and the parsing of a command's options never import numpy."""
+
+    def call(*args, **kwargs):
+        return getattr(importlib.import_module(module), name)(*args, **kwargs)
+
+    call.__name__ = call.__qualname__ = name
+    return call
+
+
+load = api("motionscope.io", "load")
+save = api("motionscope.io", "save")
+default_asf = api("motionscope.io.asf_amc", "default_asf")
+protected_inputs = api("motionscope.io.atomic", "protected_inputs")
+json_text = api("motionscope.io.jsontext", "json_text")
+save_format = api("motionscope.io.save", "save_format")
+write_table = api("motionscope.io.table", "write_table")
+motion_info = api("motionscope.summary", "motion_info")
 
 app = typer.Typer(
     help="Motion-capture recordings turned into features, keyframes and pictures.",
@@ -73,6 +88,8 @@ def user_errors(command):
             except (typer.Exit, typer.Abort, typer.BadParameter):
                 raise
             except (MotionscopeError, OSError) as error:
+                from motionscope.io.asf_amc import SkeletonNeeded
+
                 if isinstance(error, SkeletonNeeded):  # name the option, not the Python argument
                     error = error.on_command_line()
                 typer.echo(f"motionscope: error: {error}", err=True)
@@ -514,6 +531,8 @@ def compare(
 
 def _load_side(side: str, path: Path, options: Mapping[str, Any]) -> Motion:
     """``load`` one of compare's takes; an AMC without its skeleton is told ``--SIDE-skeleton``."""
+    from motionscope.io.asf_amc import SkeletonNeeded
+
     try:
         return load(path, **options)
     except SkeletonNeeded as error:
