@@ -1,11 +1,12 @@
 """The takes run on Dask: a ``LocalCluster`` of worker processes by default, or an existing
 cluster at a scheduler's address.
 
-Two takes per worker thread are handed out at a time, so a worker never waits for the client;
-with a time limit, one per thread, so each take starts when it is handed out and its limit is
-counted from then. A take over its limit is reported as
-``timeout`` and its worker restarted (the cluster's nanny starts a new one). A take whose
-worker dies is handed out once more, then reported as ``worker``.
+Without a time limit the takes go out in chunks, two chunks per worker thread at a time, so a
+worker never waits for the client. With a time limit they go out one by one, one per thread, so
+each take starts when it is handed out and its limit is counted from then; a take over its limit
+is reported as ``timeout`` and its worker restarted (the cluster's nanny starts a new one). The
+takes of a chunk whose worker dies are handed out again one by one; a single take whose worker
+dies is handed out once more, then reported as ``worker``.
 """
 
 from __future__ import annotations
@@ -28,16 +29,22 @@ INSTALL = 'the batch runs on Dask, which is not installed: pip install "motionsc
 CONNECT_TIMEOUT_S = 30.0
 """How long to wait for a scheduler to answer, and for its first worker to join."""
 QUEUED = 2
-"""Takes handed out per worker thread when there is no time limit."""
+"""Chunks handed out per worker thread when there is no time limit."""
+CHUNKS_PER_THREAD = 4
+MAX_CHUNK = 16
+"""Without a time limit, the takes go out in chunks of up to ``MAX_CHUNK``, at least
+``CHUNKS_PER_THREAD`` per worker thread: one Dask task per take costs about as much as
+analysing a short take (tens of ms), and the chunks keep the workers evenly busy to the end."""
 RETRIES = 1
 """How many more times a take whose worker died is handed out."""
 
 
 @dataclass
 class Running:
-    """A take handed out: its path, when (``time.monotonic()``), and how many times before."""
+    """A chunk of takes handed out: their paths, when (``time.monotonic()``), and how many
+    times before (a single take only)."""
 
-    path: str
+    paths: tuple[str, ...]
     started: float
     retried: int
 
@@ -100,18 +107,20 @@ def run_takes(
     module's function) on ``client``'s cluster, in the order given, calling ``on_outcome`` with
     each take's ``Outcome`` as it ends (in no set order)."""
     distributed = distributed_module()
-    waiting = list(reversed(list(jobs)))
+    slots = _threads(client)
+    size = 1 if time_limit_s is not None else max(1, min(MAX_CHUNK, len(jobs) // (slots * CHUNKS_PER_THREAD)))
+    paths = list(jobs)
+    waiting = [tuple(paths[start:start + size]) for start in range(0, len(paths), size)][::-1]
     running: dict[Future, Running] = {}
 
-    def hand_out(path: str, retried: int) -> None:
-        future = client.submit(jobs[path], key=f"motionscope-take-{uuid.uuid4().hex}")
-        running[future] = Running(path, time.monotonic(), retried)
+    def hand_out(chunk: tuple[str, ...], retried: int) -> None:
+        future = client.submit(run_chunk, [jobs[path] for path in chunk], key=f"motionscope-takes-{uuid.uuid4().hex}")
+        running[future] = Running(chunk, time.monotonic(), retried)
 
-    # Without a time limit each thread has one take running and one waiting, so that no worker
-    # waits for the round trip to the client between two takes; with one, a take is handed
-    # out only when a thread is free, so that it starts when it is handed out.
+    # Without a time limit each thread has one chunk running and one waiting, so that no worker
+    # waits for the round trip to the client; with one, a single take is handed out only when
+    # a thread is free, so that it starts when it is handed out.
     per_thread = 1 if time_limit_s is not None else QUEUED
-    slots = _threads(client)
     while waiting or running:
         while waiting and len(running) < slots * per_thread:
             hand_out(waiting.pop(), 0)
@@ -124,14 +133,25 @@ def run_takes(
             done = set()
         for future in done:
             job = running.pop(future)
-            outcome = _outcome(future, job)
-            if outcome is None:  # its worker died: once more, on the workers there are now
-                hand_out(job.path, job.retried + 1)
-                slots = _threads(client)
-            else:
-                on_outcome(outcome)
+            outcomes = _outcomes(future, job)
+            if outcomes is not None:
+                for outcome in outcomes:
+                    on_outcome(outcome)
+                continue
+            # its worker died: a chunk's takes again one by one (which of them killed it is not
+            # known), a single take once more; on the workers there are now
+            for path in job.paths if len(job.paths) > 1 else ():
+                hand_out((path,), 0)
+            if len(job.paths) == 1:
+                hand_out(job.paths, job.retried + 1)
+            slots = _threads(client)
         if time_limit_s is not None and _stop_overdue(client, running, time_limit_s, on_outcome):
             slots = _threads(client)
+
+
+def run_chunk(calls: list[Callable[[], Outcome]]) -> list[Outcome]:
+    """What a worker runs: the takes of one chunk in turn."""
+    return [call() for call in calls]
 
 
 def _threads(client: Client) -> int:
@@ -139,18 +159,19 @@ def _threads(client: Client) -> int:
     return max(1, sum(client.nthreads().values()))
 
 
-def _outcome(future: Future, job: Running) -> Outcome | None:
-    """The take's ``Outcome``; None if its worker died and it may be handed out again."""
+def _outcomes(future: Future, job: Running) -> list[Outcome] | None:
+    """The chunk's ``Outcome``s; None if its worker died and its takes may be handed out again."""
     if future.status == "finished":
         return future.result()
     from distributed import KilledWorker
 
     error = future.exception() if future.status == "error" else None
     if error is None or isinstance(error, KilledWorker):
-        if job.retried < RETRIES:
+        if len(job.paths) > 1 or job.retried < RETRIES:
             return None
-        return Outcome(job.path, kind="worker", error=f"its worker died {job.retried + 1} times while analysing it")
-    return Outcome(job.path, kind="worker", error=one_line(f"the worker could not run it: {type(error).__name__}: {error}"))
+        return [Outcome(job.paths[0], kind="worker", error=f"its worker died {job.retried + 1} times while analysing it")]
+    why = one_line(f"the worker could not run it: {type(error).__name__}: {error}")
+    return [Outcome(path, kind="worker", error=why) for path in job.paths]
 
 
 def _stop_overdue(client: Client, running: dict[Future, Running], time_limit_s: float, on_outcome: Callable[[Outcome], None]) -> bool:
@@ -165,7 +186,7 @@ def _stop_overdue(client: Client, running: dict[Future, Running], time_limit_s: 
     for future in overdue:
         job = running.pop(future)
         future.cancel()
-        on_outcome(Outcome(job.path, kind="timeout", error=f"took longer than the time limit of {time_limit_s:g} s"))
+        on_outcome(Outcome(job.paths[0], kind="timeout", error=f"took longer than the time limit of {time_limit_s:g} s"))
     if held:
         client.restart_workers(held, raise_for_error=False)
     return True
