@@ -4,7 +4,7 @@ Python API in one process (issue 13: 2 workers at least 1.7x faster than 1, 1 wo
 
 The plain loop does what each batch worker does per take (``motionscope.corpus.take.analyse_take``:
 read, keyframes, symmetry whole and per segment, file hash); the batch times include starting
-and closing the ``LocalCluster`` and writing the three Parquet files.
+and closing the ``LocalCluster`` (also timed alone) and writing the three Parquet files.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from bench_load import machine
 from results import write_section
 
 import motionscope
+from motionscope.corpus.engine import dask_client
 from motionscope.corpus.take import analyse_take
 
 REPO = Path(__file__).resolve().parents[1]
@@ -35,13 +36,18 @@ def main() -> None:
     started = time.perf_counter()
     failed = sum(analyse_take(str(path), "robust", {}).row is None for path in takes)
     times = {"plain loop, one process": time.perf_counter() - started}
+    for workers in (1, 2):
+        started = time.perf_counter()
+        with dask_client(workers, None):
+            pass
+        times[f"of which starting and closing {workers} worker{'s' if workers > 1 else ''}"] = time.perf_counter() - started
     with tempfile.TemporaryDirectory() as folder:
         for workers in (1, 2):
             started = time.perf_counter()
             corpus = motionscope.batch(takes, Path(folder) / f"w{workers}.parquet", workers=workers)
             times[f"batch, {workers} worker{'s' if workers > 1 else ''}"] = time.perf_counter() - started
             assert corpus.errors.num_rows == failed
-    loop, one, two = times.values()
+    loop, one, two = (times[name] for name in ("plain loop, one process", "batch, 1 worker", "batch, 2 workers"))
     info = machine()
     text = "\n".join([
         "# Corpus benchmark",
@@ -51,7 +57,8 @@ def main() -> None:
         "",
         "| run | seconds | per take (s) |",
         "|---|---:|---:|",
-        *[f"| {name} | {seconds:.1f} | {seconds / len(takes):.3f} |" for name, seconds in times.items()],
+        *[f"| {name} | {seconds:.1f} | {'' if name.startswith('of which') else f'{seconds / len(takes):.3f}'} |"
+          for name, seconds in times.items()],
         "",
         f"- 2 workers / 1 worker: {one / two:.2f}x faster (goal 1.7x); 1 worker / plain loop: {one / loop:.2f}x (goal at most 1.2x).",
         f"- Load average {os.getloadavg()[0]:.1f} on {info['cores']} cores at the end: on a shared machine these are indicative only.",

@@ -254,3 +254,22 @@ def test_match_all_gives_every_pair_once(match_folder, tmp_path):
     pair = {frozenset((Path(r["reference"]).name, Path(r["take"]).name)): r["distance"] for r in rows}
     assert pair[frozenset((QUERY, "slower.bvh"))] < min(pair[frozenset((QUERY, other))] for other in OTHERS)
     assert pq.read_table(output).equals(table)
+
+
+def test_a_take_that_kills_its_worker_is_retried_once_then_reported_and_the_others_are_kept(corpus_folder):
+    """Nine real takes and a job that ends its worker's process, in chunks of two: the killer's
+    chunk partner is handed out again alone and analysed; the killer, twice fatal, is reported."""
+    import functools
+
+    from motionscope.corpus.engine import dask_client, run_takes
+    from motionscope.corpus.take import analyse_take
+
+    good = [str(corpus_folder / name) for name in GOOD_BVH] * 4 + [str(corpus_folder / "deeper" / AMC)]
+    jobs = {f"{path}#{n}": functools.partial(analyse_take, path, "robust", {}) for n, path in enumerate(good)}
+    jobs["killer"] = functools.partial(os._exit, 3)
+    outcomes = []
+    with dask_client(1, None) as client:
+        run_takes(client, jobs, None, outcomes.append)
+    failed = [o for o in outcomes if o.row is None]
+    assert [(o.path, o.kind, o.error) for o in failed] == [("killer", "worker", "its worker died 2 times while analysing it")]
+    assert sorted(o.path for o in outcomes if o.row is not None) == sorted(good)
