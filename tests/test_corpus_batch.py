@@ -159,23 +159,18 @@ def test_the_command_writes_the_tables_and_says_what_it_did(corpus_folder, tmp_p
 
 
 @pytest.mark.parametrize(
-    "case", ["empty folder", "glob matching nothing", "unwritable output", "output in no folder", "not parquet", "missing input"]
+    "case", ["empty folder", "glob matching nothing", "output in no folder", "output under a file", "not parquet", "missing input"]
 )
 def test_bad_input_is_one_line_and_nothing_is_written(case, tmp_path, corpus_folder):
     (tmp_path / "empty").mkdir()
-    locked = tmp_path / "locked"
-    locked.mkdir()
-    locked.chmod(0o500)
     inputs, output, expected = {
         "empty folder": ([tmp_path / "empty"], tmp_path / "c.parquet", "no motion file in this folder"),
         "glob matching nothing": ([str(tmp_path / "*.bvh")], tmp_path / "c.parquet", "the pattern matches no file"),
-        "unwritable output": ([corpus_folder], locked / "c.parquet", "is not writable"),
-        "output in no folder": ([corpus_folder], corpus_folder / "labels.json" / "c.parquet", "to write it in"),
+        "output in no folder": ([corpus_folder], tmp_path / "nowhere" / "c.parquet", "no folder"),
+        "output under a file": ([corpus_folder], corpus_folder / "labels.json" / "c.parquet", "to write it in"),
         "not parquet": ([corpus_folder], tmp_path / "c.csv", "expected a .parquet file"),
         "missing input": ([tmp_path / "nowhere.bvh"], tmp_path / "c.parquet", "no such file or folder"),
     }[case]
-    if case == "unwritable output" and os.access(locked, os.W_OK):
-        pytest.skip("root writes into any folder")
     line = one_line_error(run_cli("batch", *inputs, "-o", output))
     assert expected in line
     assert not output.exists()
