@@ -40,7 +40,7 @@ def main() -> None:
         started = time.perf_counter()
         with dask_client(workers, None):
             pass
-        times[f"of which starting and closing {workers} worker{'s' if workers > 1 else ''}"] = time.perf_counter() - started
+        times[f"a LocalCluster of {workers} worker{'s' if workers > 1 else ''} started and closed, alone"] = time.perf_counter() - started
     with tempfile.TemporaryDirectory() as folder:
         for workers in (1, 2):
             started = time.perf_counter()
@@ -57,10 +57,11 @@ def main() -> None:
         "",
         "| run | seconds | per take (s) |",
         "|---|---:|---:|",
-        *[f"| {name} | {seconds:.1f} | {'' if name.startswith('of which') else f'{seconds / len(takes):.3f}'} |"
+        *[f"| {name} | {seconds:.1f} | {'' if name.startswith('a LocalCluster') else f'{seconds / len(takes):.3f}'} |"
           for name, seconds in times.items()],
         "",
-        f"- 2 workers / 1 worker: {one / two:.2f}x faster (goal 1.7x); 1 worker / plain loop: {one / loop:.2f}x (goal at most 1.2x).",
+        f"- Speed-up of 2 workers over 1: {one / two:.2f}x (goal at least 1.7x); 1 worker against the plain loop: "
+        f"{one / loop:.2f}x its time (goal at most 1.2x).",
         f"- Load average {os.getloadavg()[0]:.1f} on {info['cores']} cores at the end: on a shared machine these are indicative only.",
         f"- Python {info['python']}, numpy {info['numpy']}, pyarrow {info['pyarrow']}; {info['cpu']}, {info['os']}.",
         "",
