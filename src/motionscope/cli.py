@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import importlib
 import inspect
 import os
 import typing
@@ -26,18 +27,32 @@ from rich.console import Console
 from rich.table import Table
 
 from motionscope.errors import MotionscopeError, OptionError
-from motionscope.io import load, save
-from motionscope.io.asf_amc import SkeletonNeeded, default_asf
-from motionscope.io.atomic import protected_inputs
-from motionscope.io.compressed import format_suffix
-from motionscope.io.jsontext import json_text
-from motionscope.io.save import save_format
-from motionscope.io.table import write_table
-from motionscope.motion import Motion
-from motionscope.summary import motion_info
 
 if typing.TYPE_CHECKING:
     from motionscope.comparison.result import Comparison
+    from motionscope.motion import Motion
+
+
+def api(module: str, name: str) -> Any:
+    """The function ``module.name`` of the Python API, imported when first called, so that
+    ``--help`` and the parsing of a command's options never import numpy."""
+
+    def call(*args, **kwargs):
+        return getattr(importlib.import_module(module), name)(*args, **kwargs)
+
+    call.__name__ = call.__qualname__ = name
+    return call
+
+
+load = api("motionscope.io", "load")
+save = api("motionscope.io", "save")
+default_asf = api("motionscope.io.asf_amc", "default_asf")
+protected_inputs = api("motionscope.io.atomic", "protected_inputs")
+json_text = api("motionscope.io.jsontext", "json_text")
+save_format = api("motionscope.io.save", "save_format")
+write_table = api("motionscope.io.table", "write_table")
+motion_info = api("motionscope.summary", "motion_info")
+format_suffix = api("motionscope.io.compressed", "format_suffix")
 
 app = typer.Typer(
     help="Motion-capture recordings turned into features, keyframes and pictures.",
@@ -82,6 +97,8 @@ def user_errors(command):
             except (typer.Exit, typer.Abort, typer.BadParameter):
                 raise
             except (MotionscopeError, OSError) as error:
+                from motionscope.io.asf_amc import SkeletonNeeded
+
                 if isinstance(error, SkeletonNeeded):  # name the option, not the Python argument
                     error = error.on_command_line()
                 typer.echo(f"motionscope: error: {error}", err=True)
@@ -550,6 +567,8 @@ def compare(
 
 def _load_side(side: str, path: Path, options: Mapping[str, Any]) -> Motion:
     """``load`` one of compare's takes; an AMC without its skeleton is told ``--SIDE-skeleton``."""
+    from motionscope.io.asf_amc import SkeletonNeeded
+
     try:
         return load(path, **options)
     except SkeletonNeeded as error:
@@ -653,6 +672,97 @@ def demo(
     else:
         typer.echo(f"note: {written.comparison_note}")
     show(written.viewer, open_page)
+
+
+@app.command()
+@user_errors
+def batch(
+    inputs: Annotated[list[str], typer.Argument(metavar="INPUTS...", help="Motion files, folders (read recursively) and globs.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="NAME.parquet; NAME.segments.parquet and NAME.errors.parquet beside it.")],
+    workers: Annotated[int | None, typer.Option("--workers", help="Worker processes started here (default: one per core).")] = None,
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="An existing Dask scheduler to run on, e.g. tcp://HOST:8786.")
+    ] = None,
+    method: Annotated[str, typer.Option("--method", help="Keyframe method: paper, robust or simplify.")] = "robust",
+    time_limit: Annotated[
+        float | None, typer.Option("--time-limit", help="Seconds a take may take; longer is reported as a timeout.")
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar, only the summary line.")] = False,
+    roles: RolesOption = None,
+    up: UpOption = None,
+    units: UnitsOption = None,
+    fps: FpsOption = None,
+) -> None:
+    """Analyse a whole corpus on Dask into Parquet tables: one row per take, per segment, per failure (docs/corpus.md).
+
+    A rerun with the same output reuses the takes whose file and options are unchanged.
+    """
+    from motionscope.corpus import batch as run
+
+    corpus = run(inputs, output, workers=workers, scheduler=scheduler, method=method, time_limit_s=time_limit,
+                 progress=not quiet, roles=roles, up=up, units=units, fps=fps)
+    for error in corpus.errors.to_pylist()[:SHOWN_ERRORS]:
+        typer.echo(f"motionscope: failed: {error['path']}: {error['kind']}: {error['error']}", err=True)
+    if corpus.errors.num_rows > SHOWN_ERRORS:
+        typer.echo(f"motionscope: ... and {corpus.errors.num_rows - SHOWN_ERRORS} more failures", err=True)
+    takes, segments, errors = corpus.written
+    passed = f"; {_counted(corpus.passed_over, 'other file')} in the folders passed over" if corpus.passed_over else ""
+    typer.echo(f"wrote {takes} ({_counted(corpus.takes.num_rows, 'take')}, {corpus.reused} reused unchanged), "
+               f"{segments} ({_counted(corpus.segments.num_rows, 'segment')}), "
+               f"{errors} ({_counted(corpus.errors.num_rows, 'failure')}){passed}")
+
+
+SHOWN_ERRORS = 5
+"""How many failures ``batch`` prints; all are in the errors table."""
+
+
+@app.command()
+@user_errors
+def match(
+    inputs: Annotated[list[str], typer.Argument(metavar="QUERY CORPUS...", help="The query take, then the corpus: files, folders, globs.")],
+    k: Annotated[int, typer.Option("-k", help="How many of the nearest takes to list.")] = 5,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the matches as JSON.")] = False,
+    every_pair: Annotated[
+        bool, typer.Option("--all", help="No query: the distance of every pair of the corpus, written to -o OUT.parquet.")
+    ] = False,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="With --all: the pairs' table, OUT.parquet.")] = None,
+    workers: Annotated[int | None, typer.Option("--workers", help="Worker processes started here (default: one per core).")] = None,
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="An existing Dask scheduler to run on, e.g. tcp://HOST:8786.")
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar.")] = False,
+    roles: RolesOption = None,
+    up: UpOption = None,
+    units: UnitsOption = None,
+    fps: FpsOption = None,
+) -> None:
+    """The takes of a corpus nearest to a query by compare's distance, ranked; or with --all every pair's distance (docs/corpus.md)."""
+    from motionscope.corpus.match import match as nearest
+    from motionscope.corpus.match import match_all
+
+    options = {"roles": roles, "up": up, "units": units, "fps": fps}
+    if every_pair:
+        if output is None:
+            raise OptionError("--all writes every pair's distance: give -o OUT.parquet")
+        table = match_all(inputs, output, workers=workers, scheduler=scheduler, progress=not quiet, **options)
+        typer.echo(f"wrote {output} ({_counted(table.num_rows, 'pair')})")
+        return
+    if output is not None:
+        raise OptionError("-o writes the --all table: without --all the matches are printed (--json for JSON)")
+    if len(inputs) < 2:
+        raise OptionError("match QUERY CORPUS...: give the query take, then the corpus")
+    found = nearest(inputs[0], inputs[1:], k, workers=workers, scheduler=scheduler, progress=not quiet and not as_json, **options)
+    for error in found.errors[:SHOWN_ERRORS]:
+        typer.echo(f"motionscope: failed: {error['path']}: {error['kind']}: {error['error']}", err=True)
+    if as_json:
+        typer.echo(json_text(found.as_dict(), indent=2))
+        return
+    table = Table(title=f"nearest to {Path(found.query).name} by compare's distance", title_justify="left")
+    for column, justify in (("rank", "right"), ("take", "left"), ("distance", "right")):
+        table.add_column(column, justify=cast(Literal["left", "right"], justify))
+    for each in found.nearest:
+        table.add_row(str(each.rank), each.path, f"{each.distance:.4f}")
+    Console().print(table)
 
 
 def main() -> None:
