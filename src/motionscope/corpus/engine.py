@@ -121,9 +121,16 @@ def run_takes(
     # waits for the round trip to the client; with one, a single take is handed out only when
     # a thread is free, so that it starts when it is handed out.
     per_thread = 1 if time_limit_s is not None else QUEUED
-    while waiting or running:
-        while waiting and len(running) < slots * per_thread:
-            hand_out(waiting.pop(), 0)
+    # takes whose worker died run one at a time with nothing beside them, so that a death is
+    # their own: a worker's death fails every task it holds, the queued ones too
+    suspects: list[tuple[tuple[str, ...], int]] = []
+    while waiting or running or suspects:
+        if suspects:
+            if not running:
+                hand_out(*suspects.pop())
+        else:
+            while waiting and len(running) < slots * per_thread:
+                hand_out(waiting.pop(), 0)
         timeout = None
         if time_limit_s is not None:
             timeout = max(0.0, min(job.started for job in running.values()) + time_limit_s - time.monotonic())
@@ -139,11 +146,9 @@ def run_takes(
                     on_outcome(outcome)
                 continue
             # its worker died: a chunk's takes again one by one (which of them killed it is not
-            # known), a single take once more; on the workers there are now
-            for path in job.paths if len(job.paths) > 1 else ():
-                hand_out((path,), 0)
-            if len(job.paths) == 1:
-                hand_out(job.paths, job.retried + 1)
+            # known), a single take once more, each alone; on the workers there are now
+            retried = job.retried + 1 if len(job.paths) == 1 else 0
+            suspects.extend(((path,), retried) for path in reversed(job.paths))
             slots = _threads(client)
         if time_limit_s is not None and _stop_overdue(client, running, time_limit_s, on_outcome):
             slots = _threads(client)
