@@ -14,7 +14,7 @@ from typing import Literal
 
 import numpy as np
 
-from motionscope.comparison.align import align
+from motionscope.comparison.align import Alignment, align
 from motionscope.comparison.differences import angles_deg, offsets
 from motionscope.comparison.findings import Finding, part_peaks
 from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_features
@@ -90,8 +90,6 @@ def compare(
     # the path with the velocities weighted less (PATH_VELOCITY_WEIGHT), distance with them in full
     path = align(_stacked(ref, shared, PATH_VELOCITY_WEIGHT), _stacked(learner, shared, PATH_VELOCITY_WEIGHT), ref.fps)
     spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared, PATH_VELOCITY_WEIGHT)) if others else None
-    stacked, take_stacked = _stacked(ref, shared, VELOCITY_WEIGHT), _stacked(learner, shared, VELOCITY_WEIGHT)
-    moved_cost = float(np.sum((stacked[path.reference] - take_stacked[path.take]) ** 2))  # poses and velocities
     ref_frames, take_frames = path.reference, path.take
 
     reported = [name for name in shared if name in GROUPS[parts]]
@@ -145,10 +143,9 @@ def compare(
             measures[name]["spread_cm"] = spread.mean_radius(name, ref_frames) * ref.arm_length_m * 100.0
     keyframes = with_differences(keyframes, all_angles)
     rms_deg = float(np.sqrt(np.mean(np.concatenate(list(all_angles.values())) ** 2)))
-    vectors = stacked.shape[1] // 3
     return Comparison(
         score=float(100.0 * max(0.0, 1.0 - rms_deg / SCORE_ZERO_DEG)),
-        distance=float(np.sqrt(moved_cost / (0.5 * (ref.n_frames + learner.n_frames) * vectors))),
+        distance=aligned_distance(ref, learner, shared, path),
         alignment=path,
         tempo_ratio=_tempo(ref_frames, take_frames),
         parts=measures,
@@ -174,6 +171,16 @@ def alignment_features(reference: Motion, take: Motion, mirror: bool = False) ->
     ref = ref.mirrored() if mirror else ref
     learner = learner.resampled(ref.fps)
     return ref, learner, [name for name in ref.directions if name in learner.directions]
+
+
+def aligned_distance(ref: BodyFeatures, learner: BodyFeatures, shared: list[str], path: Alignment) -> float:
+    """``distance``: the square root of the total squared difference of the stacked features
+    (``_stacked`` with the velocities weighted ``VELOCITY_WEIGHT``) over ``path``'s pairs,
+    divided by the takes' mean length in frames and by the number of stacked vectors."""
+    stacked, take_stacked = _stacked(ref, shared, VELOCITY_WEIGHT), _stacked(learner, shared, VELOCITY_WEIGHT)
+    cost = float(np.sum((stacked[path.reference] - take_stacked[path.take]) ** 2))
+    vectors = stacked.shape[1] // 3
+    return float(np.sqrt(cost / (0.5 * (ref.n_frames + learner.n_frames) * vectors)))
 
 
 def _checked(motion: Motion, who: str) -> BodyFeatures:
