@@ -32,11 +32,11 @@ STILL_DEG = 2.0
 """A take none of whose parts turns further than this from its first frame does not move."""
 SCORE_ZERO_DEG = 60.0
 """The RMS angular difference that scores 0."""
-VELOCITY_WEIGHT = 1.0
-"""The tempo-free velocities' weight in ``distance`` beside the poses (``velocity``): at 1, a
+VELOCITY_WEIGHT = 0.6
+"""The tempo-free velocities' weight in ``distance`` beside the poses (``velocity``): at 0.6, a
 feature moving at its take's typical speed where the other's is still costs as much as a
-direction 58 deg off (chord 1). Chosen by retrieval on half the benchmark's queries
-(``docs/compare.md``, Measured)."""
+direction 35 deg off (chord 0.6). Chosen by retrieval on half the benchmark's queries, with the
+path's own weight ``PATH_VELOCITY_WEIGHT`` (``docs/compare.md``, Measured)."""
 PATH_VELOCITY_WEIGHT = 0.3
 """The velocities' weight in the alignment's path, below ``VELOCITY_WEIGHT`` (theirs in
 ``distance``): at 1 a part held wrong, turning away and back where the other's does not, pulled
