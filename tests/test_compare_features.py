@@ -112,7 +112,7 @@ def test_the_movement_tells_a_wave_from_a_raise_of_the_same_hand(waves_and_raise
     # all 36 (reference, style) pairs: 6 references (normal style) against the 6 other styles
     nearer, apart = wave_or_raise(waves_and_raises, run.VELOCITY_WEIGHT, run.PATH_VELOCITY_WEIGHT, monkeypatch)
     assert nearer >= 34 / 36  # measured 35 of 36
-    assert apart >= 1.35  # measured 1.38 (1.42 with the velocities weighted 1 in distance)
+    assert apart >= 1.35  # measured 1.38 (1.42 with the velocities weighted 1 in distance, 1.36 at 0.6)
     # the poses alone tell them apart less often: measured 28 of 36, and 1.22
     pose_nearer, pose_apart = wave_or_raise(waves_and_raises, 0.0, 0.0, monkeypatch)
     assert pose_nearer <= nearer - 5 / 36 and pose_apart <= apart - 0.15

@@ -32,10 +32,11 @@ STILL_DEG = 2.0
 """A take none of whose parts turns further than this from its first frame does not move."""
 SCORE_ZERO_DEG = 60.0
 """The RMS angular difference that scores 0."""
-VELOCITY_WEIGHT = 0.6
-"""The tempo-free velocities' weight in ``distance`` beside the poses (``velocity``): at 0.6, a
+VELOCITY_WEIGHT = 0.7
+"""The parts' and reaches' tempo-free velocities' weight in ``distance`` beside the poses
+(``velocity``; the turning and the travel keep ``TURN_WEIGHT`` and ``TRAVEL_WEIGHT``): at 0.7, a
 feature moving at its take's typical speed where the other's is still costs as much as a
-direction 35 deg off (chord 0.6). Chosen by retrieval on half the benchmark's queries, with the
+direction 41 deg off (chord 0.7). Chosen by retrieval on half the benchmark's queries, with the
 path's own weight ``PATH_VELOCITY_WEIGHT`` (``docs/compare.md``, Measured)."""
 PATH_VELOCITY_WEIGHT = 0.3
 """The velocities' weight in the alignment's path, below ``VELOCITY_WEIGHT`` (theirs in
@@ -175,9 +176,10 @@ def alignment_features(reference: Motion, take: Motion, mirror: bool = False) ->
 
 def aligned_distance(ref: BodyFeatures, learner: BodyFeatures, shared: list[str], path: Alignment) -> float:
     """``distance``: the square root of the total squared difference of the stacked features
-    (``_stacked`` with the velocities weighted ``VELOCITY_WEIGHT``) over ``path``'s pairs,
-    divided by the takes' mean length in frames and by the number of stacked vectors."""
-    stacked, take_stacked = _stacked(ref, shared, VELOCITY_WEIGHT), _stacked(learner, shared, VELOCITY_WEIGHT)
+    (``_stacked`` with the parts' velocities weighted ``VELOCITY_WEIGHT``, the turning and the
+    travel ``TURN_WEIGHT`` and ``TRAVEL_WEIGHT`` as they are) over ``path``'s pairs, divided by
+    the takes' mean length in frames and by the number of stacked vectors."""
+    stacked, take_stacked = (_stacked(features, shared, VELOCITY_WEIGHT, body=1.0) for features in (ref, learner))
     cost = float(np.sum((stacked[path.reference] - take_stacked[path.take]) ** 2))
     vectors = stacked.shape[1] // 3
     return float(np.sqrt(cost / (0.5 * (ref.n_frames + learner.n_frames) * vectors)))
@@ -218,18 +220,21 @@ def _left_out(reference: BodyFeatures, take: BodyFeatures, others: list[BodyFeat
     return lacking
 
 
-def _stacked(features: BodyFeatures, names: list[str], movement: float = 1.0) -> np.ndarray:
+def _stacked(features: BodyFeatures, names: list[str], movement: float = 1.0, body: float | None = None) -> np.ndarray:
     """``(F, 6 * (len(names) + reaches) + 6)``: the parts' directions and the reaches side by
-    side, then their tempo-free velocities, the body front's (times ``TURN_WEIGHT``) and the
-    waist's travel (times ``TRAVEL_WEIGHT``), all times ``movement`` (``VELOCITY_WEIGHT`` for
-    ``distance``, ``PATH_VELOCITY_WEIGHT`` for the alignment). With ``movement`` 0, the poses
-    alone: ``(F, 3 * (len(names) + reaches))``."""
+    side, then their tempo-free velocities times ``movement`` (``PATH_VELOCITY_WEIGHT`` for the
+    alignment, ``VELOCITY_WEIGHT`` for ``distance``), the body front's (times ``TURN_WEIGHT``)
+    and the waist's travel (times ``TRAVEL_WEIGHT``), both times ``body`` (``movement`` unless
+    given; ``distance`` gives 1). With ``movement`` 0, the poses alone: ``(F, 3 * (len(names) +
+    reaches))``."""
     poses = np.hstack([features.directions[n] for n in names] + list(features.reaches.values()))
     if not movement:
         return poses
     turning = TURN_WEIGHT * front_velocity(features.heading, features.fps)
     velocities = tempo_free_velocities(poses, features.fps, turning, TRAVEL_WEIGHT * features.travel)
-    return np.hstack([poses, movement * velocities])
+    weights = np.full(velocities.shape[1], movement)
+    weights[poses.shape[1]:] = movement if body is None else body
+    return np.hstack([poses, velocities * weights])
 
 
 def _when(frame_at_reference_rate: int, reference_fps: float, take_fps: float, prefix: str = "") -> dict:
