@@ -150,10 +150,11 @@ def test_a_click_on_a_finding_seeks_both_to_it_and_loops_its_span(lowered, lower
         if finding.quantity == "timing":
             assert (finding.start_s, finding.end_s) == (finding.time_s, finding.end_time_s), finding
     assert {finding.quantity for finding in lowered.findings} == {"direction", "timing"}
-    top = lowered.findings[0]
+    first_pose = next(k for k, finding in enumerate(lowered.findings) if finding.quantity == "direction")
+    top = lowered.findings[first_pose]  # the 1 s lag may rank above it
     assert top.part == "left forearm"
     # the pose finding's loop covers the lowered forearm's bump: 0.7 s centred on 4 s of the reference
-    buttons.nth(0).click()
+    buttons.nth(first_pose).click()
     loop = lowered_page.evaluate("() => motionscope.loop")
     assert (loop[1] - loop[0]) / lowered.take_fps > 0.3
     # in the learner's own time too (its clock then leads and loops the span itself)
@@ -264,7 +265,7 @@ def test_the_takes_travel_faced_at_one_height_and_deflated_without_loss(lowered,
 
 
 def test_the_lowered_forearm_is_coloured_on_the_learner(lowered, lowered_page):
-    top = lowered.findings[0]
+    top = lowered.pose_findings[0]
     lowered_page.evaluate("(f) => motionscope.seek(f)", top.frame)
     colours = lowered_page.evaluate("""() => {
         const c = document.getElementById('take-figure'), d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;

@@ -48,12 +48,16 @@ def middle_pairs(frames_of_pairs: np.ndarray, n_frames: int) -> np.ndarray:
 
 def part_bones(motion: Motion) -> dict[str, list[int]]:
     """Part name -> the indices (into ``body_bones(motion)``) of the bones from its proximal
-    role's joint to its distal one's: what the page colours for that part."""
+    role's joint to its distal one's: what the page colours for that part (none for a part
+    whose roles the take lacks, as a Bandai take has no hand tips: the comparison leaves it out)."""
     bones = body_bones(motion)
     bone_of_child = {int(child): b for b, (_, child) in enumerate(bones)}
     parents = motion.skeleton.parents
     found = {}
     for name, (proximal, distal) in PARTS.items():
+        if proximal not in motion.roles or distal not in motion.roles:
+            found[name] = []
+            continue
         top, joint, chain = motion.roles.index(proximal), motion.roles.index(distal), []
         while joint != top and joint >= 0:
             if joint in bone_of_child:
