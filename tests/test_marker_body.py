@@ -191,7 +191,12 @@ RECORDINGS = [
     ("ui-prmd/vicon/incorrect/m07_s03_e01_positions_inc.txt.gz", read_prmd, "plug-in-gait"),
     ("ui-prmd/vicon/correct/m10_s05_e03_positions.txt.gz", read_prmd, "plug-in-gait"),
     ("ui-prmd/vicon/correct/m02_s05_e01_positions.txt.gz", read_prmd, "plug-in-gait"),  # STRN never present
+    ("trc/opensim/subject01_walk1.trc", read_markers, "opensim-gait"),
+    ("trc/opensim/subject02_running.trc", read_markers, "opensim-gait"),  # L.Bicep at 0 0 0 throughout
+    ("trc/opensim/subject01_static.trc", read_markers, "opensim-gait-static"),
+    ("trc/opensim/motion_capture_walk.trc", read_markers, "opensim-walk"),
 ]
+OPENSIM = [r[0] for r in RECORDINGS if r[0].startswith("trc/opensim/")]
 
 
 @pytest.mark.parametrize(("name", "read", "marker_set"), RECORDINGS, ids=[r[0].split("/")[-1] for r in RECORDINGS])
@@ -201,12 +206,36 @@ def test_every_marker_recording_gives_a_body_with_roles_height_and_only_reported
     assert motion.source.markers.marker_set == Decided(marker_set, "inferred", motion.source.markers.marker_set.note)
     assert set(REQUIRED_ROLES) <= set(motion.roles)
     assert 1.4 <= motion.height_m <= 2.1
-    assert motion.source.up_axis.value == "+Z"
+    assert motion.source.up_axis.value == ("+Y" if name.endswith(".trc") else "+Z")  # TRC: OpenSim's Y up
+    assert np.nanmedian(motion.position("head")[:, 2] - motion.position("left_ankle")[:, 2]) > motion.height_m / 2  # Z up
     reported = np.zeros(motion.n_frames, dtype=bool)
     for _, first, last in motion.source.markers.missing:
         reported[first : last + 1] = True
     assert not (motion.missing_frames & ~reported).any()
     assert not motion.missing_frames.all()
+
+
+@pytest.mark.parametrize("name", OPENSIM, ids=[n.split("/")[-1] for n in OPENSIM])
+def test_the_opensim_takes_keep_their_bone_lengths(data_dir, name):
+    """Each limb bone's length over the take (std / mean, per side): measured at most 5.3 %
+    (subject02_running's shank, whose knee is the midpoint of two soft-tissue cluster markers);
+    the static trial's, under 0.5 %. A body from mislabelled or wrongly combined markers
+    (a knee from the other leg, an ankle from the toes) changes its lengths far more."""
+    motion = motionscope.load(data_dir / name)
+    limit = 0.5 if "static" in name else 6.0
+    for upper, lower in (("hip", "knee"), ("knee", "ankle"), ("ankle", "toe"), ("shoulder", "elbow"), ("elbow", "wrist")):
+        for side in ("left", "right"):
+            length = np.linalg.norm(motion.position(f"{side}_{upper}") - motion.position(f"{side}_{lower}"), axis=-1)
+            assert 100 * length.std() / length.mean() < limit, (side, upper, lower)
+
+
+def test_the_shoulder_study_without_legs_is_refused_saying_what_it_lacks(data_dir):
+    """Vicon.c3d (ezc3d's sample) holds one arm, the thorax, the pelvis and a box: no marker
+    set finds a body in it, and the error says how little of the nearest set it has."""
+    with pytest.raises(UnknownMarkerSet) as raised:
+        motionscope.load(data_dir / "c3d/ezc3d/Vicon.c3d")
+    assert "nearest: 'plug-in-gait', which finds 1 of its 24 required markers (T10)" in str(raised.value)
+    assert {"pelvis", "left_knee", "right_knee", "left_ankle", "right_ankle", "head"} <= set(raised.value.missing)
 
 
 def test_a_pelvis_marker_lost_at_the_start_is_rebuilt_from_the_other_three(data_dir):

@@ -18,6 +18,7 @@
   ankle or elbow; the built-in sets use the marker itself): the marker moved by
   a share of ``PW`` towards the proximal joint centre, square to the segment's lateral line
   (``above`` -> the marker), which lies along the segment on its outside.
+* **Beyond**: a joint past two joints already built, on their line (a head above the neck).
 * **Means**: every other joint is the mean of its markers (a wrist of its two wrist markers).
 
 A joint is missing (NaN) in a frame where any marker it is built from is.
@@ -33,6 +34,7 @@ from motionscope.markers.sets import (
     PELVIS_CORNERS,
     SIDES,
     BelowAcromion,
+    Beyond,
     Harrington,
     MarkerSet,
     Mean,
@@ -130,6 +132,9 @@ def joint_centres(
             side, part = joint.split("_", 1)
             joints[joint] = medial(trajectory(construction.lateral), trajectory(construction.above),
                                    joints[f"{side}_{PROXIMAL[part]}"], construction.share * width)
+        elif isinstance(construction, Beyond):
+            end = joints[construction.end]
+            joints[joint] = end + construction.share * (end - joints[construction.start])
     if any(isinstance(markers.joints.get(f"{s}_hip"), Harrington) for s in SIDES):
         notes.append("hip centres: Harrington et al. (2007) regression from the pelvis width and depth")
     return joints, frame, notes

@@ -10,7 +10,9 @@ every joint, a construction (``motionscope.markers.centres``):
   towards the joint's middle by ``share`` of the pelvis width (for marker set files: the
   built-in sets use the lateral markers themselves, whose bone lengths vary less over a take:
   benchmarks/RESULTS.md, "Markers");
-* ``HARRINGTON``: a hip centre from the pelvis (Harrington et al. 2007), the default for hips.
+* ``HARRINGTON``: a hip centre from the pelvis (Harrington et al. 2007), the default for hips;
+* ``Beyond(start, end, share)``: a joint past two others on their line, for a set without the
+  joint's markers (``opensim-walk``'s head above the neck, along the thorax).
 
 Joints: ``back`` (thorax centre), ``neck`` (top of the thorax, where the collars start),
 ``head``, and ``left_``/``right_`` + ``shoulder``, ``elbow``, ``wrist``, ``hip``, ``knee``,
@@ -19,7 +21,8 @@ Joints: ``back`` (thorax centre), ``neck`` (top of the thorax, where the collars
 
 A set is given by name (``BUILT_IN``) or as a TOML file (``read_marker_set``; the format is in
 docs/markers.md), else recognised from the labels (``recognise``): the built-in set all of
-whose required markers are present, the one using most markers if several are.
+whose required markers are present, the one using most markers if several are (the first in
+``BUILT_IN``'s order on a tie).
 """
 
 from __future__ import annotations
@@ -80,7 +83,26 @@ class Harrington:
 
 
 HARRINGTON = Harrington()
-Construction = Mean | BelowAcromion | Medial | Harrington
+
+
+@dataclass(frozen=True)
+class Beyond:
+    """The joint ``share`` of the ``start``-to-``end`` distance past joint ``end``, on the line
+    from joint ``start`` through it: ``end + share * (end - start)``."""
+
+    start: str
+    end: str
+    share: float
+
+
+Construction = Mean | BelowAcromion | Medial | Harrington | Beyond
+
+HEAD_BEYOND_NECK = 0.6
+"""A head centre past the neck (mid-acromion), as a share of the thorax's back-to-neck length
+(back: midway from the sacrum to the sternum), for a set without head markers: on OpenSim's
+gait takes, which have them (the temples' and top of head's mean), the head lies 0.46, 0.77
+and 0.53 of it above the neck along the thorax (medians of subject01_static, subject01_walk1,
+subject02_running): their mean."""
 
 
 @dataclass(frozen=True)
@@ -229,6 +251,60 @@ def _jyvaskyla() -> MarkerSet:
     )
 
 
+def _opensim_gait(static: bool) -> MarkerSet:
+    """OpenSim's gait models' set (gait2354, gait2392: subject01_walk1.trc); ``static``: with
+    the static trial's epicondyle and malleolus pairs. The walking takes have no knee or ankle
+    marker: their knee is the midpoint of the thigh's rear and the shank's upper cluster
+    marker (both lateral, either side of the knee: 16 and 32 mm from the static trial's lateral
+    epicondyle markers), their ankle the midpoint of the heel and the midfoot's top (34 mm from
+    the malleoli's midpoint, 25 mm below it)."""
+    joints: dict[str, Construction] = {
+        "back": Mean(("Sternum", "V.Sacral")),
+        "neck": Mean(("R.Acromium", "L.Acromium")),
+        "head": Mean(("R.Temple", "L.Temple", "Top.Head")),
+    }
+    for side, s in (("left", "L."), ("right", "R.")):
+        joints |= {
+            f"{side}_shoulder": BelowAcromion(f"{s}Acromium"),
+            f"{side}_elbow": Mean((f"{s}Elbow",)),
+            f"{side}_wrist": Mean((f"{s}Wrist.Med", f"{s}Wrist.Lat")),
+            f"{side}_hip": HARRINGTON,
+            f"{side}_knee": Mean((f"{s}Knee.Lat", f"{s}Knee.Med") if static else (f"{s}Thigh.Rear", f"{s}Shank.Upper")),
+            f"{side}_ankle": Mean((f"{s}Ankle.Lat", f"{s}Ankle.Med") if static else (f"{s}Heel", f"{s}Midfoot.Sup")),
+            f"{side}_toe": Mean((f"{s}Toe.Med", f"{s}Toe.Lat")),
+        }
+    pelvis = {"left_front": ("L.ASIS",), "right_front": ("R.ASIS",), "left_back": ("V.Sacral",), "right_back": ("V.Sacral",)}
+    if static:
+        return MarkerSet("opensim-gait-static", pelvis, joints,
+                         "OpenSim's gait models' static trial: R.ASIS V.Sacral R.Knee.Lat R.Knee.Med R.Ankle.Lat ...")
+    return MarkerSet("opensim-gait", pelvis, joints,
+                     "OpenSim's gait models' set (gait2354): R.ASIS V.Sacral R.Thigh.Rear R.Shank.Upper R.Heel R.Acromium ...")
+
+
+def _opensim_walk() -> MarkerSet:
+    """OpenSim's example walk (motion_capture_walk.trc): one wrist marker a side, no head marker."""
+    joints: dict[str, Construction] = {
+        "back": Mean(("R.Clavicle", "L.Clavicle", "R.PSIS", "L.PSIS")),
+        "neck": Mean(("R.Shoulder", "L.Shoulder")),
+        "head": Beyond("back", "neck", HEAD_BEYOND_NECK),
+    }
+    for side, s in (("left", "L."), ("right", "R.")):
+        joints |= {
+            f"{side}_shoulder": BelowAcromion(f"{s}Shoulder"),
+            f"{side}_elbow": Mean((f"{s}Elbow",)),
+            f"{side}_wrist": Mean((f"{s}Wrist",)),
+            f"{side}_hip": HARRINGTON,
+            f"{side}_knee": Mean((f"{s}Knee",)),
+            f"{side}_ankle": Mean((f"{s}Ankle",)),
+            f"{side}_toe": Mean((f"{s}Toe",)),
+        }
+    corners = ("L.ASIS", "R.ASIS", "L.PSIS", "R.PSIS")
+    return MarkerSet(
+        "opensim-walk", dict(zip(PELVIS_CORNERS, ((c,) for c in corners))), joints,
+        "OpenSim's example walk (motion_capture_walk.trc): R.Shoulder R.Clavicle R.Wrist R.ASIS R.PSIS S2 R.Knee ...",
+    )
+
+
 BUILT_IN: dict[str, MarkerSet] = {
     s.name: s
     for s in (
@@ -238,6 +314,9 @@ BUILT_IN: dict[str, MarkerSet] = {
                       "Plug-in Gait as CMU and HDM05 place it: waist LFWT RFWT LBWT RBWT"),
         _qualisys_isb(),
         _jyvaskyla(),
+        _opensim_gait(static=True),
+        _opensim_gait(static=False),
+        _opensim_walk(),
     )
 }
 """The marker sets motionscope knows, by name."""
@@ -250,16 +329,26 @@ def recognise(labels: Iterable[str], path: str | None = None) -> MarkerSet:
     complete = [s for s in BUILT_IN.values() if not s.unmet(present)]
     if complete:
         return max(complete, key=lambda s: sum(m.casefold() in present for m in s.all_markers()))
-    nearest = min(BUILT_IN.values(), key=lambda s: sum(len(m) for m in s.unmet(present).values()))
+    nearest = max(BUILT_IN.values(), key=lambda s: _share_present(s, present))
     raise unknown_set(path, nearest, present, recognised=False)
+
+
+def _share_present(markers: MarkerSet, present: set[str]) -> float:
+    """The share of ``markers``' required markers among ``present`` (case-folded labels)."""
+    required = markers.required_markers()
+    return sum(m.casefold() in present for m in required) / len(required)
 
 
 def unknown_set(path: str | None, nearest: MarkerSet, present: Iterable[str], recognised: bool) -> UnknownMarkerSet:
     """The error for labels that lack markers of ``nearest`` (the given set, or the nearest built-in)."""
     unmet = nearest.unmet(present)
     lacking = "; ".join(f"{joint} (needs {', '.join(markers)})" for joint, markers in unmet.items())
+    present = {name.casefold() for name in present}
+    found = [m for m in nearest.required_markers() if m.casefold() in present]
     what = f"lack markers of the marker set '{nearest.name}'" if recognised else (
-        f"are no marker set motionscope knows ({', '.join(BUILT_IN)}); nearest: '{nearest.name}'"
+        f"are no marker set motionscope knows ({', '.join(BUILT_IN)}); nearest: '{nearest.name}', "
+        f"which finds {len(found)} of its {len(nearest.required_markers())} required markers"
+        + (f" ({', '.join(found)})" if found else "")
     )
     return UnknownMarkerSet(
         path,
