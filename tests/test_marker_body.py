@@ -20,10 +20,18 @@ from motionscope.io.marker_table import LAYOUTS
 from motionscope.io.markers import read_markers
 from motionscope.keyframes import METHODS, extract_keyframes
 from motionscope.markers.body import motion_from_markers
-from motionscope.markers.centres import ACROMION_DROP
+from motionscope.markers.centres import ACROMION_DROP, joint_centres
 from motionscope.markers.gaps import MAX_GAP_S, fill_gaps
 from motionscope.markers.recording import MarkerRecording
-from motionscope.markers.sets import ANKLE_SHARE, ELBOW_SHARE, KNEE_SHARE, UnknownMarkerSet
+from motionscope.markers.sets import (
+    ANKLE_SHARE,
+    ELBOW_SHARE,
+    HEAD_IN_THORAX,
+    KNEE_SHARE,
+    UnknownMarkerSet,
+    base_label,
+    recognise,
+)
 from motionscope.motion import Decided
 from motionscope.raw import RawMotion
 from motionscope.roles import REQUIRED_ROLES
@@ -229,11 +237,32 @@ def test_the_opensim_takes_keep_their_bone_lengths(data_dir, name):
             assert 100 * length.std() / length.mean() < limit, (side, upper, lower)
 
 
+@pytest.mark.parametrize("name", [n for n in OPENSIM if "subject" in n], ids=lambda n: n.split("/")[-1])
+def test_a_head_placed_in_the_thorax_lies_near_the_head_markers_of_the_takes_that_have_them(data_dir, name):
+    """opensim-walk has no head marker: its head is ``HEAD_IN_THORAX`` from the neck. On the
+    gait takes, which have head markers, it lies 48-66 mm (median) from their head; a head on
+    the thorax's line lay 15-20 cm off."""
+    recording = read_markers(data_dir / name)
+    chosen = recognise(recording.labels)
+    column = {base_label(label).casefold(): k for k, label in enumerate(recording.labels)}
+
+    def trajectory(marker: str) -> np.ndarray:
+        return recording.positions[:, column[marker.casefold()]]
+
+    measured, _, _ = joint_centres(chosen, trajectory, 0.001)
+    placed, _, _ = joint_centres(replace(chosen, joints=dict(chosen.joints) | {"head": HEAD_IN_THORAX}), trajectory, 0.001)
+    assert np.median(np.linalg.norm(placed["head"] - measured["head"], axis=-1)) < 70  # mm
+    walk = motionscope.load(data_dir / "trc/opensim/motion_capture_walk.trc").source.markers.notes
+    placed_note = "head: no marker of it, placed in the thorax's frame from the neck, 0.6 up and 0.6 to the front"
+    assert placed_note + " of the back-to-neck length" in walk
+
+
 def test_the_shoulder_study_without_legs_is_refused_saying_what_it_lacks(data_dir):
     """Vicon.c3d (ezc3d's sample) holds one arm, the thorax, the pelvis and a box: no marker
     set finds a body in it, and the error says how little of the nearest set it has."""
     with pytest.raises(UnknownMarkerSet) as raised:
         motionscope.load(data_dir / "c3d/ezc3d/Vicon.c3d")
+    assert "the 51 marker labels (boite: 8, Daphnee: 43) are no marker set" in str(raised.value)
     assert "nearest: 'plug-in-gait', which finds 1 of its 24 required markers (T10)" in str(raised.value)
     assert {"pelvis", "left_knee", "right_knee", "left_ankle", "right_ankle", "head"} <= set(raised.value.missing)
 
@@ -346,7 +375,8 @@ def test_unknown_labels_name_the_joints_and_markers_they_lack_and_a_toml_maps_th
     with pytest.raises(UnknownMarkerSet) as raised:
         motion_from_markers(recording)
     assert raised.value.missing == {"left_knee": ("LKNE",), "right_knee": ("RKNE",)}
-    assert "nearest: 'plug-in-gait-cmu'" in str(raised.value) and "--markers FILE.toml" in str(raised.value)
+    assert "nearest: 'plug-in-gait-cmu', which finds 22 of its 24 required markers:" in str(raised.value)
+    assert "the 41 marker labels (Male: 41)" in str(raised.value) and "--markers FILE.toml" in str(raised.value)
     mapping = tmp_path / "lab.toml"
     mapping.write_text('name = "our lab"\nextends = "plug-in-gait-cmu"\n[joints]\n'
                        'left_knee = "KNEE_L"\nright_knee = ["KNEE_R"]\n')

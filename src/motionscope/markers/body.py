@@ -124,7 +124,7 @@ def _chosen_set(recording: MarkerRecording, markers: str | os.PathLike[str] | No
     else:
         chosen = marker_set(markers)
         if chosen.unmet(present):
-            raise unknown_set(recording.path, chosen, present, recognised=True)
+            raise unknown_set(recording.path, chosen, recording.labels, recognised=True)
         decided = Decided(chosen.name, "given", chosen.description)
     absent = [j for j in OPTIONAL_JOINTS if j in chosen.joints and any(m.casefold() not in present for m in chosen.markers_of(j))]
     return replace(chosen, joints={j: c for j, c in chosen.joints.items() if j not in absent}), decided

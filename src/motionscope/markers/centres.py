@@ -18,7 +18,9 @@
   ankle or elbow; the built-in sets use the marker itself): the marker moved by
   a share of ``PW`` towards the proximal joint centre, square to the segment's lateral line
   (``above`` -> the marker), which lies along the segment on its outside.
-* **Beyond**: a joint past two joints already built, on their line (a head above the neck).
+* **In the thorax**: a joint fixed in the thorax's frame (up: back to neck; left: the right
+  to the left shoulder's first marker, square to up; front: left x up), from the neck, in
+  shares of the back-to-neck length (a head without head markers).
 * **Means**: every other joint is the mean of its markers (a wrist of its two wrist markers).
 
 A joint is missing (NaN) in a frame where any marker it is built from is.
@@ -34,8 +36,8 @@ from motionscope.markers.sets import (
     PELVIS_CORNERS,
     SIDES,
     BelowAcromion,
-    Beyond,
     Harrington,
+    InThorax,
     MarkerSet,
     Mean,
     Medial,
@@ -96,6 +98,17 @@ def medial(lateral: np.ndarray, above: np.ndarray, proximal: np.ndarray, distanc
     return lateral + distance * unit(inward)
 
 
+def in_thorax(neck: np.ndarray, back: np.ndarray, left: np.ndarray, right: np.ndarray, offset: InThorax) -> np.ndarray:
+    """``(F, 3)`` the point ``offset`` gives from ``neck`` in the thorax's frame, from the
+    thorax centre ``back`` and the ``left`` and ``right`` shoulders' markers (``(F, 3)`` each)."""
+    thorax = neck - back
+    up = unit(thorax)
+    across = left - right
+    across = unit(across - np.einsum("fa,fa->f", across, up)[:, None] * up)
+    length = np.linalg.norm(thorax, axis=-1, keepdims=True)
+    return neck + length * (offset.up * up + offset.front * np.cross(across, up))
+
+
 PROXIMAL = {"elbow": "shoulder", "knee": "hip", "ankle": "knee"}
 """The joint a medial offset moves towards."""
 ORDER = ("back", "neck", "head") + tuple(
@@ -132,9 +145,11 @@ def joint_centres(
             side, part = joint.split("_", 1)
             joints[joint] = medial(trajectory(construction.lateral), trajectory(construction.above),
                                    joints[f"{side}_{PROXIMAL[part]}"], construction.share * width)
-        elif isinstance(construction, Beyond):
-            end = joints[construction.end]
-            joints[joint] = end + construction.share * (end - joints[construction.start])
+        elif isinstance(construction, InThorax):
+            left, right = (trajectory(markers.markers_of(f"{side}_shoulder")[0]) for side in SIDES)
+            joints[joint] = in_thorax(joints["neck"], joints["back"], left, right, construction)
+            notes.append(f"{joint}: no marker of it, placed in the thorax's frame from the neck, {construction.up:g} up and "
+                         f"{construction.front:g} to the front of the back-to-neck length")
     if any(isinstance(markers.joints.get(f"{s}_hip"), Harrington) for s in SIDES):
         notes.append("hip centres: Harrington et al. (2007) regression from the pelvis width and depth")
     return joints, frame, notes

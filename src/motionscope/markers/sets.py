@@ -11,8 +11,8 @@ every joint, a construction (``motionscope.markers.centres``):
   built-in sets use the lateral markers themselves, whose bone lengths vary less over a take:
   benchmarks/RESULTS.md, "Markers");
 * ``HARRINGTON``: a hip centre from the pelvis (Harrington et al. 2007), the default for hips;
-* ``Beyond(start, end, share)``: a joint past two others on their line, for a set without the
-  joint's markers (``opensim-walk``'s head above the neck, along the thorax).
+* ``InThorax(up, front)``: a joint fixed in the thorax's frame, for a set without the joint's
+  markers (``opensim-walk``'s head, above and before the neck).
 
 Joints: ``back`` (thorax centre), ``neck`` (top of the thorax, where the collars start),
 ``head``, and ``left_``/``right_`` + ``shoulder``, ``elbow``, ``wrist``, ``hip``, ``knee``,
@@ -29,7 +29,8 @@ from __future__ import annotations
 
 import os
 import tomllib
-from collections.abc import Iterable, Mapping
+from collections import Counter
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -86,23 +87,24 @@ HARRINGTON = Harrington()
 
 
 @dataclass(frozen=True)
-class Beyond:
-    """The joint ``share`` of the ``start``-to-``end`` distance past joint ``end``, on the line
-    from joint ``start`` through it: ``end + share * (end - start)``."""
+class InThorax:
+    """The joint ``up`` and ``front`` shares of the back-to-neck length from the neck, in the
+    thorax's frame (up: back to neck; front: square to it and to the line between the
+    shoulders' first markers)."""
 
-    start: str
-    end: str
-    share: float
+    up: float
+    front: float
 
 
-Construction = Mean | BelowAcromion | Medial | Harrington | Beyond
+Construction = Mean | BelowAcromion | Medial | Harrington | InThorax
 
-HEAD_BEYOND_NECK = 0.6
-"""A head centre past the neck (mid-acromion), as a share of the thorax's back-to-neck length
+HEAD_IN_THORAX = InThorax(up=0.6, front=0.6)
+"""A head centre from the neck (mid-acromion), as shares of the thorax's back-to-neck length
 (back: midway from the sacrum to the sternum), for a set without head markers: on OpenSim's
-gait takes, which have them (the temples' and top of head's mean), the head lies 0.46, 0.77
-and 0.53 of it above the neck along the thorax (medians of subject01_static, subject01_walk1,
-subject02_running): their mean."""
+gait takes, which have them (the temples' and top of head's mean), the head lies 0.46, 0.77 and
+0.53 of it above the neck and 0.47, 0.54 and 0.75 before it (medians of subject01_static,
+subject01_walk1, subject02_running; 1-26 mm from them within a take): their means, rounded,
+place those takes' heads 48-66 mm (medians; 95th percentiles 69-95 mm) from their markers'."""
 
 
 @dataclass(frozen=True)
@@ -286,7 +288,7 @@ def _opensim_walk() -> MarkerSet:
     joints: dict[str, Construction] = {
         "back": Mean(("R.Clavicle", "L.Clavicle", "R.PSIS", "L.PSIS")),
         "neck": Mean(("R.Shoulder", "L.Shoulder")),
-        "head": Beyond("back", "neck", HEAD_BEYOND_NECK),
+        "head": HEAD_IN_THORAX,
     }
     for side, s in (("left", "L."), ("right", "R.")):
         joints |= {
@@ -322,7 +324,7 @@ BUILT_IN: dict[str, MarkerSet] = {
 """The marker sets motionscope knows, by name."""
 
 
-def recognise(labels: Iterable[str], path: str | None = None) -> MarkerSet:
+def recognise(labels: Sequence[str], path: str | None = None) -> MarkerSet:
     """The built-in set all of whose required markers are among ``labels`` (prefixes
     stripped), the one using most of them if several are; ``UnknownMarkerSet`` if none is."""
     present = {base_label(label).casefold() for label in labels}
@@ -330,7 +332,7 @@ def recognise(labels: Iterable[str], path: str | None = None) -> MarkerSet:
     if complete:
         return max(complete, key=lambda s: sum(m.casefold() in present for m in s.all_markers()))
     nearest = max(BUILT_IN.values(), key=lambda s: _share_present(s, present))
-    raise unknown_set(path, nearest, present, recognised=False)
+    raise unknown_set(path, nearest, labels, recognised=False)
 
 
 def _share_present(markers: MarkerSet, present: set[str]) -> float:
@@ -339,20 +341,28 @@ def _share_present(markers: MarkerSet, present: set[str]) -> float:
     return sum(m.casefold() in present for m in required) / len(required)
 
 
-def unknown_set(path: str | None, nearest: MarkerSet, present: Iterable[str], recognised: bool) -> UnknownMarkerSet:
-    """The error for labels that lack markers of ``nearest`` (the given set, or the nearest built-in)."""
+FOUND_LISTED = 6
+"""An unknown set's error lists the nearest set's markers found if they are at most this many."""
+
+
+def unknown_set(path: str | None, nearest: MarkerSet, labels: Sequence[str], recognised: bool) -> UnknownMarkerSet:
+    """The error for ``labels`` (as the file spells them) that lack markers of ``nearest``
+    (the given set, or the nearest built-in): what the labels are, how many of the set's
+    required markers they have, and which joints lack which markers."""
+    present = {base_label(label).casefold() for label in labels}
     unmet = nearest.unmet(present)
     lacking = "; ".join(f"{joint} (needs {', '.join(markers)})" for joint, markers in unmet.items())
-    present = {name.casefold() for name in present}
     found = [m for m in nearest.required_markers() if m.casefold() in present]
     what = f"lack markers of the marker set '{nearest.name}'" if recognised else (
         f"are no marker set motionscope knows ({', '.join(BUILT_IN)}); nearest: '{nearest.name}', "
         f"which finds {len(found)} of its {len(nearest.required_markers())} required markers"
-        + (f" ({', '.join(found)})" if found else "")
+        + (f" ({', '.join(found)})" if 0 < len(found) <= FOUND_LISTED else "")
     )
+    subjects = Counter(label.rsplit(":", 1)[0].strip() for label in labels if ":" in label)
+    of = f" ({', '.join(f'{subject}: {n}' for subject, n in subjects.items())})" if subjects else ""
     return UnknownMarkerSet(
         path,
-        f"the marker labels {what}: could not find {lacking}. Map them with --markers FILE.toml "
+        f"the {len(labels)} marker labels{of} {what}: could not find {lacking}. Map them with --markers FILE.toml "
         "(markers=FILE.toml): a [pelvis] table of left_front, right_front, left_back, right_back and a "
         '[joints] table such as left_knee = ["LKNEE_LAT", "LKNEE_MED"] (docs/markers.md, "Marker sets")',
         unmet,
