@@ -303,7 +303,7 @@ def _opensim_walk() -> MarkerSet:
     corners = ("L.ASIS", "R.ASIS", "L.PSIS", "R.PSIS")
     return MarkerSet(
         "opensim-walk", dict(zip(PELVIS_CORNERS, ((c,) for c in corners))), joints,
-        "OpenSim's example walk (motion_capture_walk.trc): R.Shoulder R.Clavicle R.Wrist R.ASIS R.PSIS S2 R.Knee ...",
+        "OpenSim's example walk (motion_capture_walk.trc): R.Shoulder R.Clavicle R.Wrist R.ASIS R.PSIS R.Knee R.Ankle ...",
     )
 
 
