@@ -56,6 +56,7 @@ from motionscope.motion import Motion
 
 REPO = Path(__file__).resolve().parents[1]
 SECTION = "# Compare"
+INTRO = "`compare` with its defaults; `docs/compare.md` explains the method. Each part says how, when and on what it was measured."
 DATA = Path(os.environ.get("MOTIONSCOPE_DATA", REPO.parent / "shared" / "data"))
 HDM05_NAME = re.compile(r"HDM_(?P<group>[a-z]+)_(?P<label>[A-Za-z0-9]+)_\d+_120\.amc")
 BANDAI_NAME = re.compile(r"dataset-\d_(?P<label>[a-z-]+)_(?P<group>[a-z-]+)_\d+\.bvh")
@@ -237,7 +238,7 @@ def report_speed(measured: dict[tuple[int, bool], tuple[float, float]], loads: t
 def provenance(info: dict) -> list[str]:
     """How, when, at which commit and on what a part was measured: its lines after its heading."""
     return [
-        f"`python benchmarks/bench_compare.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit {commit()}; "
+        f"`python benchmarks/{Path(sys.argv[0]).name} {' '.join(sys.argv[1:])}`, {info['date']}, at commit {commit()}; "
         f"motionscope {importlib.metadata.version('motionscope')}, dtaidistance "
         f"{importlib.metadata.version('dtaidistance')}; Python {info['python']}, numpy {info['numpy']}, scipy "
         f"{info['scipy']}; {info['cpu']} ({info['simd']}), {info['cores']} cores, {info['ram_gib']:.1f} GiB "
@@ -282,8 +283,7 @@ def main() -> None:
     if "errors" in args.only:
         progress("measuring known errors ...")
         parts += compare_errors.report(*compare_errors.measure(DATA))
-    lines = [SECTION, "", "`compare` with its defaults; `docs/compare.md` explains the method. Each part says how, when and on "
-             "what it was measured.", ""]
+    lines = [SECTION, "", INTRO, ""]
     for part in parts:
         lines += with_provenance(part, info)
     text = "\n".join(lines)

@@ -9,7 +9,10 @@ distance), in a fraction of the time, and a change to ``distance`` alone is meas
 without aligning anything. Queries are split by their index in name order: the even ones to
 choose on, the odd ones held out (``docs/compare.md``, Measured).
 
-    python benchmarks/quick_retrieval.py [--only hdm05 bandai-1 bandai-2] [--cache DIR] [--workers N]
+    python benchmarks/quick_retrieval.py [--only hdm05 bandai-1 bandai-2] [--cache DIR] [--workers N] [--write-results]
+
+``--write-results`` (with every collection) writes ``bench_compare.py``'s retrieval subsections
+of RESULTS.md (HDM05; Bandai), the same tables from these figures.
 
 A cached path is reused only while the path's own weights and the clips' names and frame counts
 are the same (the cache file is named after them); ``--cache`` defaults to the system's
@@ -23,11 +26,28 @@ import hashlib
 import multiprocessing
 import pickle
 import tempfile
+import time
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from bench_compare import BANDAI_NAME, DATA, HDM05_NAME, Clip, average_precision, clips
+from bench_compare import (
+    BANDAI_GOAL,
+    BANDAI_NAME,
+    DATA,
+    HDM05_GOAL,
+    HDM05_NAME,
+    INTRO,
+    SECTION,
+    Clip,
+    Retrieval,
+    average_precision,
+    clips,
+    report_retrieval,
+    with_provenance,
+)
+from bench_load import machine
+from results import write_subsections
 
 from motionscope.comparison import run
 from motionscope.comparison.align import Alignment, align
@@ -103,13 +123,31 @@ def main() -> None:
     parser.add_argument("--only", nargs="+", choices=list(COLLECTIONS), default=list(COLLECTIONS))
     parser.add_argument("--cache", type=Path, default=Path(tempfile.gettempdir()))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--write-results", action="store_true", help="write bench_compare.py's retrieval subsections into RESULTS.md")
     args = parser.parse_args()
+    found_all: dict[str, Retrieval] = {}
     for name in args.only:
-        collection, _ = clips(*COLLECTIONS[name])
+        start = time.perf_counter()
+        collection, short = clips(*COLLECTIONS[name])
         _FEATURES[:] = features(collection)
         found = paths(name, collection, args.cache, args.workers)
-        measured = scores(ranked(collection, _FEATURES, found, run.aligned_distance))
+        relevant = ranked(collection, _FEATURES, found, run.aligned_distance)
+        measured = scores(relevant)
         print(name, "  ".join(f"{split} ({n}): {p1:.3f} / {ap:.3f}" for split, (p1, ap, n) in measured.items()), flush=True)
+        precisions = [average_precision(hits) for hits in relevant.values() if hits.any()]
+        found_all[name] = Retrieval(len(collection), len(relevant), int(sum(hits[0] for hits in relevant.values())), len(precisions),
+                                    precisions, len(found), time.perf_counter() - start, short)
+    if args.write_results:
+        if set(args.only) != set(COLLECTIONS):
+            raise SystemExit("--write-results measures every collection: leave out --only")
+        info = machine()
+        parts = [report_retrieval("HDM05: same class, other actors", {"HDM05": found_all["hdm05"]}, HDM05_GOAL, "actors", 1),
+                 report_retrieval("Bandai: same content, other styles", {n: found_all[n] for n in ("bandai-1", "bandai-2")},
+                                  BANDAI_GOAL, "styles", 1)]
+        lines = [SECTION, "", INTRO, ""]
+        for part in parts:
+            lines += with_provenance(part, info)
+        write_subsections("\n".join(lines))
 
 
 if __name__ == "__main__":

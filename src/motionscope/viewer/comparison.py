@@ -53,7 +53,7 @@ def part_bones(motion: Motion) -> dict[str, list[int]]:
     bones = body_bones(motion)
     bone_of_child = {int(child): b for b, (_, child) in enumerate(bones)}
     parents = motion.skeleton.parents
-    found = {}
+    found: dict[str, list[int]] = {}
     for name, (proximal, distal) in PARTS.items():
         if proximal not in motion.roles or distal not in motion.roles:
             found[name] = []
