@@ -282,10 +282,27 @@ def test_a_short_gap_is_filled_and_a_long_one_left_missing_and_reported(walk):
         assert found.notes[0] == ("frames 300-359 missing (markers lost too long to fill): "
                                   "keyframes found in frames 0-299, 360-809 on their own")
     assert len(extract_keyframes(motion, "simplify", count=20).frames) == 20  # shared by length: 8 + 12
-    with pytest.raises(MissingFramesError, match=r"frames 300-359 missing \(60 of 810\): comparing the reference needs every frame"):
-        compare(motion, whole)
     with pytest.raises(MissingFramesError, match=r"writing BVH"):
         motionscope.save(motion, "never-written.bvh")
+
+
+def test_compare_skips_frames_left_missing_and_says_so(walk):
+    whole = motion_from_markers(walk)
+    holed = motion_from_markers(_with_gap(walk, "Male:LWRA", 300, 359))  # 0.5 s in the middle of the walk
+    for reference, take, who in ((whole, holed, "take"), (holed, whole, "reference"), ([whole, holed], whole, "reference 2")):
+        result = compare(reference, take)
+        assert result.score >= 98 and not result.findings, (who, result.score, result.findings)
+        assert result.skipped == {who: [(300, 359)]}
+        assert result.as_dict()["skipped"] == {who: [[300, 359]]}
+        if who != "reference 2":  # the primary reference (complete) gives the timeline there
+            side = result.alignment.take if who == "take" else result.alignment.reference
+            assert not np.isin(side, np.arange(300, 360)).any()  # no pair holds a missing frame
+            assert side.max() == 809  # the take's own frames after the gap, not shifted by it
+            assert [match.take_frame for match in result.keyframes] == [match.reference_frame for match in result.keyframes]
+    short = motion_from_markers(_with_gap(walk, "Male:LWRA", 0, 690))  # 119 frames left: 0.98 s
+    assert short.missing_frames.sum() > 0
+    with pytest.raises(MotionFormatError, match=r"the take lasts 0\.\d\d s .* of complete frames \(frames 0-"):
+        compare(whole, short)
 
 
 def test_a_gap_one_frame_longer_than_allowed_is_left_missing(walk):

@@ -25,7 +25,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from motionscope.errors import MotionscopeError, OptionError
+from motionscope.errors import MotionscopeError, OptionError, ranges_text
 from motionscope.io import load, save
 from motionscope.io.asf_amc import SkeletonNeeded, default_asf
 from motionscope.io.atomic import protected_inputs
@@ -590,6 +590,10 @@ def print_comparison(result: Comparison, reference: Motion, take: Motion, consol
     if result.left_out:
         typer.echo("left out (motionscope info lists a take's roles; --roles names them): "
                    + "; ".join(f"{name}, {why}" for name, why in result.left_out.items()))
+    if result.skipped:
+        typer.echo("skipped, frames left missing (markers lost too long to fill; motionscope info lists the gaps): "
+                   + "; ".join(f"{who} frames {ranges_text([f for a, b in runs for f in range(a, b + 1)])}"
+                               for who, runs in result.skipped.items()))
     lengths = take.duration_s / reference.duration_s
     if not 1 / TEMPO_RANGE <= lengths <= TEMPO_RANGE:
         typer.echo(f"note: the take is {lengths:.2f}x as long as the instructor's (the alignment allows "

@@ -35,6 +35,9 @@ class Comparison:
         parts: part name -> its measures (degrees, centimetres, seconds, frames).
         findings: the differences worth saying, largest first.
         left_out: parts not compared, each with why.
+        skipped: take (``reference``, ``reference 2``, ..., ``take``) -> its frames left missing
+            (a body from markers), ``(first, last)`` runs of its own frames, inclusive: not
+            compared (``comparison.gaps``); only the takes that have any.
         reference_fps, take_fps: the two takes' frame rates.
         mirror: whether the reference's left and right were swapped.
         references: how many reference takes were compared against (several: judged by their spread).
@@ -54,6 +57,7 @@ class Comparison:
     parts: dict[str, dict]
     findings: list[Finding]
     left_out: dict[str, str] = field(default_factory=dict)
+    skipped: dict[str, list[tuple[int, int]]] = field(default_factory=dict)
     reference_fps: float = 0.0
     take_fps: float = 0.0
     mirror: bool = False
@@ -81,6 +85,7 @@ class Comparison:
             "keyframes": [match.as_dict() for match in self.keyframes],
             "findings": [finding.as_dict() for finding in self.findings],
             "left_out": self.left_out,
+            "skipped": {who: [list(run) for run in runs] for who, runs in self.skipped.items()},
             "reference_fps": self.reference_fps,
             "take_fps": self.take_fps,
             "mirror": self.mirror,

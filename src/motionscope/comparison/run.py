@@ -17,12 +17,13 @@ import numpy as np
 from motionscope.comparison.align import align
 from motionscope.comparison.differences import angles_deg, offsets
 from motionscope.comparison.findings import Finding, part_peaks
+from motionscope.comparison.gaps import complete_frames, kept_at, own_path, placed, placed_spread, rows
 from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_features
 from motionscope.comparison.result import Comparison
 from motionscope.comparison.spread import reference_spread
 from motionscope.comparison.timing import at_keyframe, matched_keyframes, ranked, timing_findings, with_differences
 from motionscope.comparison.velocity import front_velocity, tempo_free_velocities
-from motionscope.errors import MotionFormatError, OptionError
+from motionscope.errors import MotionFormatError, OptionError, frame_ranges, ranges_text
 from motionscope.io import load
 from motionscope.motion import Motion
 
@@ -82,16 +83,31 @@ def compare(
     if not references:
         raise OptionError("compare needs at least one reference")
     reference_motion, *other_motions, take_motion = (m if isinstance(m, Motion) else load(m) for m in (*references, take))
-    ref, learner, shared = alignment_features(reference_motion, take_motion, mirror)
-    others = [_checked(motion, f"reference {k}") for k, motion in enumerate(other_motions, start=2)]
-    others = [(other.mirrored() if mirror else other).resampled(ref.fps) for other in others]
-    shared = [name for name in shared if all(name in f.directions for f in others)]
+    whos = ["reference", *(f"reference {k}" for k in range(2, len(other_motions) + 2)), "take"]
+    motions = [reference_motion, *other_motions, take_motion]
+    checked = [_checked(motion, who) for motion, who in zip(motions, whos)]
+    fps = checked[0][0].fps
+    placed_features, kept = [], []  # every take's features on its own frames at the reference's rate; its complete rows
+    for k, (motion, (features, own_kept)) in enumerate(zip(motions, checked)):
+        features = (features.mirrored() if mirror and k < len(motions) - 1 else features).resampled(fps)
+        placed_features.append(features)
+        kept.append(kept_at(own_kept, motion.n_frames, float(motion.fps), fps, features.n_frames))
+    ref, *others, learner = placed_features
+    shared = [name for name in ref.directions if all(name in f.directions for f in placed_features[1:])]
     left_out = _left_out(ref, learner, others)
-    # the path with the velocities weighted less (PATH_VELOCITY_WEIGHT), distance with them in full
-    path = align(_stacked(ref, shared, PATH_VELOCITY_WEIGHT), _stacked(learner, shared, PATH_VELOCITY_WEIGHT), ref.fps)
-    spread = reference_spread(ref, others, shared, lambda features: _stacked(features, shared, PATH_VELOCITY_WEIGHT)) if others else None
-    stacked, take_stacked = _stacked(ref, shared, VELOCITY_WEIGHT), _stacked(learner, shared, VELOCITY_WEIGHT)
-    moved_cost = float(np.sum((stacked[path.reference] - take_stacked[path.take]) ** 2))  # poses and velocities
+    skipped = {who: frame_ranges(np.flatnonzero(m.missing_frames)) for who, m in zip(whos, motions) if m.missing_frames.any()}
+    # aligned over the complete rows alone (gaps); the path with the velocities weighted less
+    # (PATH_VELOCITY_WEIGHT), distance with them in full
+    compact_ref, *compact_others, compact_take = (rows(f, k) for f, k in zip(placed_features, kept))
+    on_rows = align(_stacked(compact_ref, shared, PATH_VELOCITY_WEIGHT), _stacked(compact_take, shared, PATH_VELOCITY_WEIGHT), fps)
+    spread = placed_spread(
+        reference_spread(compact_ref, compact_others, shared, lambda features: _stacked(features, shared, PATH_VELOCITY_WEIGHT)),
+        kept[0], ref.n_frames,
+    ) if others else None
+    stacked, take_stacked = _stacked(compact_ref, shared, VELOCITY_WEIGHT), _stacked(compact_take, shared, VELOCITY_WEIGHT)
+    path, compared = own_path(on_rows, kept[0], kept[-1], (ref.n_frames, learner.n_frames))
+    moved = stacked[on_rows.reference[compared]] - take_stacked[on_rows.take[compared]]
+    moved_cost = float(np.sum(moved**2))  # poses and velocities
     ref_frames, take_frames = path.reference, path.take
 
     reported = [name for name in shared if name in GROUPS[parts]]
@@ -151,13 +167,14 @@ def compare(
     vectors = stacked.shape[1] // 3
     return Comparison(
         score=float(100.0 * max(0.0, 1.0 - rms_deg / SCORE_ZERO_DEG)),
-        distance=float(np.sqrt(moved_cost / (0.5 * (ref.n_frames + learner.n_frames) * vectors))),
+        distance=float(np.sqrt(moved_cost / (0.5 * (len(np.unique(ref_frames)) + len(np.unique(take_frames))) * vectors))),
         alignment=path,
         tempo_ratio=_tempo(ref_frames, take_frames),
         parts=measures,
         findings=ranked([*found, *timing_findings(keyframes, path, reference_motion, take_fps)], max_findings),
         keyframes=keyframes,
         left_out=left_out,
+        skipped=skipped,
         reference_fps=ref.fps,
         take_fps=take_fps,
         mirror=mirror,
@@ -170,26 +187,32 @@ def compare(
 
 
 def alignment_features(reference: Motion, take: Motion, mirror: bool = False) -> tuple[BodyFeatures, BodyFeatures, list[str]]:
-    """Both takes' features as ``compare`` aligns them (each checked by ``_checked``; the
-    reference mirrored if asked, the take resampled to the reference's rate), and the parts
-    both have."""
-    ref, learner = (_checked(motion, who) for motion, who in ((reference, "reference"), (take, "take")))
+    """Both takes' features as ``compare`` aligns them (each checked by ``_checked``, and
+    needing every frame; the reference mirrored if asked, the take resampled to the
+    reference's rate), and the parts both have."""
+    for motion, who in ((reference, "reference"), (take, "take")):
+        motion.require_complete(f"searching the {who}")
+    ref, learner = (_checked(motion, who)[0] for motion, who in ((reference, "reference"), (take, "take")))
     ref = ref.mirrored() if mirror else ref
     learner = learner.resampled(ref.fps)
     return ref, learner, [name for name in ref.directions if name in learner.directions]
 
 
-def _checked(motion: Motion, who: str) -> BodyFeatures:
-    """The take's features; refuses a take too short to align, one with missing frames (a body
-    from markers with gaps too long to fill) or one that does not move."""
-    motion.require_complete(f"comparing the {who}")
-    if motion.duration_s < MIN_DURATION_S:
+def _checked(motion: Motion, who: str) -> tuple[BodyFeatures, np.ndarray]:
+    """The take's features on its own frames and its ``(K,)`` complete frames (missing frames,
+    of a body from markers with gaps too long to fill, hold the complete frame before them:
+    ``gaps``); refuses a take whose complete frames last less than ``MIN_DURATION_S``, or one
+    that does not move."""
+    complete, kept = complete_frames(motion)
+    if complete.duration_s < MIN_DURATION_S:
+        missing = np.flatnonzero(motion.missing_frames)
+        left = f" of complete frames (frames {ranges_text(missing)} missing, of {motion.n_frames})" if len(missing) else ""
         raise MotionFormatError(
             motion.source.path,
-            f"the {who} lasts {motion.duration_s:.2f} s ({motion.n_frames} frames); "
+            f"the {who} lasts {complete.duration_s:.2f} s ({complete.n_frames} frames){left}; "
             f"comparing needs at least {MIN_DURATION_S:g} s",
         )
-    features = body_features(motion)
+    features = body_features(complete)
     turned = max(
         float(np.degrees(np.arccos(np.clip(vectors @ vectors[0], -1.0, 1.0))).max())
         for vectors in features.directions.values()
@@ -200,7 +223,7 @@ def _checked(motion: Motion, who: str) -> BodyFeatures:
             f"the {who} does not move (no body part turns more than {turned:.1f} deg); "
             "comparing needs a movement",
         )
-    return features
+    return placed(features, kept, motion.n_frames), kept
 
 
 def _left_out(reference: BodyFeatures, take: BodyFeatures, others: list[BodyFeatures]) -> dict[str, str]:

@@ -122,14 +122,18 @@ def ordinal(number: int) -> str:
 def matched_keyframes(reference: Motion, path: Alignment, take_fps: float) -> list[KeyframeMatch]:
     """The reference's static and action states (``robust``), each with the take frame matched
     with it along ``path`` (frames at the reference's rate): the middle of those paired with it;
-    ``parts`` empty (``with_differences`` fills it)."""
+    ``parts`` empty (``with_differences`` fills it). A keyframe the path leaves out (beside the
+    take's missing frames: ``gaps``) is left out."""
     fps = float(reference.fps)
     found = extract_keyframes(reference, "robust")
     counts: dict[str, int] = {}
-    matches = []
-    for index, (frame, kind) in enumerate(zip(found.frames.tolist(), found.kinds)):
-        counts[kind] = counts.get(kind, 0) + 1
+    matches: list[KeyframeMatch] = []
+    for frame, kind in zip(found.frames.tolist(), found.kinds):
         first, stop = np.searchsorted(path.reference, [frame, frame + 1])
+        if first == stop:  # a frame the path leaves out, beside the take's missing frames (gaps)
+            continue
+        counts[kind] = counts.get(kind, 0) + 1
+        index = len(matches)
         pair = int((first + stop - 1) // 2)
         take_time_s = float(path.take[pair] / fps)
         matches.append(KeyframeMatch(
