@@ -125,9 +125,11 @@ def carried_angles_deg(
 
 def reference_times(ref_frames: np.ndarray, take_frames: np.ndarray) -> np.ndarray:
     """``(M,)`` for each take frame, the mean reference frame the path matches it with
-    (fractional; every take frame is on the path)."""
+    (fractional; NaN for a take frame the path leaves out, a missing one: ``gaps``)."""
     weights = take_frames.astype(np.intp)
-    return np.bincount(weights, weights=ref_frames.astype(float)) / np.bincount(weights)
+    counts = np.bincount(weights)
+    sums = np.bincount(weights, weights=ref_frames.astype(float))
+    return np.divide(sums, counts, out=np.full(len(counts), np.nan), where=counts > 0)
 
 
 def bridged_times(ref_frames: np.ndarray, take_frames: np.ndarray, start: int, stop: int, max_detour: float) -> np.ndarray | None:

@@ -74,7 +74,9 @@ def compare(
         max_findings: at most this many findings, the largest.
 
     Raises:
-        MotionFormatError: a take shorter than ``MIN_DURATION_S`` or one that does not move.
+        MotionFormatError: a take shorter than ``MIN_DURATION_S`` (its complete frames, for a
+            body from markers with frames left missing, which are skipped: ``gaps``) or one that
+            does not move.
         OptionError: an unknown ``parts``; an empty sequence of references; dtaidistance missing.
     """
     if parts not in GROUPS:
