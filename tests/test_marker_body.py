@@ -3,6 +3,7 @@ marker sets, and every recording of the data folder."""
 
 from __future__ import annotations
 
+import json
 import os
 from dataclasses import replace
 
@@ -11,6 +12,7 @@ import pytest
 from rich.console import Console
 
 import motionscope
+from motionscope import errors
 from motionscope.assemble import assemble
 from motionscope.comparison.run import compare
 from motionscope.errors import MissingFramesError, MotionFormatError, OptionError
@@ -28,6 +30,7 @@ from motionscope.motion import Decided
 from motionscope.raw import RawMotion
 from motionscope.roles import REQUIRED_ROLES
 from motionscope.summary import motion_info
+from tests.command import motionscope as run_cli
 
 CMU_BVH = "bvh/cmu/01_01.bvh"
 FRAMES = 600
@@ -303,6 +306,22 @@ def test_compare_skips_frames_left_missing_and_says_so(walk):
     assert short.missing_frames.sum() > 0
     with pytest.raises(MotionFormatError, match=r"the take lasts 0\.\d\d s .* of complete frames \(frames 0-"):
         compare(whole, short)
+
+
+def test_the_compare_command_says_what_it_skipped_in_a_real_take_with_frames_left_missing(data_dir):
+    folder = data_dir / "ui-prmd/vicon/correct"
+    take = folder / "m01_s05_e01_positions.txt.gz"  # UI-PRMD: its first frames have a marker lost (docs/markers.md, Gaps)
+    reading = ("--markers", "plug-in-gait", "--fps", "100", "--units", "mm")
+    runs = [list(run) for run in errors.frame_ranges(np.flatnonzero(motionscope.load(take, markers="plug-in-gait", fps=100,
+                                                                                      units="mm").missing_frames))]
+    assert runs and runs[0][0] == 0
+    text = run_cli("compare", folder / "m01_s01_e01_positions.txt.gz", take, *reading)
+    assert text.returncode == 0, text.stderr
+    assert ("skipped, frames left missing (markers lost too long to fill; motionscope info lists the gaps): "
+            f"take frames {runs[0][0]}-") in text.stdout
+    result = json.loads(run_cli("compare", folder / "m01_s01_e01_positions.txt.gz", take, *reading, "--json").stdout)
+    assert result["skipped"] == {"take": runs}
+    assert all(not any(a <= f["frame"] <= b for a, b in runs) for f in result["findings"] if f["quantity"] == "direction")
 
 
 def test_a_gap_one_frame_longer_than_allowed_is_left_missing(walk):
