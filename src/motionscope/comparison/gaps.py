@@ -75,9 +75,12 @@ def own_path(
 ) -> tuple[Alignment, np.ndarray]:
     """A path over the complete rows alone mapped to the rows' own frames (both at the
     reference's rate; ``n_rows`` the two takes' rows), without the pairs beside one take's
-    missing frames (``beside_gaps``), and the ``(P,)`` mask of ``path``'s pairs it keeps."""
+    missing frames (``beside_gaps``) unless that leaves none, and the ``(P,)`` mask of
+    ``path``'s pairs it keeps."""
     reference, take = reference_kept[path.reference], take_kept[path.take]
     kept = ~(beside_gaps(reference, reference_kept, n_rows[0]) | beside_gaps(take, take_kept, n_rows[1]))
+    if not kept.any():  # gaps as long as what is left: every pair is compared, none holds a missing frame
+        kept[:] = True
     return Alignment(reference[kept], take[kept], path.cost), kept
 
 
