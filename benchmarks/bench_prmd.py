@@ -23,7 +23,6 @@ import re
 import sys
 import time
 from collections import defaultdict
-from pathlib import Path
 
 import numpy as np
 from bench_compare import DATA
@@ -31,6 +30,7 @@ from bench_load import machine
 from results import commit, markdown_table, write_section
 
 import motionscope
+from motionscope.comparison.run import MIN_DURATION_S
 
 SECTION = "# Markers: UI-PRMD correct against incorrect"
 FOLDER = DATA / "ui-prmd" / "vicon"
@@ -44,16 +44,41 @@ MOVEMENTS = {
 }
 
 
-def repetitions() -> dict[str, list[tuple[str, bool, motionscope.Motion]]]:
-    """Movement -> [(subject, correct, motion), ...] for every file of the folder."""
+VARIANTS = {
+    "score": "`score` (all parts)",
+    "arms": "`score` with `parts=\"arms\"`",
+    "legs": "`score` with `parts=\"legs\"`",
+    "distance": "`distance` (lower is better)",
+    "top": "the top finding's size (deg; none: 0)",
+    "largest": "mean of the 3 largest parts' `mean_deg`",
+}
+"""What is ranked: each is turned so that higher means nearer the correct performers."""
+
+
+def repetitions(movements: list[str] | None) -> tuple[dict[str, list[tuple[str, bool, motionscope.Motion]]], list[str], list[str]]:
+    """Movement -> [(subject, correct, motion), ...] for every file of the folder (only
+    ``movements`` if given); the names of the takes with frames left missing (``compare``
+    skips those frames and says so in ``skipped``), and of those left out, whose complete
+    frames last less than ``compare``'s minimum."""
     found: dict[str, list] = defaultdict(list)
+    gapped, short = [], []
     for path in sorted(FOLDER.glob("*/*.txt.gz")):
         name = NAME.fullmatch(path.name)
-        if name is None:
+        if name is None or (movements and name["movement"] not in movements):
             continue
         motion = motionscope.load(path, **READING)
+        if motion.missing_frames.any():
+            gapped.append(path.name)
+            if (np.count_nonzero(~motion.missing_frames) - 1) / motion.fps < MIN_DURATION_S:
+                short.append(path.name)
+                continue
         found[name["movement"]].append((name["subject"], name["incorrect"] is None, motion))
-    return found
+    return found, gapped, short
+
+
+def short_name(file_name: str) -> str:
+    """``m01_s05_e01`` for ``m01_s05_e01_positions.txt.gz``, ``m01_s05_e01_inc`` for its incorrect one."""
+    return file_name.replace("_positions", "").removesuffix(".txt.gz")
 
 
 def auc(correct: list[float], incorrect: list[float]) -> float:
@@ -62,45 +87,85 @@ def auc(correct: list[float], incorrect: list[float]) -> float:
     return float(np.mean((a > b) + 0.5 * (a == b)))
 
 
-def scored(takes: list[tuple[str, bool, motionscope.Motion]]) -> tuple[list[float], list[float]]:
-    """Every repetition's score against the other subjects' correct repetitions: (correct, incorrect)."""
-    scores: dict[bool, list[float]] = {True: [], False: []}
+def measured(references: list[motionscope.Motion], motion: motionscope.Motion) -> dict[str, float]:
+    """Every variant of ``VARIANTS`` for one repetition, higher meaning nearer the references."""
+    result = motionscope.compare(references, motion)
+    largest = sorted((m["mean_deg"] for m in result.parts.values() if "mean_deg" in m), reverse=True)[:3]
+    return {
+        "score": result.score,
+        "arms": motionscope.compare(references, motion, parts="arms").score,
+        "legs": motionscope.compare(references, motion, parts="legs").score,
+        "distance": -result.distance,
+        "top": -max((f.value for f in result.findings if f.unit == "deg"), default=0.0),
+        "largest": -float(np.mean(largest)),
+    }
+
+
+def scored(takes: list[tuple[str, bool, motionscope.Motion]]) -> list[tuple[str, bool, dict[str, float]]]:
+    """Every repetition measured against the other subjects' correct repetitions: [(subject, correct, variants), ...]."""
+    found = []
     for subject in sorted({s for s, _, _ in takes}):
         references = [motion for s, correct, motion in takes if s != subject and correct]
-        for s, correct, motion in takes:
-            if s == subject:
-                scores[correct].append(motionscope.compare(references, motion).score)
-    return scores[True], scores[False]
+        found += [(s, correct, measured(references, motion)) for s, correct, motion in takes if s == subject]
+    return found
+
+
+def aucs(found: list[tuple[str, bool, dict[str, float]]], subjects: set[str] | None = None) -> dict[str, float]:
+    """Variant -> the ROC AUC between the correct and incorrect repetitions (of ``subjects`` only, if given)."""
+    kept = [(correct, values) for s, correct, values in found if subjects is None or s in subjects]
+    return {
+        variant: auc([v[variant] for c, v in kept if c], [v[variant] for c, v in kept if not c]) for variant in VARIANTS
+    }
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--write-results", action="store_true", help="write the section into RESULTS.md")
+    parser.add_argument("--movements", nargs="+", metavar="NN", help="only these movements (01 to 10)")
     args = parser.parse_args()
     started = time.perf_counter()
-    rows, aucs = [], []
-    for movement, takes in sorted(repetitions().items()):
-        correct, incorrect = scored(takes)
-        value = auc(correct, incorrect)
-        aucs.append(value)
-        subjects = len({s for s, _, _ in takes})
-        rows.append([f"m{movement} {MOVEMENTS[movement]}", str(subjects), f"{len(correct)} / {len(incorrect)}",
-                     f"{np.median(correct):.1f}", f"{np.median(incorrect):.1f}", f"{value:.3f}"])
-        print(f"m{movement}: AUC {value:.3f}", file=sys.stderr)
-    mean = float(np.mean(aucs))
+    takes, gapped, short = repetitions(args.movements)
+    rows, per_movement, halves = [], [], {"odd": [], "even": []}
+    for movement, movement_takes in sorted(takes.items()):
+        found = scored(movement_takes)
+        values = aucs(found)
+        per_movement.append(values)
+        subjects = sorted({s for s, _, _ in movement_takes})
+        for half, chosen in (("odd", set(subjects[0::2])), ("even", set(subjects[1::2]))):
+            halves[half].append(aucs(found, chosen))
+        correct = sum(c for _, c, _ in found)
+        rows.append([f"m{movement} {MOVEMENTS[movement]}", str(len(subjects)), f"{correct} / {len(found) - correct}",
+                     *(f"{values[v]:.3f}" for v in VARIANTS)])
+        print(f"m{movement}: " + ", ".join(f"{v} {values[v]:.3f}" for v in VARIANTS), f"({time.perf_counter() - started:.0f} s)",
+              file=sys.stderr)
+    means = {v: float(np.mean([m[v] for m in per_movement])) for v in VARIANTS}
+    half_means = {half: {v: float(np.mean([m[v] for m in values])) for v in VARIANTS} for half, values in halves.items()}
+    chosen = max(VARIANTS, key=lambda v: half_means["odd"][v])
     info = machine()
     lines = [
         SECTION,
         "",
-        f"For each movement and subject of `ui-prmd/vicon`, the reference is the other subjects' correct repetitions "
-        f"(several references), and each of the subject's repetitions is scored by `compare`; the ROC AUC of the score "
-        f"between correct and incorrect repetitions, per movement over its subjects. Read with "
-        f"`--markers plug-in-gait --fps 100 --units mm`. Goal: mean AUC at least 0.9.",
+        "For each movement and subject of `ui-prmd/vicon`, the reference is the other subjects' correct repetitions "
+        "(several references), and each of the subject's repetitions is compared with them by `compare`; the ROC AUC "
+        "between correct and incorrect repetitions, per movement over its subjects, of each measure below (turned so "
+        "that higher means nearer the correct performers). Read with `--markers plug-in-gait --fps 100 --units mm`. "
+        "Goal: mean AUC at least 0.9.",
         "",
-        *markdown_table(["movement", "subjects", "repetitions correct / incorrect", "median score, correct",
-                         "median score, incorrect", "AUC"], rows),
+        *(f"- `{v}`: {text}" for v, text in VARIANTS.items()),
         "",
-        f"Mean AUC over the {len(aucs)} movements: **{mean:.3f}** (goal 0.9, {'met' if mean >= 0.9 else 'NOT met'}).",
+        *markdown_table(["movement", "subjects", "correct / incorrect", *VARIANTS], rows),
+        f"| **mean** | | | {' | '.join(f'**{means[v]:.3f}**' for v in VARIANTS)} |",
+        "",
+        "Chosen on half the subjects (the 1st, 3rd, ... of each movement), reported on the other half: "
+        + ", ".join(f"`{v}` {half_means['odd'][v]:.3f} / {half_means['even'][v]:.3f}" for v in VARIANTS)
+        + f". Best on the first half: `{chosen}`, mean AUC on the other half **{half_means['even'][chosen]:.3f}** "
+        f"(goal 0.9, {'met' if half_means['even'][chosen] >= 0.9 else 'NOT met'}); `score` alone: {means['score']:.3f} over all "
+        f"({'met' if means['score'] >= 0.9 else 'NOT met'}).",
+        "",
+        f"Takes with frames left missing (compared over their complete frames, `compare`'s `skipped`): {len(gapped)}"
+        + (f" ({', '.join(short_name(name) for name in gapped)})" if gapped else "")
+        + f"; left out, with less than {MIN_DURATION_S:g} s of complete frames (`compare` refuses them): {len(short)}"
+        + (f" ({', '.join(short_name(name) for name in short)})." if short else "."),
         "",
         f"- motionscope {importlib.metadata.version('motionscope')} at {commit()}; Python {info['python']}, numpy {info['numpy']}; "
         f"{info['cpu']}, {info['cores']} cores; {info['os']}; {time.perf_counter() - started:.0f} s.",
@@ -108,7 +173,7 @@ def main() -> None:
     ]
     text = "\n".join(lines)
     print(text)
-    if args.write_results:
+    if args.write_results and not args.movements:
         write_section(text)
 
 
