@@ -3,6 +3,7 @@ marker sets, and every recording of the data folder."""
 
 from __future__ import annotations
 
+import json
 import os
 from dataclasses import replace
 
@@ -11,6 +12,7 @@ import pytest
 from rich.console import Console
 
 import motionscope
+from motionscope import errors
 from motionscope.assemble import assemble
 from motionscope.comparison.run import compare
 from motionscope.errors import MissingFramesError, MotionFormatError, OptionError
@@ -36,6 +38,7 @@ from motionscope.motion import Decided
 from motionscope.raw import RawMotion
 from motionscope.roles import REQUIRED_ROLES
 from motionscope.summary import motion_info
+from tests.command import motionscope as run_cli
 
 CMU_BVH = "bvh/cmu/01_01.bvh"
 FRAMES = 600
@@ -340,10 +343,43 @@ def test_a_short_gap_is_filled_and_a_long_one_left_missing_and_reported(walk):
         assert found.notes[0] == ("frames 300-359 missing (markers lost too long to fill): "
                                   "keyframes found in frames 0-299, 360-809 on their own")
     assert len(extract_keyframes(motion, "simplify", count=20).frames) == 20  # shared by length: 8 + 12
-    with pytest.raises(MissingFramesError, match=r"frames 300-359 missing \(60 of 810\): comparing the reference needs every frame"):
-        compare(motion, whole)
     with pytest.raises(MissingFramesError, match=r"writing BVH"):
         motionscope.save(motion, "never-written.bvh")
+
+
+def test_compare_skips_frames_left_missing_and_says_so(walk):
+    whole = motion_from_markers(walk)
+    holed = motion_from_markers(_with_gap(walk, "Male:LWRA", 300, 359))  # 0.5 s in the middle of the walk
+    for reference, take, who in ((whole, holed, "take"), (holed, whole, "reference"), ([whole, holed], whole, "reference 2")):
+        result = compare(reference, take)
+        assert result.score >= 98 and not result.findings, (who, result.score, result.findings)
+        assert result.skipped == {who: [(300, 359)]}
+        assert result.as_dict()["skipped"] == {who: [[300, 359]]}
+        if who != "reference 2":  # the primary reference (complete) gives the timeline there
+            side = result.alignment.take if who == "take" else result.alignment.reference
+            assert not np.isin(side, np.arange(300, 360)).any()  # no pair holds a missing frame
+            assert side.max() == 809  # the take's own frames after the gap, not shifted by it
+            assert [match.take_frame for match in result.keyframes] == [match.reference_frame for match in result.keyframes]
+    short = motion_from_markers(_with_gap(walk, "Male:LWRA", 0, 690))  # 119 frames left: 0.98 s
+    assert short.missing_frames.sum() > 0
+    with pytest.raises(MotionFormatError, match=r"the take lasts 0\.\d\d s .* of complete frames \(frames 0-"):
+        compare(whole, short)
+
+
+def test_the_compare_command_says_what_it_skipped_in_a_real_take_with_frames_left_missing(data_dir):
+    folder = data_dir / "ui-prmd/vicon/correct"
+    take = folder / "m01_s05_e01_positions.txt.gz"  # UI-PRMD: its first frames have a marker lost (docs/markers.md, Gaps)
+    reading = ("--markers", "plug-in-gait", "--fps", "100", "--units", "mm")
+    runs = [list(run) for run in errors.frame_ranges(np.flatnonzero(motionscope.load(take, markers="plug-in-gait", fps=100,
+                                                                                      units="mm").missing_frames))]
+    assert runs and runs[0][0] == 0
+    text = run_cli("compare", folder / "m01_s01_e01_positions.txt.gz", take, *reading)
+    assert text.returncode == 0, text.stderr
+    assert ("skipped, frames left missing (markers lost too long to fill; motionscope info lists the gaps): "
+            f"take frames {runs[0][0]}-") in text.stdout
+    result = json.loads(run_cli("compare", folder / "m01_s01_e01_positions.txt.gz", take, *reading, "--json").stdout)
+    assert result["skipped"] == {"take": runs}
+    assert all(not any(a <= f["frame"] <= b for a, b in runs) for f in result["findings"] if f["quantity"] == "direction")
 
 
 def test_a_gap_one_frame_longer_than_allowed_is_left_missing(walk):
