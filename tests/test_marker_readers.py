@@ -130,44 +130,36 @@ def test_a_truncated_c3d_is_one_clear_error(data_dir, tmp_path, share):
         read_c3d(copy)
 
 
-def test_corrupt_c3d_parameters_are_refused_before_ezc3d_sees_them(data_dir, tmp_path):
-    """A description length past its record made ezc3d hang (found by mutating 85_02.c3d): the
-    parameter walk refuses it."""
+def refused_with_a_byte_changed(data_dir, tmp_path, after: bytes, offset: int, was: int, value: int) -> None:
+    """85_02.c3d with the byte ``offset`` past the parameter name ``after`` (which must hold
+    ``was``) set to ``value``: the reader refuses it as corrupt parameters."""
     data = bytearray((data_dir / "c3d/numediart/85_02.c3d").read_bytes())
-    at = data.index(b"TRIAL", 512) + 5 + 2  # the group's offset field, then its description length
-    assert data[at] == 0
-    data[at] = 165
-    copy = tmp_path / "described.c3d"
+    at = data.index(after, 512) + offset
+    assert data[at] == was
+    data[at] = value
+    copy = tmp_path / "changed.c3d"
     copy.write_bytes(bytes(data))
     with pytest.raises(MotionFormatError, match="corrupt parameters"):
         read_c3d(copy)
+
+
+def test_corrupt_c3d_parameters_are_refused_before_ezc3d_sees_them(data_dir, tmp_path):
+    """A description length past its record made ezc3d hang (found by mutating 85_02.c3d): the
+    parameter walk refuses it."""
+    refused_with_a_byte_changed(data_dir, tmp_path, b"TRIAL", 5 + 2, 0, 165)  # past the group's offset field: its description length
 
 
 def test_a_c3d_parameter_of_too_many_dimensions_is_refused_before_ezc3d_crashes_on_it(data_dir, tmp_path):
     """DISPLAY_SETS' two dimensions made 193 (found by mutating 85_02.c3d): ezc3d ends the
     process with a segmentation fault; C3D allows at most 7."""
-    data = bytearray((data_dir / "c3d/numediart/85_02.c3d").read_bytes())
-    at = data.index(b"DISPLAY_SETS", 512) + len("DISPLAY_SETS") + 2 + 1  # the offset, the type, then the dimensions
-    assert data[at] == 2
-    data[at] = 193
-    copy = tmp_path / "dimensions.c3d"
-    copy.write_bytes(bytes(data))
-    with pytest.raises(MotionFormatError, match="corrupt parameters"):
-        read_c3d(copy)
+    refused_with_a_byte_changed(data_dir, tmp_path, b"DISPLAY_SETS", len("DISPLAY_SETS") + 2 + 1, 2, 193)  # past offset and type: the dimensions
 
 
 def test_a_c3d_parameter_turned_group_is_refused_before_ezc3d_crashes_on_it(data_dir, tmp_path):
     """MODEL_PARAMS's group id made negative (found by mutation): the record now reads as a
     group whose description ends long before the next record, and ezc3d ends the process with
     a segmentation fault. Every writer makes records contiguous: one that is not is refused."""
-    data = bytearray((data_dir / "c3d/numediart/85_02.c3d").read_bytes())
-    at = data.index(b"MODEL_PARAMS", 512) - 1  # the group id, before the name
-    assert data[at] == 2
-    data[at] = 140  # -116 as int8
-    copy = tmp_path / "group.c3d"
-    copy.write_bytes(bytes(data))
-    with pytest.raises(MotionFormatError, match="corrupt parameters"):
-        read_c3d(copy)
+    refused_with_a_byte_changed(data_dir, tmp_path, b"MODEL_PARAMS", -1, 2, 140)  # the group id, before the name: -116 as int8
 
 
 def test_c3d_without_ezc3d_says_how_to_install_it(data_dir, monkeypatch):
