@@ -152,7 +152,8 @@ def test_corrupt_c3d_parameters_are_refused_before_ezc3d_sees_them(data_dir, tmp
 def test_a_c3d_parameter_of_too_many_dimensions_is_refused_before_ezc3d_crashes_on_it(data_dir, tmp_path):
     """DISPLAY_SETS' two dimensions made 193 (found by mutating 85_02.c3d): ezc3d ends the
     process with a segmentation fault; C3D allows at most 7."""
-    refused_with_a_byte_changed(data_dir, tmp_path, b"DISPLAY_SETS", len("DISPLAY_SETS") + 2 + 1, 2, 193)  # past offset and type: the dimensions
+    # past the name, its offset and its type: the dimensions
+    refused_with_a_byte_changed(data_dir, tmp_path, b"DISPLAY_SETS", len("DISPLAY_SETS") + 2 + 1, 2, 193)
 
 
 def test_a_c3d_parameter_turned_group_is_refused_before_ezc3d_crashes_on_it(data_dir, tmp_path):
