@@ -85,8 +85,9 @@ def test_the_file_fetches_nothing_and_has_the_viewers_policy(lowered_html):
     check_fetches_nothing(lowered_html)
     check_policy(lowered_html)
     policy = re.compile(r"<meta http-equiv=\"Content-Security-Policy\"[^>]*>")
-    viewer, comparison = ((page.ASSETS / name).read_text(encoding="utf-8") for name in ("viewer.html", "compare.html"))
-    assert policy.findall(viewer) == policy.findall(comparison) != []
+    shell = (page.ASSETS / page.SHELL).read_text(encoding="utf-8")
+    viewer = page.viewer_html({"name": "a take"})  # the single-take viewer's page around any payload
+    assert policy.findall(lowered_html.read_text(encoding="utf-8")) == policy.findall(viewer) == policy.findall(shell) != []
 
 
 def test_the_keyframe_keys_take_both_to_the_instructors_next_keyframe(lowered, lowered_page):

@@ -76,8 +76,11 @@ def script_order(headers: list[ScriptHeader]) -> list[ScriptHeader]:
 
 
 PAGES = {"viewer": ("viewer.html", "app.js"), "comparison": ("compare.html", "compare.js")}
-"""Page kind -> (its template, its entry script): the script that builds that page. Every other
-``assets/*.js`` is shared by the pages."""
+"""Page kind -> (its body's template, its entry script): the script that builds that page. Every
+other ``assets/*.js`` is shared by the pages, and so is ``SHELL``."""
+SHELL = "page.html"
+"""What every page has around its body: the head (charset, the content security policy, the
+title and the style) and, after the body, the payload and the scripts."""
 
 
 def scripts(kind: str = "viewer") -> list[ScriptHeader]:
@@ -111,5 +114,6 @@ def viewer_html(payload: dict, kind: str = "viewer") -> str:
         "payload": _script_safe_json(payload),
         "script": f'"use strict";\n(async () => {{\n{script}\n}})();',  # async: a page may await its payload
     }
+    template = _asset(SHELL).replace("{{body}}", _asset(PAGES[kind][0]).rstrip("\n"))  # assets only: no file's text yet
     # One pass over the template: a part holding "{{...}}" (a file named so) stays as it is.
-    return re.sub(r"\{\{(title|style|payload|script)\}\}", lambda match: parts[match.group(1)], _asset(PAGES[kind][0]))
+    return re.sub(r"\{\{(title|style|payload|script)\}\}", lambda match: parts[match.group(1)], template)
