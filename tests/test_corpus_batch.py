@@ -19,7 +19,8 @@ from motionscope.corpus.tables import companions
 from tests.command import SRC, one_line_error
 from tests.command import motionscope as run_cli
 
-pytest.importorskip("dask.distributed")
+if os.environ.get("CI", "").lower() != "true":  # on CI the test extra installs Dask: missing, these fail
+    pytest.importorskip("dask.distributed", reason="batch runs on Dask: pip install \"motionscope[corpus]\"")
 
 GOOD_BVH = ("dataset-2_raise-up-left-hand_active_001.bvh", "dataset-2_raise-up-both-hands_active_001.bvh")
 AMC = "HDM_bk_hopBothLegs1hops_020_120.amc"

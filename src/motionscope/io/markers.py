@@ -21,11 +21,6 @@ MARKER_FORMATS = {".c3d": "C3D", ".trc": "TRC", ".tsv": "Qualisys TSV", ".txt": 
 _READERS: dict[str, Callable[[Path], MarkerRecording]] = {".c3d": read_c3d, ".trc": read_trc, ".tsv": read_qualisys_tsv}
 
 
-def is_marker_file(path: str | os.PathLike[str]) -> bool:
-    """Whether ``path``'s type (under any ``.gz``) is a marker format."""
-    return format_suffix(path) in MARKER_FORMATS
-
-
 def is_marker_table(path: str | os.PathLike[str]) -> bool:
     """Whether ``path`` is a plain marker table (``.txt``, ``.csv``, under any ``.gz``), which
     may need a layout."""
