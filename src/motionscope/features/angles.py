@@ -25,13 +25,14 @@ jitter on every joint makes about half a degree of angle noise, which central di
 into 18 deg/s (rms) at 30 fps and 73 deg/s at 120 fps. So the angles are smoothed first, by:
 
 * ``butterworth`` (default): a zero-phase low-pass Butterworth filter of ``order`` at
-  ``cutoff_hz`` (``scipy.signal.butter``), run forwards and backwards (``filtfilt``, so it
-  delays nothing and its order doubles), then central differences (``numpy.gradient``). Each
+  ``cutoff_hz``, run forwards and backwards (``filters.zero_phase``, as ``scipy.signal``'s
+  ``butter`` and ``filtfilt``: it delays nothing and its order doubles), then central differences (``numpy.gradient``). Each
   end is padded with its odd reflection, long enough for the filter's start-up to die down.
 * ``savgol``: a Savitzky-Golay filter, a least-squares polynomial of ``polyorder`` over a
   window of ``window_s`` seconds (the nearest odd number of frames); its 0th, 1st and 2nd
   derivatives are the smoothed angle, the velocity and the acceleration
-  (``scipy.signal.savgol_filter`` with ``deriv`` and ``delta = 1 / fps``).
+  (``filters.savitzky_golay``, as ``scipy.signal.savgol_filter`` with ``deriv`` and
+  ``delta = 1 / fps``).
 * ``none``: central differences of the raw angles.
 
 Why Butterworth at 6 Hz, order 4. The keyframe step looks for static states where a velocity
@@ -79,10 +80,10 @@ from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
-from scipy.signal import butter, filtfilt, savgol_filter
 
 from motionscope.channels import BLOCK_FRAMES
 from motionscope.errors import MotionscopeWarning, OptionError, RoleError
+from motionscope.filters import butterworth_lowpass, savitzky_golay, zero_phase
 from motionscope.motion import Motion
 from motionscope.roles import ROLE_NAMES
 
@@ -279,7 +280,7 @@ def _window_frames(window_s: float, fps: float) -> int:
 
 
 def _padding(smoothing: Smoothing, fps: float, n_frames: int) -> int:
-    """Frames to pad each end with before ``filtfilt``: enough for the filter's slowest pole
+    """Frames to pad each end with before ``zero_phase``: enough for the filter's slowest pole
     to die down to 1e-6 (``ln(1e6) / (2 pi f_c sin(pi / 2n))`` s: 6 / ``cutoff_hz`` at order
     4), but no more than the take has."""
     decay_s = np.log(1e6) / (2 * np.pi * smoothing.cutoff_hz * np.sin(np.pi / (2 * smoothing.order)))
@@ -314,14 +315,14 @@ def bone_angle_rates(
     if smoothing.method == "savgol":
         window = _window_frames(smoothing.window_s, fps)
         smoothed, velocity, acceleration = (
-            savgol_filter(measured, window, smoothing.polyorder, deriv=d, delta=1 / fps, axis=0)
+            savitzky_golay(measured, window, smoothing.polyorder, deriv=d, delta=1 / fps)
             for d in (0, 1, 2)
         )
     else:
         smoothed = measured
         if smoothing.method == "butterworth":
-            b, a = butter(smoothing.order, smoothing.cutoff_hz, fs=fps)
-            smoothed = filtfilt(b, a, measured, axis=0, padlen=_padding(smoothing, fps, len(raw)))
+            b, a = butterworth_lowpass(smoothing.order, smoothing.cutoff_hz, fps)
+            smoothed = zero_phase(b, a, measured, _padding(smoothing, fps, len(raw)))
         velocity, acceleration = _differences(smoothed, fps)
     for values in (smoothed, velocity, acceleration):
         values[lost] = np.nan

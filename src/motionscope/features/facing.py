@@ -12,10 +12,10 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-from scipy.signal import savgol_filter
 
 from motionscope.errors import OptionError, frame_ranges
 from motionscope.features.directions import body_front
+from motionscope.filters import savitzky_golay
 from motionscope.motion import Motion
 from motionscope.transform import move_rigidly, turned_about_vertical
 
@@ -33,7 +33,7 @@ def facing_yaw(motion: Motion, smooth_s: float | None = None) -> np.ndarray:
         window = int(round(smooth_s * motion.fps)) | 1
         for first, last in frame_ranges(np.flatnonzero(present)):
             if window >= 5 and window <= last - first + 1:
-                yaw[first : last + 1] = savgol_filter(yaw[first : last + 1], window, polyorder=2, mode="interp")
+                yaw[first : last + 1] = savitzky_golay(yaw[first : last + 1], window, polyorder=2)
     return yaw
 
 

@@ -43,7 +43,6 @@ from dataclasses import dataclass
 from typing import Literal, NamedTuple
 
 import numpy as np
-from scipy.signal import correlate, correlation_lags
 
 from motionscope.errors import OptionError, frame_ranges
 from motionscope.features.facing import facing_heading
@@ -193,13 +192,13 @@ def timing_lag(plane: FrontalPlane, fps: float, max_lag_s: float = MAX_LAG_S, wi
     n = len(right)
     if min(np.linalg.norm(right), np.linalg.norm(left)) < np.sqrt(present.sum()) * STILL_M:
         return Lag(None, None, "a hand does not move")
-    lags = correlation_lags(n, n)
-    products = correlate(left[:, 0], right[:, 0]) + correlate(left[:, 1], right[:, 1])
+    lags = np.arange(-(n - 1), n)
+    products = _correlation(left[:, 0], right[:, 0]) + _correlation(left[:, 1], right[:, 1])
     # Each trajectory's energy over the frames whose partner at lag k is present (missing frames
     # are zero in both): sum_n r(n)^2 m(n + k) and sum_n l(n + k)^2 m(n).
     mask = present.astype(np.float64)
-    energy_r = correlate(mask, np.sum(right**2, axis=1))
-    energy_l = correlate(np.sum(left**2, axis=1), mask)
+    energy_r = _correlation(mask, np.sum(right**2, axis=1))
+    energy_l = _correlation(np.sum(left**2, axis=1), mask)
     overlap = np.clip(energy_r, 0.0, None) * np.clip(energy_l, 0.0, None)  # an FFT's rounding may go below 0
     scores = np.divide(products, np.sqrt(overlap), out=np.zeros_like(products), where=overlap > 0)
     by_time = int(np.floor(max_lag_s * fps + 1e-9))
@@ -213,6 +212,15 @@ def timing_lag(plane: FrontalPlane, fps: float, max_lag_s: float = MAX_LAG_S, wi
     if correlation < MIN_LAG_CORRELATION:
         return Lag(None, correlation, f"weak fit (correlation {correlation:.2f} < {MIN_LAG_CORRELATION})")
     return Lag(seconds, correlation, None)
+
+
+def _correlation(a: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``(2n - 1,)``: ``sum_t a(t + k) v(t)`` of two ``(n,)`` curves for each lag ``k`` from
+    ``-(n - 1)`` to ``n - 1``, through the FFT (``O(n log n)``, to rounding)."""
+    n = len(a)
+    size = 1 << max(2 * n - 2, 1).bit_length()  # a power of two, at least 2n - 1: no wrap-around
+    circular = np.fft.irfft(np.fft.rfft(a, size) * np.conj(np.fft.rfft(v, size)), size)
+    return np.concatenate([circular[size - (n - 1) :], circular[:n]])
 
 
 def _measures(plane: FrontalPlane, fps: float, window: slice) -> dict[str, float | str | None]:

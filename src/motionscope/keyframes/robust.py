@@ -44,7 +44,6 @@ import dataclasses
 from collections.abc import Mapping
 
 import numpy as np
-from scipy.signal import find_peaks
 
 from motionscope.features.angles import POSE_SMOOTHING, Smoothing, pose_rates
 from motionscope.keyframes.candidates import (
@@ -60,6 +59,7 @@ from motionscope.keyframes.candidates import (
 )
 from motionscope.keyframes.result import Keyframes
 from motionscope.motion import Motion
+from motionscope.peaks import prominent_peaks
 
 
 def chord_speed(motion: Motion, side: str, window_s: float) -> np.ndarray:
@@ -87,7 +87,7 @@ def reversals(level: np.ndarray, covered: np.ndarray, depth: float, ceiling: flo
     """``(R,)`` frames where the motion turns without pausing: the minima of ``(F,)`` ``level``
     that lie at least ``depth`` below the lower of the peaks either side (their prominence)
     and at most at ``ceiling``, outside the ``(F,)`` ``covered`` frames (the pauses)."""
-    dips, _ = find_peaks(-level, prominence=depth)
+    dips = prominent_peaks(-level, depth)
     return dips[(level[dips] <= ceiling) & ~covered[dips]]
 
 
