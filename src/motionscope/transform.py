@@ -7,7 +7,6 @@ import dataclasses
 import warnings
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from motionscope.errors import MotionFormatError
 from motionscope.motion import Motion
@@ -48,6 +47,8 @@ def move_rigidly(motion: Motion, yaw: np.ndarray | float, shift: np.ndarray) -> 
     positions are turned directly; forward kinematics of the new channels gives the same to
     rounding, which the tests check).
     """
+    from scipy.spatial.transform import Rotation  # only rewriting root channels: turning points needs no scipy
+
     skeleton = motion.skeleton
     n_frames = motion.n_frames
     root_channels = skeleton.channels[0]
