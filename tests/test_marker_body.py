@@ -9,7 +9,6 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from rich.console import Console
 
 import motionscope
 from motionscope import errors
@@ -439,7 +438,7 @@ def test_a_body_from_markers_compares_with_itself_at_100_and_has_its_features(da
     assert _angle_deg(front, np.broadcast_to(front.mean(axis=0), front.shape)).max() < 10  # standing in place
 
 
-def test_info_shows_the_marker_set_coverage_and_how_the_hands_were_made(data_dir):
+def test_info_shows_the_marker_set_coverage_and_how_the_hands_were_made(data_dir, capsys):
     motion = motion_from_markers(read_markers(data_dir / "tsv/qualisys/man_heaven_six.tsv"))
     facts = motion_info(motion)
     assert facts["format"] == "qualisys tsv markers"
@@ -448,7 +447,6 @@ def test_info_shows_the_marker_set_coverage_and_how_the_hands_were_made(data_dir
     assert any("forearm" in note and "no hand marker" in note for note in facts["markers"]["notes"])
     from motionscope.cli import print_info
 
-    console = Console(record=True, width=200)
-    print_info(facts, console)
-    text = console.export_text()
+    print_info(facts)
+    text = capsys.readouterr().out
     assert "marker set: jyvaskyla (inferred" in text and "Head-FL" in text and "%" in text

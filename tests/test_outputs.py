@@ -160,3 +160,17 @@ def test_loading_a_take_starts_no_thread(tmp_path):
     assert done.returncode == 0, done.stderr
     before, after = map(int, done.stdout.split())
     assert after == before
+
+
+def test_text_table_lines_up_columns_under_a_rule():
+    from motionscope.text import text_table
+
+    table = text_table([("left_wrist", "12.5 %", "3-9"), ("head", "100.0 %", "")], title="markers",
+                       header=("marker", "present", "gaps"), right=(1,))
+    assert table.splitlines() == [
+        "markers",
+        "  marker      present  gaps",
+        "  ----------  -------  ----",
+        "  left_wrist   12.5 %  3-9",
+        "  head        100.0 %",
+    ]

@@ -25,6 +25,7 @@ from typing import Annotated, Any, Literal, cast
 import typer
 
 from motionscope.errors import MotionscopeError, OptionError, ranges_text
+from motionscope.text import text_table
 
 if typing.TYPE_CHECKING:
     from rich.console import Console
@@ -228,38 +229,34 @@ def info(
     if as_json:
         typer.echo(json_text(facts, indent=2))
         return
-    print_info(facts, rich_console())
+    print_info(facts)
 
 
-def print_info(facts: dict, console: Console) -> None:
-    """A readable summary of ``motion_info`` facts."""
+def print_info(facts: dict) -> None:
+    """A readable summary of ``motion_info`` facts, as plain text (``motionscope.text``)."""
     decided = facts["decided"]
-    table = rich_table(show_header=False, box=None, title=facts["path"] or "motion", title_justify="left")
-    table.add_column(style="bold")
-    table.add_column()
-    table.add_row("format", facts["format"])
-    table.add_row("frames", f"{facts['frames']}")
-    table.add_row("frame rate", f"{facts['fps']:.3f} fps ({decided['fps']['how']})")
+    rows = [
+        ("format", facts["format"]),
+        ("frames", f"{facts['frames']}"),
+        ("frame rate", f"{facts['fps']:.3f} fps ({decided['fps']['how']})"),
+    ]
     missing = facts.get("markers", {}).get("missing_frames", [])
     if missing:
         count = sum(run["last"] - run["first"] + 1 for run in missing)
-        table.add_row("frames missing", f"{_runs_text([(run['first'], run['last']) for run in missing])} ({count} of "
-                      f"{facts['frames']}; markers lost too long to fill): features are NaN there, keyframes, symmetry "
-                      "and compare skip them, BVH export refuses them")
-    table.add_row("duration", f"{facts['duration_s']:.3f} s")
-    table.add_row("joints", f"{len(facts['joints'])} (end sites included)")
-    table.add_row("up axis", f"{facts['up_axis']} ({_decision_text(decided['up_axis'])})")
-    table.add_row("units", f"{facts['units']} = {facts['metres_per_unit']:g} m ({_decision_text(decided['units'])})")
-    table.add_row("height", f"{facts['height_m']:.2f} m")
-    console.print(table)
-    roles = rich_table(title="body roles", title_justify="left")
-    roles.add_column("role")
-    roles.add_column("joint")
-    for role, joint in facts["roles"].items():
-        roles.add_row(role, joint)
-    console.print(roles)
+        rows.append(("frames missing", f"{_runs_text([(run['first'], run['last']) for run in missing])} ({count} of "
+                     f"{facts['frames']}; markers lost too long to fill): features are NaN there, keyframes, symmetry "
+                     "and compare skip them, BVH export refuses them"))
+    rows += [
+        ("duration", f"{facts['duration_s']:.3f} s"),
+        ("joints", f"{len(facts['joints'])} (end sites included)"),
+        ("up axis", f"{facts['up_axis']} ({_decision_text(decided['up_axis'])})"),
+        ("units", f"{facts['units']} = {facts['metres_per_unit']:g} m ({_decision_text(decided['units'])})"),
+        ("height", f"{facts['height_m']:.2f} m"),
+    ]
+    typer.echo(text_table(rows, title=facts["path"] or "motion"))
+    typer.echo(text_table(list(facts["roles"].items()), title="body roles", header=("role", "joint")))
     if "markers" in facts:
-        print_markers(facts["markers"], console)
+        print_markers(facts["markers"])
 
 
 def _decision_text(decided: dict) -> str:
@@ -267,20 +264,18 @@ def _decision_text(decided: dict) -> str:
     return f"{decided['how']}: {decided['note']}" if decided["note"] else decided["how"]
 
 
-def print_markers(markers: dict, console: Console) -> None:
+def print_markers(markers: dict) -> None:
     """The marker set, per-marker coverage and the gaps of a body derived from markers."""
     chosen = markers["marker_set"]
-    console.print(f"marker set: {chosen['value']} ({chosen['how']}: {chosen['note']})", highlight=False)
+    typer.echo(f"marker set: {chosen['value']} ({chosen['how']}: {chosen['note']})")
     for note in markers["notes"]:
-        console.print(f"  {note}", highlight=False)
-    table = rich_table(title=f"markers ({markers['gaps_filled']} short gaps filled)", title_justify="left")
-    table.add_column("marker")
-    table.add_column("present", justify="right")
-    table.add_column("missing frames (not filled)")
-    for label, percent in markers["coverage_percent"].items():
-        gaps = ", ".join(f"{g['first']}-{g['last']}" for g in markers["missing"] if g["marker"] == label)
-        table.add_row(label, f"{percent:.1f} %", gaps)
-    console.print(table)
+        typer.echo(f"  {note}")
+    rows = [
+        (label, f"{percent:.1f} %", ", ".join(f"{g['first']}-{g['last']}" for g in markers["missing"] if g["marker"] == label))
+        for label, percent in markers["coverage_percent"].items()
+    ]
+    typer.echo(text_table(rows, title=f"markers ({markers['gaps_filled']} short gaps filled)",
+                          header=("marker", "present", "missing frames (not filled)"), right=(1,)))
 
 
 @app.command()
@@ -727,7 +722,7 @@ def demo(
     written = write_demo(output)
     for written_path in written.paths:
         typer.echo(f"wrote {written_path}")
-    print_info(motion_info(written.motion), rich_console())
+    print_info(motion_info(written.motion))
     if written.comparison is not None:
         typer.echo(f"the learner's take ({written.comparison_page}) against the demo routine:")
         for finding in written.comparison.findings:
