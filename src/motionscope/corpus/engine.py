@@ -41,12 +41,18 @@ RETRIES = 1
 LOCAL_WORKERS = {
     "distributed.worker.multiprocessing-method": "fork",
     "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.admin.tick.interval": "1s",
 }
 """How a ``LocalCluster``'s workers start: forked from this process once it has imported the
 analysis, so that each worker starts in a tenth of a second with numpy, scipy and motionscope
 already imported (spawned, each took about 2.5 s to start and import them: more than the
-whole work of a hundred short takes); and with glibc's default memory trimming, not Dask's
-eager one, under which the analysis's fresh arrays cost page faults (about 10 % of a take)."""
+whole work of a hundred short takes); with glibc's default memory trimming, not Dask's
+eager one, under which the analysis's fresh arrays cost page faults (about 10 % of a take);
+and without what only a dashboard reads (there is none): the statistical profiler, which
+samples the running take's stack every 10 ms, a system monitor every 0.5 s and an event-loop
+check every 20 ms took 8-10 % of a worker's CPU beside the take, 2 % without them."""
 
 
 @dataclass
