@@ -254,3 +254,20 @@ def test_the_comparison_page_of_a_gapped_take_opens_without_a_problem(page_for, 
     for frame in (5, 100):
         viewer.evaluate(f"() => window.motionscope.seek({frame})")
     assert not viewer.problems
+
+
+@pytest.mark.parametrize(("name", "options"), [(THORAX_LOST, PRMD), (PELVIS_LOST, PRMD), (QUALISYS, {})])
+def test_the_joints_marked_missing_are_those_forward_kinematics_leaves_nan_or_without_a_rotation(data_dir, name, options):
+    """``missing_joints`` (a mask passed down the tree) against forward kinematics run here."""
+    from motionscope.channels import global_poses
+    from motionscope.markers.body import missing_joints
+
+    motion = motionscope.load(data_dir / name, **options)
+    skeleton, values = motion.skeleton, motion.channel_values
+    positions, _ = global_poses(skeleton, values, with_orientations=False)
+    no_channel = np.stack([np.isnan(values[:, start : start + len(channels)]).any(axis=1)
+                           for start, channels in zip(skeleton.channel_starts, skeleton.channels, strict=True)], axis=1)
+    expected = np.isnan(positions).any(axis=2) | no_channel
+    assert expected.any() and not expected.all()  # the take has joints missing in some frames only
+    np.testing.assert_array_equal(missing_joints(skeleton, values), expected)
+    np.testing.assert_array_equal(motion.missing_frames, expected.any(axis=1))

@@ -19,7 +19,6 @@ import numpy as np
 
 from motionscope.assemble import assemble
 from motionscope.canonical import METRES_PER_UNIT, parse_units
-from motionscope.channels import global_poses
 from motionscope.errors import OptionError
 from motionscope.markers.centres import joint_centres
 from motionscope.markers.derived import derived_skeleton
@@ -36,6 +35,7 @@ from motionscope.markers.sets import (
 )
 from motionscope.motion import Decided, MarkerInfo, Motion
 from motionscope.raw import RawMotion, implausible_fps
+from motionscope.skeleton import Skeleton
 
 TYPICAL_PELVIS_WIDTH_M = 0.25
 """An adult's inter-ASIS width, for reading a pelvis in a unit the file does not state."""
@@ -72,7 +72,8 @@ def motion_from_markers(
     column: dict[str, int] = {}
     for index, label in enumerate(recording.labels):
         column.setdefault(base_label(label).casefold(), index)
-    never = {name for name, k in column.items() if np.isnan(recording.positions[:, k]).all()}
+    never_seen = np.isnan(recording.positions).all(axis=(0, 2))  # (M,): a marker with no position in any frame
+    never = {name for name, k in column.items() if never_seen[k]}
     chosen, dropped = chosen.without(never)
     groups = [[column[m.casefold()] for m in group] for group in chosen.rigid_groups()]
     filled = fill_gaps(recording.labels, recording.positions, rate, groups)
@@ -85,7 +86,6 @@ def motion_from_markers(
     centres, pelvis, notes = joint_centres(chosen, trajectory, metres_per_unit)
     notes += [_hand_note(chosen, side) for side in ("left", "right")]
     skeleton, values = derived_skeleton(centres, pelvis)
-    positions, _ = global_poses(skeleton, values, with_orientations=False)
     raw = RawMotion(
         skeleton=skeleton,
         channel_values=values,
@@ -95,7 +95,7 @@ def motion_from_markers(
         units=unit,
         metres_per_unit=metres_per_unit,
         up_axis=recording.up_axis,
-        missing=np.isnan(positions).any(axis=2) | _nan_channels(skeleton, values),
+        missing=missing_joints(skeleton, values),
         markers=MarkerInfo(
             labels=recording.labels,
             coverage=tuple(float(c) for c in filled.coverage),
@@ -108,11 +108,18 @@ def motion_from_markers(
     return assemble(raw, up=up, units=units, roles=roles, fps=fps)
 
 
-def _nan_channels(skeleton, values: np.ndarray) -> np.ndarray:
+def missing_joints(skeleton: Skeleton, values: np.ndarray) -> np.ndarray:
     """``(F, J)`` True where a joint has a NaN channel (a joint whose main child is missing
-    has no rotation, though its own centre is there)."""
+    has no rotation, though its own centre is there) or an ancestor has one: the joints whose
+    forward-kinematics position is NaN, and those without a rotation, found without running
+    forward kinematics (``skeleton``'s parents come before their children)."""
     nan = np.isnan(values)
-    return np.stack([nan[:, s : s + len(c)].any(axis=1) for s, c in zip(skeleton.channel_starts, skeleton.channels)], axis=1)
+    missing = np.stack([nan[:, s : s + len(c)].any(axis=1) for s, c in zip(skeleton.channel_starts, skeleton.channels, strict=True)],
+                       axis=1)
+    for joint, parent in enumerate(skeleton.parents):
+        if parent >= 0:
+            missing[:, joint] |= missing[:, parent]
+    return missing
 
 
 def _chosen_set(recording: MarkerRecording, markers: str | os.PathLike[str] | None) -> tuple[MarkerSet, Decided[str]]:
