@@ -16,8 +16,8 @@ from pathlib import Path
 
 import motionscope
 from bench_load import machine, write_cmu_bvh
-from results import write_section
-from timing import median_time
+from results import commit, write_section
+from timing import add_runs_option, goal, load_average, load_note, spread_time
 from motionscope.features.angles import bone_angle_rates
 from motionscope.features.directions import angular_speed, body_front, hand_direction
 from motionscope.features.facing import face_front
@@ -29,9 +29,10 @@ from motionscope.features.table import feature_table
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--frames", type=int, default=10_000)
-    parser.add_argument("--runs", type=int, default=5)
+    add_runs_option(parser)
     parser.add_argument("--write-results", action="store_true", help="add the table to benchmarks/RESULTS.md")
     args = parser.parse_args()
+    start_load = load_average()
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "bench.bvh"
         write_cmu_bvh(path, args.frames)
@@ -49,28 +50,31 @@ def main() -> None:
             "bone angles + velocity + acceleration": lambda _: bone_angle_rates(motion),
             "hand speeds": lambda _: [hand_speed(motion, s) for s in ("left", "right")],
         }
-        times = {name: median_time(step, args.runs) for name, step in steps.items()}
+        times = {name: spread_time(step, args.runs) for name, step in steps.items()}
         # orientations are computed on first use, so time them on motions loaded untimed
         fresh = lambda: motionscope.load(path)  # noqa: E731  (loaded untimed, nothing cached yet)
-        times["all joints' orientations (first use)"] = median_time(lambda m: m.orientations, args.runs, fresh)
-        times["whole feature table"] = median_time(feature_table, args.runs, fresh)
+        times["all joints' orientations (first use)"] = spread_time(lambda m: m.orientations, args.runs, fresh)
+        times["whole feature table"] = spread_time(feature_table, args.runs, fresh)
         load = times["motionscope load (parse + positions)"]
+        note = load_note(start_load)
 
     info = machine()
     lines = [
         "# Features benchmark",
         "",
-        f"`python benchmarks/bench_features.py {' '.join(sys.argv[1:])}`, {info['date']}: a generated "
+        f"`python benchmarks/bench_features.py {' '.join(sys.argv[1:])}`, {info['date']}, commit {commit()}: a generated "
         f"{args.frames:,}-frame, 31-joint CMU-style BVH (as in `bench_load.py`); medians of "
-        f"{args.runs} runs after a warm-up, in one process; ratio = time / motionscope's load.",
+        f"{args.runs} runs after a warm-up, in one process, with their spread in brackets (min-max); "
+        "ratio = time / motionscope's load (its spread: the step's fastest run over load's slowest, and back). "
+        + note,
         "",
         "| step | seconds | / load |",
         "|---|---:|---:|",
-        *[f"| {name} | {seconds:.3f} | {seconds / load:.2f} |" for name, seconds in times.items()],
+        *[f"| {name} | {seconds:.3f} | {seconds.over(load):.2f} |" for name, seconds in times.items()],
         "",
         f"- **Goal, all features cost less than loading: "
-        f"{'met' if times['whole feature table'] < load else 'NOT met'}** "
-        f"({times['whole feature table'] / load:.2f} x load). The feature steps above it are timed "
+        f"{goal(times['whole feature table'].over(load), 1.0)}** "
+        f"({times['whole feature table'].over(load):.2f} x load). The feature steps above it are timed "
         "on a motion whose orientations are already computed; the whole table on a fresh one, "
         "so it includes the orientations it needs (the arms' and the waist's chains).",
         f"- motionscope {importlib.metadata.version('motionscope')}, pybvh {importlib.metadata.version('pybvh')}; "
