@@ -14,10 +14,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-import motionscope
 from bench_load import machine, write_cmu_bvh
 from results import commit, write_section
 from timing import add_runs_option, goal, load_average, load_note, spread_time
+
+import motionscope
 from motionscope.features.angles import bone_angle_rates
 from motionscope.features.directions import angular_speed, body_front, hand_direction
 from motionscope.features.facing import face_front

@@ -14,11 +14,12 @@ The measures of measures of keyframe quality used in the field, explained for us
    measure the joint position error against the take, beside uniform sampling at the same K.
 4. **Labelled segments.** In the CMU exercise takes, the label boundaries with a static state
    within 0.5 s, beside the static states per second and what as many random frames would find.
-5. **Speed.** Each method on the 10,000-frame file of ``bench_load.py``, against loading it.
+5. **Speed.** Each method on the 10,000-frame file of ``bench_load.py``, against loading it,
+   over ``--runs`` runs (median and spread).
 
 Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
 
-    python benchmarks/bench_keyframes.py [--write-results] [--quick]
+    python benchmarks/bench_keyframes.py [--write-results] [--quick] [--only speed] [--runs 5]
 """
 
 from __future__ import annotations
@@ -36,19 +37,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from bench_load import machine, write_cmu_bvh
+from results import RESULTS, commit, markdown_table, write_section, write_subsections
 from scipy.signal import find_peaks
+from timing import Spread, add_runs_option, goal, load_average, load_note, spread_time
 
 import motionscope
-from bench_load import machine, write_cmu_bvh
-from results import RESULTS, commit, markdown_table, write_section
-from timing import median_time
 from motionscope.demo import routine
 from motionscope.keyframes import METHODS, Keyframes, extract_keyframes
 from motionscope.keyframes.evaluate import boundary_recall, match_events, reconstruction_error, uniform_frames
 from motionscope.keyframes.paper import paper_keyframes
 from motionscope.keyframes.robust import robust_keyframes
-from motionscope.synthetic import CIRCLE_S, CIRCLE_TURNS, CONE_DEG, Synthetic, cone_take, constant_speed_take
 from motionscope.motion import Motion
+from motionscope.synthetic import CIRCLE_S, CIRCLE_TURNS, CONE_DEG, Synthetic, cone_take, constant_speed_take
 
 REPO = Path(__file__).resolve().parents[1]
 SECTION = "# Keyframes quality"
@@ -64,7 +65,6 @@ TOP_PROMINENCE_M = 0.1  # a wrist-height peak counts as a top if it rises this f
 KEEP_RATES = (0.05, 0.10, 0.20)  # measure 3
 GOAL_RATE, GOAL_RATIO = 0.10, 0.6  # issue 4's former goal: at 10 %, simplify's median error <= 0.6x uniform's
 REFINED = f"simplify {GOAL_RATE:.0%}, refined"  # simplify_keyframes(..., refine=True), at the goal's rate only
-REFINED_RUNS = 1  # refine takes seconds on the 10,000-frame take
 BOUNDARY_TOLERANCE_S = 0.5  # measure 4
 LABEL_STEP_FRAMES = 12  # one exercise label per 12 AMC frames
 TIMING_FRAMES = 10_000
@@ -481,11 +481,12 @@ def report_reconstruction(takes: list[TakeErrors], skipped: list[str], every: in
 # ---------------------------------------------------------------- 5. speed
 
 
-def speed(runs: int) -> dict[str, float]:
-    """Median seconds of loading the 10,000-frame file and of each method on it, and the
-    machine's load average (1 minute) after them: other processes slow every step. The load
+def speed(runs: int) -> dict:
+    """Seconds of loading the 10,000-frame file and of each method on it over ``runs`` runs, and
+    the machine's load average at the start and the end: other processes slow every step. The load
     and the methods take turns, run by run (after one warm-up of each), so that a busy spell
     of the machine slows them alike and their ratios hold."""
+    start_load = load_average()
     with tempfile.TemporaryDirectory(prefix="bench_keyframes_") as folder:
         path = Path(folder) / "cmu_style.bvh"
         write_cmu_bvh(path, TIMING_FRAMES)
@@ -499,32 +500,32 @@ def speed(runs: int) -> dict[str, float]:
                 step()
                 if run:
                     seconds[name].append(time.perf_counter() - began)
-    times = {name: float(np.median(values)) for name, values in seconds.items()}
-    refined = median_time(lambda _: extract_keyframes(motion, "simplify", refine=True), REFINED_RUNS)
-    return times | {"keyframes, simplify refined": refined, "load average": os.getloadavg()[0]}
+    times = {name: Spread.of(values) for name, values in seconds.items()}
+    refined = spread_time(lambda _: extract_keyframes(motion, "simplify", refine=True), runs)
+    return {"times": times | {"keyframes, simplify refined": refined}, "load note": load_note(start_load)}
 
 
-def report_speed(measured: dict[str, float], runs: int) -> list[str]:
-    times = dict(measured)
-    load_average = times.pop("load average")
+def report_speed(measured: dict, runs: int, info: dict) -> list[str]:
+    times = measured["times"]
     load = times["motionscope.load"]
-    slowest = max(seconds for name, seconds in times.items() if name.removeprefix("keyframes, ") in METHODS)
+    slowest = max((times[f"keyframes, {name}"] for name in METHODS), key=lambda spread: spread.median)
     return [
         "## 5. Speed",
         "",
+        f"`python benchmarks/bench_keyframes.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit {commit()}. "
         f"The {TIMING_FRAMES:,}-frame, 31-joint CMU-style BVH of `bench_load.py` (`write_cmu_bvh`); "
         f"medians of {runs} runs after a warm-up, the load and the methods taking turns, in one process, "
-        "before the other measures; each "
+        "before the other measures, with their spread (min-max) in brackets; each "
         "method on the loaded motion with its defaults (`simplify`: 10 %, finding its robust "
-        f"candidates too); `simplify refined`: `refine=True`, {REFINED_RUNS} run after a warm-up. The "
-        f"machine's load average after the timing: {load_average:.1f} on {os.cpu_count()} cores (other "
-        "processes running: every time is longer by about as much, and the ratios vary).",
+        f"candidates too); `simplify refined`: `refine=True`, {runs} runs after a warm-up. / load: the "
+        "ratio of the medians, in brackets the step's fastest run over load's slowest and back. "
+        + measured["load note"],
         "",
-        *markdown_table(["step", "seconds", "/ load"], [[n, f"{s:.3f}", f"{s / load:.2f}"] for n, s in times.items()]),
+        *markdown_table(["step", "seconds", "/ load"], [[n, f"{s:.3f}", f"{s.over(load):.2f}"] for n, s in times.items()]),
         "",
         f"- **Goal, keyframes by each method with its defaults in less time than loading: "
-        f"{'met' if slowest < load else 'NOT met'}** (slowest {slowest / load:.2f} x load). `refine=True` is "
-        f"the slower setting: {times['keyframes, simplify refined'] / load:.0f} x load.",
+        f"{goal(slowest.over(load), 1.0)}** (slowest {slowest.over(load):.2f} x load). `refine=True` is "
+        f"the slower setting: {times['keyframes, simplify refined'].over(load):.0f} x load.",
         "",
     ]
 
@@ -553,22 +554,31 @@ def progress(measure: str) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--write-results", action="store_true", help=f"write the section into {RESULTS.name}")
-    parser.add_argument("--quick", action="store_true", help="one seed, every 4th reconstruction take, 2 timed runs")
+    parser.add_argument("--quick", action="store_true", help="one seed, every 4th reconstruction take, 5 timed runs")
+    parser.add_argument("--only", choices=["speed"], help="measure and write only the speed part, keeping the others")
+    add_runs_option(parser, what="timed runs of each step in the speed part")
     args = parser.parse_args()
     if args.quick and args.write_results:
         parser.error("--quick results are not written; run without --quick to write them")
-    seeds, every, runs = (SEEDS[:1], 4, 2) if args.quick else (SEEDS, 1, 5)
+    seeds, every = (SEEDS[:1], 4) if args.quick else (SEEDS, 1)
 
     progress("speed")
-    times = speed(runs)  # first, in a fresh process: after the other measures it varies more
+    times = speed(args.runs)  # first, in a fresh process: after the other measures it varies more
+    info = machine()
+    if args.only == "speed":
+        text = "\n".join([SECTION, "", *report_speed(times, args.runs, info)])
+        print(text)
+        if args.write_results:
+            write_subsections(text, keep_head=True)
+        return
     progress("truth by construction")
-    lines = header_lines(machine()) + report_truth(truth_by_construction(seeds), seeds)
+    lines = header_lines(info) + report_truth(truth_by_construction(seeds), seeds)
     progress("Bandai raise tops")
     lines += report_raise_tops(*raise_top_recall())
     progress("reconstruction")
     lines += report_reconstruction(*reconstruction(every), every)
     progress("CMU exercise labels")
-    lines += report_boundaries(*boundary_recall_by_method()) + report_speed(times, runs)
+    lines += report_boundaries(*boundary_recall_by_method()) + report_speed(times, args.runs, info)
     text = "\n".join(lines)
     print(text)
     if args.write_results:

@@ -37,13 +37,14 @@ import tempfile
 import time
 from pathlib import Path
 
-import motionscope
 from bench_load import FPS, machine, write_cmu_bvh
+from results import write_section
+from timing import Spread, add_runs_option, goal, load_average, load_note, spread_time
+
+import motionscope
 from motionscope.keyframes import extract_keyframes
 from motionscope.viewer import write_viewer
 from motionscope.viewer.headless import launch
-from results import write_section
-from timing import median_time
 
 VIEWPORT = {"width": 1280, "height": 720}
 SIZE_GOAL_BYTES = 6_000_000
@@ -100,6 +101,22 @@ def percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
 
 
+def draw_summary(runs: list[list[float]]) -> tuple[Spread, float, float]:
+    """Draw times (ms) of several page loads, each a list: the spread of the loads' medians, and
+    the 95th percentile and the maximum of all the draws together."""
+    pooled = [ms for run in runs for ms in run]
+    return Spread.of(statistics.median(run) for run in runs), percentile(pooled, 0.95), max(pooled)
+
+
+DRAW_COLUMNS = "ms: median [min-max of the page loads' medians] / p95 / max"
+"""The heading of a draw-time cell written by ``draw_cell``."""
+
+
+def draw_cell(summary: tuple[Spread, float, float]) -> str:
+    median, p95, top = summary
+    return f"{median:.2f} / {p95:.2f} / {top:.2f}"
+
+
 def payload_bytes(page: str) -> int:
     match = re.search(r'<script type="application/json" id="motionscope-data">(.*?)</script>', page, re.S)
     return len(match.group(1).encode()) if match else 0
@@ -115,14 +132,17 @@ VIEWS = {"plain": ("facing", False), "facing": ("facing", True)}
 
 
 def browser_measures(html: Path, runs: int, draws: int, offline: bool = False, views: dict = VIEWS) -> dict:
-    """Page loads to ``motionscope.ready`` and ``seek`` draws in each of ``views``; ``offline``:
-    contexts with the network cut off (Playwright's ``offline``), so that a request out fails at once."""
+    """``runs`` page loads (after a warm-up one) to ``motionscope.ready``, and in each loaded page
+    ``draws`` ``seek`` draws in each of ``views`` (after a warm-up of the page's JIT and canvases);
+    ``offline``: contexts with the network cut off (Playwright's ``offline``), so that a request
+    out fails at once."""
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as playwright:
         browser = launch(playwright)
         version = browser.version
         interactive, navigation, errors, requests = [], [], [], set()
+        timed: dict[str, list[list[float]]] = {name: [] for name in views}
         for run in range(runs + 1):  # the first is a warm-up (the browser's own start-up)
             context = browser.new_context(viewport=VIEWPORT, color_scheme="light", offline=offline)
             page = context.new_page()
@@ -134,10 +154,11 @@ def browser_measures(html: Path, runs: int, draws: int, offline: bool = False, v
             if run:
                 interactive.append(ready_ms)
                 navigation.append(page.evaluate(NAVIGATION))
+                page.evaluate(DRAWS, [min(draws, 60), *next(iter(views.values()))])  # warm-up: the JIT, the canvases' first use
+                for name, view in views.items():
+                    timed[name].append(page.evaluate(DRAWS, [draws, *view]))
             if run < runs:
                 context.close()
-        page.evaluate(DRAWS, [min(draws, 60), *next(iter(views.values()))])  # warm-up: the JIT, the canvases' first use
-        timed = {name: page.evaluate(DRAWS, [draws, *view]) for name, view in views.items()}
         frames = page.evaluate("() => motionscope.frames")
         figure_px = page.evaluate(FIGURE_PX)
         context.close()
@@ -157,8 +178,8 @@ def browser_measures(html: Path, runs: int, draws: int, offline: bool = False, v
 def pybvh_page_measures(html: Path, runs: int) -> dict:
     """pybvh's page in headless Chromium as ours is measured, in contexts with the network cut
     off: ``runs`` loads (after a warm-up) until its player exists and shows its first frame, the
-    requests it makes, whether its buttons' icons are drawn and its Next button steps; then
-    every frame stepped with the player's own ``set_frame``, timed until ``img.decode()``
+    requests it makes, whether its buttons' icons are drawn and its Next button steps; in each
+    load every frame stepped with the player's own ``set_frame``, timed until ``img.decode()``
     resolves, twice: first showing (the PNG decoded) and again (the decoded image cached)."""
     from playwright.sync_api import sync_playwright
 
@@ -166,6 +187,7 @@ def pybvh_page_measures(html: Path, runs: int) -> dict:
     with sync_playwright() as playwright:
         browser = launch(playwright)
         ready, navigation, errors, console_errors, requests, failed = [], [], [], [], set(), set()
+        first, again = [], []
         for run in range(runs + 1):
             context = browser.new_context(viewport=VIEWPORT, color_scheme="light", offline=True)
             page = context.new_page()
@@ -179,13 +201,13 @@ def pybvh_page_measures(html: Path, runs: int) -> dict:
             if run:
                 ready.append(ready_ms)
                 navigation.append(page.evaluate(NAVIGATION))
+                first.append(page.evaluate(PYBVH_STEPS, player_id))
+                again.append(page.evaluate(PYBVH_STEPS, player_id))
             if run < runs:
                 context.close()
         icons = page.evaluate(PYBVH_ICONS)
         page.click('button[title="Next frame"]')  # blank offline, but does it still work?
         button_steps = page.evaluate("(id) => window['anim' + id].current_frame", player_id) == 1
-        first = page.evaluate(PYBVH_STEPS, player_id)
-        again = page.evaluate(PYBVH_STEPS, player_id)
         context.close()
         browser.close()
     return {
@@ -193,10 +215,10 @@ def pybvh_page_measures(html: Path, runs: int) -> dict:
         "navigation": navigation,
         "icon_widths": icons,
         "button_steps": button_steps,
-        "first_ms": first["decoded"],
-        "again_ms": again["decoded"],
-        "swap_ms": first["swap"],
-        "frame_px": first["size"],
+        "first_ms": [steps["decoded"] for steps in first],
+        "again_ms": [steps["decoded"] for steps in again],
+        "swap_ms": [ms for steps in first for ms in steps["swap"]],
+        "frame_px": first[0]["size"],
         "errors": errors,
         "console_errors": console_errors,
         "requests": sorted(requests),
@@ -219,7 +241,7 @@ def against_pybvh(args, folder: Path, full: dict) -> list[str]:
     resolution = tuple(int(n) for n in args.pybvh_resolution.split("x"))
 
     def file_to_page(load, write, runs):
-        """Medians over ``runs`` (after a warm-up) of load, write(loaded) and both, timed in turn."""
+        """Spreads over ``runs`` (after a warm-up) of load, write(loaded) and both, timed in turn."""
         times = []
         for _ in range(runs + 1):
             start = time.perf_counter()
@@ -227,7 +249,7 @@ def against_pybvh(args, folder: Path, full: dict) -> list[str]:
             middle = time.perf_counter()
             write(loaded)
             times.append((middle - start, time.perf_counter() - middle))
-        return [statistics.median(t) for t in zip(*times[1:])] + [statistics.median(a + b for a, b in times[1:])]
+        return [Spread.of(t) for t in zip(*times[1:])] + [Spread.of(a + b for a, b in times[1:])]
 
     print(f"timing both libraries on the {args.clip_frames}-frame clip ...", file=sys.stderr, flush=True)
     ms_load, ms_write, ms_total = file_to_page(
@@ -251,14 +273,14 @@ def against_pybvh(args, folder: Path, full: dict) -> list[str]:
     assert mine["frames"] == args.clip_frames, mine["frames"]
 
     med = statistics.median
-    stats = lambda t: f"{med(t):.2f} / {percentile(t, 0.95):.2f} / {max(t):.2f}"  # noqa: E731
-    ms_ready, py_ready = med(mine["interactive_ms"]), med(other["ready_ms"])
-    ms_loaded = med(n["load_ms"] for n in mine["navigation"])
-    py_loaded = med(n["load_ms"] for n in other["navigation"])
-    ms_draw, py_first, py_again = med(mine["draw_ms"]["plain"]), med(other["first_ms"]), med(other["again_ms"])
-    ratio = lambda a, b: f"{a / b:.1f}x" if b > 0 else "n/a"  # noqa: E731
+    ms_ready, py_ready = Spread.of(mine["interactive_ms"]), Spread.of(other["ready_ms"])
+    ms_loaded = Spread.of(n["load_ms"] for n in mine["navigation"])
+    py_loaded = Spread.of(n["load_ms"] for n in other["navigation"])
+    ms_draw = draw_summary(mine["draw_ms"]["plain"])
+    py_first, py_again = draw_summary(other["first_ms"]), draw_summary(other["again_ms"])
+    ratio = lambda a, b: f"{a.over(b):.1f}x" if b.low > 0 else "n/a"  # noqa: E731
     blank = sum(width == 0 for width in other["icon_widths"])
-    per_frame_s = py_write / args.clip_frames
+    per_frame_s = py_write.median / args.clip_frames
     per_frame_bytes = sum(len(f) for f in embedded) / len(embedded)
     kept = int(limit_bytes // statistics.mean(counted))
     network = lambda m: "none" if not m["requests"] else f"{len(m['requests'])}: {', '.join(m['requests'])}"  # noqa: E731
@@ -281,7 +303,9 @@ def against_pybvh(args, folder: Path, full: dict) -> list[str]:
         f"{args.runs} runs after a warm-up, each run timing the load and then the write; both pages "
         f"are opened {args.runs} times (after a warm-up) in Chromium as above, each in a fresh "
         "context with the network cut off (Playwright's `offline`), so that they are measured "
-        "offline. Ratios are pybvh's figure over motionscope's (above 1: motionscope is smaller or faster).",
+        "offline, and every frame is shown in each of them. In square brackets the spread over the runs (min-max). "
+        "Ratios are pybvh's figure over motionscope's (above 1: motionscope is smaller or faster): the ratio of "
+        "the medians, in brackets from pybvh's best run over our worst to its worst over our best.",
         "",
         "| measure | motionscope | pybvh | pybvh / motionscope |",
         "|---|---:|---:|---:|",
@@ -289,14 +313,14 @@ def against_pybvh(args, folder: Path, full: dict) -> list[str]:
         f"| of which load (`motionscope.load`; `read_bvh_file`), s | {ms_load:.3f} | {py_load:.3f} | {ratio(py_load, ms_load)} |",
         f"| of which write (`write_viewer`; `render`), s | {ms_write:.3f} | {py_write:.3f} | {ratio(py_write, ms_write)} |",
         f"| page size, MB | {ms_size / 1e6:.2f} ({ms_size:,} bytes) | {py_size / 1e6:.2f} ({py_size:,} bytes) "
-        f"| {ratio(py_size, ms_size)} |",
+        f"| {py_size / ms_size:.1f}x |",
         f"| requests to the network when opened | {network(mine)} | {network(other)} | |",
         f"| navigation start to ready, ms | {ms_ready:.0f} | {py_ready:.0f} | {ratio(py_ready, ms_ready)} |",
         f"| navigation start to the load event, ms | {ms_loaded:.0f} | {py_loaded:.0f} | {ratio(py_loaded, ms_loaded)} |",
-        f"| one frame in the browser, first showing, ms: median / p95 / max | {stats(mine['draw_ms']['plain'])} "
-        f"| {stats(other['first_ms'])} | {ratio(py_first, ms_draw)} |",
-        f"| the same frame shown again, ms: median / p95 / max | {stats(mine['draw_ms']['plain'])} (redrawn) "
-        f"| {stats(other['again_ms'])} | {ratio(py_again, ms_draw)} |",
+        f"| one frame in the browser, first showing, {DRAW_COLUMNS} | {draw_cell(ms_draw)} "
+        f"| {draw_cell(py_first)} | {ratio(py_first[0], ms_draw[0])} |",
+        f"| the same frame shown again, {DRAW_COLUMNS} | {draw_cell(ms_draw)} (redrawn) "
+        f"| {draw_cell(py_again)} | {ratio(py_again[0], ms_draw[0])} |",
         "",
         "- Ready: ours is `window.motionscope.ready`; pybvh's, its player object (`anim<id>`, made "
         "in a `setTimeout` after the page's script) existing and its first frame's image decoded.",
@@ -326,8 +350,8 @@ def against_pybvh(args, folder: Path, full: dict) -> list[str]:
         f"- **Estimates, not measured**, for the whole {args.frames:,}-frame take, from the clip's "
         f"per-frame figures (assuming pybvh's cost and its PNGs' size per frame stay as on the clip): "
         f"pybvh's write about {per_frame_s * args.frames:.0f} s ({per_frame_s * 1e3:.0f} ms x {args.frames:,}) "
-        f"against motionscope's {full['write_s']:.3f} s measured above (about "
-        f"{per_frame_s * args.frames / full['write_s']:,.0f}x), and its page about "
+        f"against motionscope's {full['write_s'].median:.3f} s measured above (about "
+        f"{per_frame_s * args.frames / full['write_s'].median:,.0f}x), and its page about "
         f"{per_frame_bytes * args.frames / 1e6:.0f} MB ({per_frame_bytes / 1e3:.1f} kB a frame) against "
         f"{full['size'] / 1e6:.2f} MB (about {per_frame_bytes * args.frames / full['size']:.0f}x). But with "
         f"matplotlib's default `animation.embed_limit` ({matplotlib.rcParams['animation.embed_limit']:g} MB) "
@@ -340,12 +364,13 @@ def against_pybvh(args, folder: Path, full: dict) -> list[str]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--frames", type=int, default=10_000)
-    parser.add_argument("--runs", type=int, default=5)
+    add_runs_option(parser, what="timed runs in Python and page loads in the browser")
     parser.add_argument("--draws", type=int, default=600, help="frames timed with seek(), spread over the take")
     parser.add_argument("--clip-frames", type=int, default=300, help="the clip both libraries make a page of")
     parser.add_argument("--pybvh-resolution", default="640x360", help="pybvh's frame size, WIDTHxHEIGHT")
     parser.add_argument("--write-results", action="store_true", help="write the section of benchmarks/RESULTS.md")
     args = parser.parse_args()
+    start_load = load_average()
     with tempfile.TemporaryDirectory(prefix="bench_viewer_") as folder:
         folder = Path(folder)
         bvh = folder / "bench.bvh"
@@ -353,25 +378,26 @@ def main() -> None:
         html = folder / "bench.html"
         print("timing load and write_viewer ...", file=sys.stderr, flush=True)
         fresh = lambda: motionscope.load(bvh)  # noqa: E731  (loaded untimed, nothing cached yet)
-        load_s = median_time(lambda _: motionscope.load(bvh), args.runs)
-        write_s = median_time(lambda motion: write_viewer(motion, html), args.runs, fresh)
-        keyframes_s = median_time(lambda motion: extract_keyframes(motion, "robust"), args.runs, fresh)
+        load_s = spread_time(lambda _: motionscope.load(bvh), args.runs)
+        write_s = spread_time(lambda motion: write_viewer(motion, html), args.runs, fresh)
+        keyframes_s = spread_time(lambda motion: extract_keyframes(motion, "robust"), args.runs, fresh)
         motion = motionscope.load(bvh)
         keys = extract_keyframes(motion, "robust")
-        write_given_keys_s = median_time(lambda motion: write_viewer(motion, html, keyframes=keys), args.runs, fresh)
+        write_given_keys_s = spread_time(lambda motion: write_viewer(motion, html, keyframes=keys), args.runs, fresh)
         page = html.read_text(encoding="utf-8")
         size, payload = html.stat().st_size, payload_bytes(page)
         joints = len(motion.joint_names)
         print("timing the page in Chromium ...", file=sys.stderr, flush=True)
         measured = browser_measures(html, args.runs, args.draws)
         comparison = against_pybvh(args, folder, {"write_s": write_s, "size": size})
+        note = load_note(start_load)
 
     assert measured["frames"] == motion.frames, measured["frames"]
     info = machine()
-    interactive = statistics.median(measured["interactive_ms"])
+    interactive = Spread.of(measured["interactive_ms"])
     dcl = statistics.median(n["dom_content_loaded_ms"] for n in measured["navigation"])
-    draws = {view: (statistics.median(t), percentile(t, 0.95), max(t)) for view, t in measured["draw_ms"].items()}
-    worst_median = max(d[0] for d in draws.values())
+    draws = {view: draw_summary(runs) for view, runs in measured["draw_ms"].items()}
+    worst_median = max((d[0] for d in draws.values()), key=lambda spread: spread.median)
     lines = [
         "# Viewer benchmark",
         "",
@@ -380,33 +406,32 @@ def main() -> None:
         f"(as in `bench_load.py`; {joints} joints with the end sites, {motion.fps:g} fps, "
         f"{len(keys.frames)} robust keyframes). Times in Python are medians of {args.runs} runs after "
         "a warm-up; in the browser, headless Chromium at 1280x720 with `--disable-gpu` (software "
-        f"canvas), {args.runs} page loads each in a fresh context after a warm-up one.",
+        f"canvas), {args.runs} page loads each in a fresh context after a warm-up one, the draws timed in each. "
+        "In square brackets the spread over the runs (min-max). " + note,
         "",
         "| measure | value | goal |",
         "|---|---:|---|",
         f"| page size | {size / 1e6:.2f} MB ({size:,} bytes; payload {payload / 1e6:.2f} MB) "
         f"| <= 6 MB: {'met' if size <= SIZE_GOAL_BYTES else 'NOT met'} |",
-        f"| write the page (keyframes, payload, HTML), s | {write_s:.3f} ({write_s / load_s:.1f}x load) | |",
-        f"| of which robust keyframes, s | {keyframes_s:.3f} ({keyframes_s / load_s:.1f}x load) | |",
-        f"| write the page with the keyframes given, s | {write_given_keys_s:.3f} ({write_given_keys_s / load_s:.1f}x load) | |",
+        f"| write the page (keyframes, payload, HTML), s | {write_s:.3f} ({write_s.over(load_s):.1f}x load) | |",
+        f"| of which robust keyframes, s | {keyframes_s:.3f} ({keyframes_s.over(load_s):.1f}x load) | |",
+        f"| write the page with the keyframes given, s | {write_given_keys_s:.3f} ({write_given_keys_s.over(load_s):.1f}x load) | |",
         f"| motionscope.load of the same file, s | {load_s:.3f} (1.0x) | |",
-        f"| navigation start to `motionscope.ready`, ms | {interactive:.0f} "
-        f"(runs {min(measured['interactive_ms']):.0f} to {max(measured['interactive_ms']):.0f}; "
-        f"DOMContentLoaded {dcl:.0f}) | |",
+        f"| navigation start to `motionscope.ready`, ms | {interactive:.0f} (DOMContentLoaded {dcl:.0f}) | |",
         *[
-            f"| draw one frame (`seek`), {view} view, ms: median / p95 / max | "
-            f"{m:.2f} / {p95:.2f} / {top:.2f} | median <= 4 ms: {'met' if m <= DRAW_GOAL_MS else 'NOT met'} |"
-            for view, (m, p95, top) in draws.items()
+            f"| draw one frame (`seek`), {view} view, {DRAW_COLUMNS} | "
+            f"{draw_cell(summary)} | median <= 4 ms: {goal(summary[0], DRAW_GOAL_MS)} |"
+            for view, summary in draws.items()
         ],
         "",
         f"- **Goals: page at most 6 MB: {'met' if size <= SIZE_GOAL_BYTES else 'NOT met'}; "
-        f"median draw at most 4 ms: {'met' if worst_median <= DRAW_GOAL_MS else 'NOT met'}.**",
+        f"median draw at most 4 ms: {goal(worst_median, DRAW_GOAL_MS)}.**",
         "- Write: `write_viewer(motion, out)` on a motion just loaded (untimed, so nothing is "
         "cached: the orientations it needs are computed in the time), so it counts the robust "
         "keyframes it extracts by default, the payload's features and the HTML; the next row is "
         "the keyframes alone, the one after the page with the keyframes given. `motionscope view` "
         "costs about load + write.",
-        f"- Draw: `seek(i)` for {args.draws} frames spread evenly over the take (so every draw is of "
+        f"- Draw: in each page load, `seek(i)` for {args.draws} frames spread evenly over the take (so every draw is of "
         "another pose), timed in the page with `performance.now()` (Chromium coarsens it to 0.1 ms "
         "without cross-origin isolation); it redraws every panel (figure, direction sphere, "
         "frontal plane, timeline cursor) before it returns.",

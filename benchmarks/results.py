@@ -38,11 +38,12 @@ def write_section(text: str) -> None:
     RESULTS.write_text("\n\n".join(section.strip("\n") for section in sections) + "\n")
 
 
-def write_subsections(text: str) -> None:
+def write_subsections(text: str, keep_head: bool = False) -> None:
     """Put ``text`` (its ``# heading`` line, lines before its first ``## `` subsection, then
     subsections) in RESULTS.md as ``write_section`` does, but keep the subsections of the
     section already there that ``text`` does not have (a script that measured only some of its
-    parts): those ``text`` has replace theirs in place, new ones come at the end."""
+    parts): those ``text`` has replace theirs in place, new ones come at the end. ``keep_head``:
+    keep the section's lines before its first subsection too (they tell how the parts kept were measured)."""
     heading = text.splitlines()[0]
     sections = _sections(RESULTS.read_text()) if RESULTS.exists() else []
     old = next((section for section in sections if section.splitlines()[0] == heading), None)
@@ -50,10 +51,10 @@ def write_subsections(text: str) -> None:
         write_section(text)
         return
     head, *parts = _cut(text, "## ")
-    _, *old_parts = _cut(old, "## ")
+    old_head, *old_parts = _cut(old, "## ")
     new = {part.splitlines()[0]: part for part in parts}
     kept = [new.pop(part.splitlines()[0], part) for part in old_parts]
-    write_section("\n\n".join(p.strip("\n") for p in (head, *kept, *new.values())))
+    write_section("\n\n".join(p.strip("\n") for p in (old_head if keep_head else head, *kept, *new.values())))
 
 
 def _cut(document: str, prefix: str) -> list[str]:
