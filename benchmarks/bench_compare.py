@@ -10,7 +10,7 @@ Issue 10's measures 2 and 3 of ``motionscope.compare`` (``docs/compare.md``):
    is ``dataset-N_<content>_<style>_<nnn>.bvh``), the takes of the same dataset in the *other*
    styles ranked by ``distance``: precision at 1 (the nearest has the same content).
 3. **Speed.** ``compare`` of two 1,000 / 10,000 / 50,000 / 200,000-frame takes (the seeded
-   CMU-style BVH of ``bench_load.py``, two seeds), loading untimed, median of the runs after a
+   CMU-style BVH of ``bench_load.py``, two seeds), loading untimed, median and spread of the runs after a
    warm-up, each length in a fresh process so that its peak memory is its own; at 10,000
    frames also with the alignment searching the whole band, as before the pyramid.
 4. **Known errors put into real takes** (issue 10's measure 1, ``compare_errors.py``): copies of
@@ -45,7 +45,7 @@ import compare_errors
 import numpy as np
 from bench_load import machine, write_cmu_bvh
 from results import RESULTS, commit, markdown_table, write_subsections
-from timing import median_time
+from timing import Spread, add_runs_option, goal, load_average, load_note, spread_time
 
 import motionscope
 from motionscope.comparison import run
@@ -175,13 +175,13 @@ def report_retrieval(title: str, results: dict[str, Retrieval], goal: float, wha
     ]
 
 
-def speed(runs: int) -> tuple[dict[tuple[int, bool], tuple[float, float]], tuple[float, float]]:
-    """Per length and whether the whole band is searched: median seconds of ``compare`` on two
-    takes (loading untimed) and the peak resident memory of the process that measured it, MiB;
-    each in a fresh process. And the machine's 1-minute load average before and after (other
-    work on its cores slows every figure alike)."""
+def speed(runs: int) -> tuple[dict[tuple[int, bool], tuple[Spread, float]], str]:
+    """Per length and whether the whole band is searched: seconds of ``compare`` on two takes
+    over ``runs`` (loading untimed) and the peak resident memory of the process that measured it,
+    MiB; each in a fresh process. And a note of the machine's load average at the start and the
+    end (other work on its cores slows every figure)."""
     measured = {}
-    load_before = os.getloadavg()[0]
+    load_before = load_average()
     spawn = multiprocessing.get_context("spawn")
     for frames in SPEED_FRAMES:
         for whole_band in (False, True) if frames in WHOLE_BAND_FRAMES else (False,):
@@ -189,11 +189,11 @@ def speed(runs: int) -> tuple[dict[tuple[int, bool], tuple[float, float]], tuple
                 measured[frames, whole_band] = pool.apply(speed_of, (frames, runs, whole_band))
             seconds, peak = measured[frames, whole_band]
             progress(f"  {frames} frames{' (whole band)' if whole_band else ''}: {seconds:.3f} s, peak {peak:.0f} MiB")
-    return measured, (load_before, os.getloadavg()[0])
+    return measured, load_note(load_before)
 
 
-def speed_of(frames: int, runs: int, whole_band: bool) -> tuple[float, float]:
-    """In a process of its own: median seconds of ``compare`` on two ``frames``-long takes and
+def speed_of(frames: int, runs: int, whole_band: bool) -> tuple[Spread, float]:
+    """In a process of its own: the seconds of ``compare`` over ``runs`` on two ``frames``-long takes and
     the process's peak resident memory after it, MiB."""
     if whole_band:
         run.align = functools.partial(align, max_cells=sys.maxsize)
@@ -202,17 +202,16 @@ def speed_of(frames: int, runs: int, whole_band: bool) -> tuple[float, float]:
         for seed, path in zip((1, 2), paths):
             write_cmu_bvh(path, frames, seed)
         reference, take = (load(path) for path in paths)
-    seconds = median_time(lambda pair: motionscope.compare(*pair), runs, lambda pair=(reference, take): pair)
+    seconds = spread_time(lambda pair: motionscope.compare(*pair), runs, lambda pair=(reference, take): pair)
     return seconds, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def report_speed(measured: dict[tuple[int, bool], tuple[float, float]], loads: tuple[float, float], runs: int,
+def report_speed(measured: dict[tuple[int, bool], tuple[Spread, float]], loads: str, runs: int,
                  info: dict) -> list[str]:
-    goal = measured[SPEED_GOAL_FRAMES, False][0]
-    met = "met" if goal <= SPEED_GOAL_S else "NOT met"
+    at_goal = measured[SPEED_GOAL_FRAMES, False][0]
     first = measured[SPEED_FRAMES[0], False][0]
     rows = [
-        [f"{frames:,}", "whole band (before)" if whole_band else "default", f"{seconds:.3f}", f"{seconds / first:.1f}",
+        [f"{frames:,}", "whole band (before)" if whole_band else "default", f"{seconds:.3f}", f"{seconds.over(first):.1f}",
          f"{peak:,.0f}"]
         for (frames, whole_band), (seconds, peak) in measured.items()
     ]
@@ -221,13 +220,13 @@ def report_speed(measured: dict[tuple[int, bool], tuple[float, float]], loads: t
         "",
         f"`compare` (defaults) of two takes of the seeded CMU-style BVH of `bench_load.py` (120 fps, "
         f"seeds 1 and 2: unrelated motions), loading untimed; median of {runs} runs after a warm-up, each length "
-        "in a fresh process; the peak memory is that process's resident high-water mark (Python, numpy and the "
+        "in a fresh process, in square brackets the spread over the runs (min-max; for the ratio, the fastest "
+        "run over the 1,000 frames' slowest and back); the peak memory is that process's resident high-water mark (Python, numpy and the "
         f"takes included). Takes whose band has more than {MAX_BAND_CELLS:,} cells (here 10,000 frames and "
         "more) are aligned through the pyramid (`docs/compare.md`); \"whole band\" is the alignment before it, "
         f"searching the band whole ({BEFORE}). "
-        f"The machine's load average (1 minute) was {loads[0]:.1f} before and {loads[1]:.1f} after, on "
-        f"{info['cores']} cores. Goal: at most {SPEED_GOAL_S:g} s at {SPEED_GOAL_FRAMES:,} frames: {goal:.3f} s, "
-        f"goal {met}.",
+        f"{loads} Goal: at most {SPEED_GOAL_S:g} s at {SPEED_GOAL_FRAMES:,} frames: {at_goal:.3f} s, "
+        f"goal {goal(at_goal, SPEED_GOAL_S)}.",
         "",
         *markdown_table(["frames", "alignment", "seconds", f"x {SPEED_FRAMES[0]:,} frames",
                          "peak memory of the process (MiB)"], rows),
@@ -260,7 +259,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--write-results", action="store_true", help=f"write the section into {RESULTS.name}")
     parser.add_argument("--every", type=int, default=1, help="query every N-th clip only (default 1: all)")
-    parser.add_argument("--runs", type=int, default=3, help="timed runs per length (default 3)")
+    add_runs_option(parser, what="timed runs of compare per length")
     parser.add_argument("--only", nargs="+", choices=PARTS, default=list(PARTS), help="measure these parts only (default: all)")
     args = parser.parse_args()
 

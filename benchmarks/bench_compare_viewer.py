@@ -6,13 +6,13 @@ joints), seeds 2024 (the reference) and 2025 (the take), as in ``bench_compare.p
 
 * the page's size (goal: at most 8 MB, 8,000,000 bytes) and its payload;
 * the time to write it from the comparison (both takes' keyframes and payloads, the alignment's
-  lookups, the HTML; median of ``--runs`` after a warm-up), beside ``compare`` itself;
+  lookups, the HTML; median and spread of ``--runs`` after a warm-up), beside ``compare`` itself;
 * in headless Chromium (as ``bench_viewer.py``: Debian's Chromium, 1280x720, ``--disable-gpu``),
   the time from navigation start to ``window.motionscope.ready`` (goal: within 1 s), fresh
   context per load;
 * the draw time per frame (``motionscope.seek(i)``, which redraws both figures, the frontal
   plane, the timeline and the heat strip before it returns) over ``--draws`` frames spread over
-  the take, side by side and overlaid (goal: median at most 4 ms).
+  the take in each page load, side by side and overlaid (goal: median at most 4 ms).
 
     python benchmarks/bench_compare_viewer.py [--write-results]
 """
@@ -20,15 +20,14 @@ joints), seeds 2024 (the reference) and 2025 (the take), as in ``bench_compare.p
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
 import tempfile
 from pathlib import Path
 
 from bench_load import machine, write_cmu_bvh
-from bench_viewer import browser_measures, payload_bytes, percentile
+from bench_viewer import DRAW_COLUMNS, browser_measures, draw_cell, draw_summary, payload_bytes
 from results import write_section
-from timing import median_time
+from timing import Spread, add_runs_option, goal, load_average, load_note, spread_time
 
 import motionscope
 from motionscope.view import write_comparison
@@ -42,15 +41,15 @@ VIEWS = {"side by side": ("overlay", False), "overlay": ("overlay", True)}
 def measure(reference, take, folder: Path, name: str, runs: int, draws: int) -> dict:
     comparison = motionscope.compare(reference, take)
     html = folder / f"{name}.html"
-    write_s = median_time(lambda _: write_comparison(comparison, html), runs)
-    compare_s = median_time(lambda _: motionscope.compare(reference, take), max(1, runs // 2))
+    write_s = spread_time(lambda _: write_comparison(comparison, html), runs)
+    compare_s = spread_time(lambda _: motionscope.compare(reference, take), runs)
     page = html.read_text(encoding="utf-8")
     measured = browser_measures(html, runs, draws, views=VIEWS)
-    ready = statistics.median(measured["interactive_ms"])
-    drawn = {view: (statistics.median(t), percentile(t, 0.95), max(t)) for view, t in measured["draw_ms"].items()}
+    ready = Spread.of(measured["interactive_ms"])
+    drawn = {view: draw_summary(runs) for view, runs in measured["draw_ms"].items()}
     return {"name": name, "frames": (reference.n_frames, take.n_frames), "size": html.stat().st_size,
             "payload": payload_bytes(page), "write_s": write_s, "compare_s": compare_s, "ready_ms": ready,
-            "ready_runs": measured["interactive_ms"], "draws": drawn, "errors": measured["errors"],
+            "draws": drawn, "errors": measured["errors"],
             "requests": measured["requests"], "chromium": measured["chromium"]}
 
 
@@ -65,25 +64,26 @@ def rows(result: dict) -> list[str]:
         f"| <= 8 MB: {met(size <= SIZE_GOAL_BYTES)} |",
         f"| {result['name']}: write the page from the comparison, s (compare itself) | {result['write_s']:.2f} "
         f"({result['compare_s']:.2f}) | |",
-        f"| {result['name']}: navigation start to `motionscope.ready`, ms | {ready:.0f} (runs {min(result['ready_runs']):.0f} "
-        f"to {max(result['ready_runs']):.0f}) | <= 1 s: {met(ready <= READY_GOAL_MS)} |",
+        f"| {result['name']}: navigation start to `motionscope.ready`, ms | {ready:.0f} "
+        f"| <= 1 s: {goal(ready, READY_GOAL_MS)} |",
     ]
-    for view, (median, p95, top) in result["draws"].items():
-        out.append(f"| {result['name']}: draw one frame (`seek`), {view}, ms: median / p95 / max | "
-                   f"{median:.2f} / {p95:.2f} / {top:.2f} | median <= 4 ms: {met(median <= DRAW_GOAL_MS)} |")
+    for view, summary in result["draws"].items():
+        out.append(f"| {result['name']}: draw one frame (`seek`), {view}, {DRAW_COLUMNS} | "
+                   f"{draw_cell(summary)} | median <= 4 ms: {goal(summary[0], DRAW_GOAL_MS)} |")
     return out
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--frames", type=int, default=10_000)
-    parser.add_argument("--runs", type=int, default=5)
+    add_runs_option(parser, what="timed runs in Python and page loads in the browser")
     parser.add_argument("--draws", type=int, default=300, help="frames timed with seek(), spread over the take")
     parser.add_argument("--write-results", action="store_true", help="write the section of benchmarks/RESULTS.md")
     args = parser.parse_args()
     from motionscope.demo import learner_routine, routine
 
     results = []
+    start_load = load_average()
     with tempfile.TemporaryDirectory(prefix="bench_compare_viewer_") as folder:
         folder = Path(folder)
         takes = []
@@ -96,6 +96,7 @@ def main() -> None:
         print("the demo pair ...", file=sys.stderr, flush=True)
         results.append(measure(routine()[0], learner_routine()[0], folder, "the demo pair", args.runs, args.draws))
     info = machine()
+    note = load_note(start_load)
     lines = [
         "# Comparison page benchmark",
         "",
@@ -104,9 +105,10 @@ def main() -> None:
         f"(`bench_load.py`'s generator, seeds 2024 and 2025, {args.frames:,} frames at 120 fps each, 38 joints with the end sites), "
         "and of the demo routine against the demo's learner take (`motionscope demo`). Python times are medians of "
         f"{args.runs} runs after a warm-up; in the browser, headless Chromium at 1280x720 with `--disable-gpu`, "
-        f"{args.runs} page loads in fresh contexts after a warm-up one, then `seek(i)` for {args.draws} frames spread over the "
+        f"{args.runs} page loads in fresh contexts after a warm-up one, in each `seek(i)` for {args.draws} frames spread over the "
         "learner's take, side by side and overlaid: each redraws both figures (or the overlay), the frontal plane with both "
-        "traces, the timeline and the heat strip before it returns.",
+        "traces, the timeline and the heat strip before it returns. In square brackets the spread over the runs (min-max). "
+        + note,
         "",
         "| measure | value | goal |",
         "|---|---:|---|",

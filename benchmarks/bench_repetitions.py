@@ -13,11 +13,12 @@
    least 4 s of one trial, searched in another trial of the same subject (the test's setup):
    the repetitions found, how many lie in the same exercise, and how many exercises found.
 3. **Speed.** A Bandai take (8 s, 30 fps) 8, 75 and 225 times, each after 1 s of its first
-   pose (1, 11 and 34 minutes): ``repetitions`` including each repetition's ``compare``, one run.
+   pose (1, 11 and 34 minutes): ``repetitions`` including each repetition's ``compare``, over
+   ``--runs`` runs (median and spread).
 
 Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
 
-    python benchmarks/bench_repetitions.py [--write-results]
+    python benchmarks/bench_repetitions.py [--write-results] [--only speed] [--runs 5]
 """
 
 from __future__ import annotations
@@ -27,12 +28,12 @@ import dataclasses
 import importlib.metadata
 import resource
 import sys
-import time
 
 import numpy as np
 from bench_compare import DATA, HDM05_NAME, Clip, clips
 from bench_load import machine
-from results import commit, markdown_table, write_section
+from results import commit, markdown_table, write_section, write_subsections
+from timing import add_runs_option, load_average, load_note, spread_time
 
 import motionscope
 from motionscope.comparison.parts import body_features
@@ -122,36 +123,59 @@ def cmu_exercise() -> dict[str, int]:
     return counts
 
 
-def speed() -> list[list[str]]:
+def speed(runs: int) -> tuple[list[list[str]], str]:
+    """The speed table's rows (each length timed over ``runs`` after a warm-up) and a note of the
+    machine's load average at the start and the end."""
+    start_load = load_average()
     wave = motionscope.load(DATA / WAVE)
     pause = np.zeros(int(round(wave.fps)), dtype=np.intp)
     rows = []
     for copies in SPEED_COPIES:
         frames = np.concatenate([np.concatenate([pause, np.arange(wave.n_frames)]) for _ in range(copies)])
         take = dataclasses.replace(wave, positions=wave.positions[frames], channel_values=wave.channel_values[frames])
-        start = time.perf_counter()
-        found = motionscope.repetitions(wave, take)
-        seconds = time.perf_counter() - start
+        found: dict[str, list] = {}
+        seconds = spread_time(lambda _, take=take, found=found: found.update(last=motionscope.repetitions(wave, take)), runs)
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-        rows.append([f"{take.duration_s / 60:.1f}", f"{take.n_frames:,}", f"{len(found)} of {copies}", f"{seconds:.2f}", f"{peak:,.0f}"])
+        rows.append([f"{take.duration_s / 60:.1f}", f"{take.n_frames:,}", f"{len(found['last'])} of {copies}", f"{seconds:.2f}",
+                     f"{peak:,.0f}"])
         progress(f"  speed {copies} copies: {seconds:.2f} s")
-    return rows
+    return rows, load_note(start_load)
 
 
-def report(totals: dict[str, np.ndarray], exercises: dict[str, int], timed: list[list[str]]) -> str:
-    rows = []
-    for setting, table in totals.items():
-        for cutoff, (kept, right, relevant) in zip(CUTOFFS, table):
-            chosen = " (CUTOFF)" if cutoff == CUTOFF else ""
-            rows.append([f"{setting}, {cutoff:g}{chosen}", f"{kept:,.0f}", f"{right / max(kept, 1):.3f}", f"{right / relevant:.3f}"])
-    info = machine()
-    lines = [
+def report_speed(timed: tuple[list[list[str]], str], runs: int, info: dict) -> list[str]:
+    rows, loads = timed
+    return [
+        "## Speed",
+        "",
+        f"`python benchmarks/bench_repetitions.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit {commit()}. "
+        "A Bandai take (8 s, 30 fps) again and again with 1 s of its first pose before each; `repetitions` "
+        f"with each repetition's `compare`, median of {runs} runs after a warm-up, in square brackets the spread over "
+        f"the runs (min-max); peak memory is the process's high-water mark. {loads}",
+        "",
+        *markdown_table(["minutes", "frames", "found", "seconds", "peak memory (MiB)"], rows),
+        "",
+    ]
+
+
+def header(info: dict) -> list[str]:
+    return [
         SECTION,
         "",
         f"`python benchmarks/bench_repetitions.py {' '.join(sys.argv[1:])}`, {info['date']}, at commit {commit()}; "
         f"motionscope {importlib.metadata.version('motionscope')}, dtaidistance {importlib.metadata.version('dtaidistance')}; "
         f"{info['cpu']}, {info['cores']} cores. `docs/compare.md` explains the method.",
         "",
+    ]
+
+
+def report(totals: dict[str, np.ndarray], exercises: dict[str, int], speed_lines: list[str], info: dict) -> str:
+    rows = []
+    for setting, table in totals.items():
+        for cutoff, (kept, right, relevant) in zip(CUTOFFS, table):
+            chosen = " (CUTOFF)" if cutoff == CUTOFF else ""
+            rows.append([f"{setting}, {cutoff:g}{chosen}", f"{kept:,.0f}", f"{right / max(kept, 1):.3f}", f"{right / relevant:.3f}"])
+    lines = [
+        *header(info),
         "## HDM05 strung together",
         "",
         "Each clip searched in one long take of an actor's clips (seeded order): the same actor's other clips, "
@@ -167,13 +191,7 @@ def report(totals: dict[str, np.ndarray], exercises: dict[str, int], timed: list
         "",
         *markdown_table(["count", "value"], [[name, str(value)] for name, value in exercises.items()]),
         "",
-        "## Speed",
-        "",
-        "A Bandai take (8 s, 30 fps) again and again with 1 s of its first pose before each; `repetitions` "
-        "with each repetition's `compare`, one run; peak memory is the process's high-water mark.",
-        "",
-        *markdown_table(["minutes", "frames", "found", "seconds", "peak memory (MiB)"], timed),
-        "",
+        *speed_lines,
     ]
     return "\n".join(lines)
 
@@ -181,13 +199,22 @@ def report(totals: dict[str, np.ndarray], exercises: dict[str, int], timed: list
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--write-results", action="store_true", help="Write the section into benchmarks/RESULTS.md.")
+    parser.add_argument("--only", choices=["speed"], help="measure and write only the speed part, keeping the others")
+    add_runs_option(parser, what="timed runs of each length in the speed part")
     args = parser.parse_args()
+    info = machine()
     progress("speed")
-    timed = speed()
+    speed_lines = report_speed(speed(args.runs), args.runs, info)
+    if args.only == "speed":
+        text = "\n".join([SECTION, "", *speed_lines])
+        print(text)
+        if args.write_results:
+            write_subsections(text, keep_head=True)
+        return
     progress("CMU exercise")
     exercises = cmu_exercise()
     progress("HDM05")
-    text = report(hdm05(), exercises, timed)
+    text = report(hdm05(), exercises, speed_lines, info)
     print(text)
     if args.write_results:
         write_section(text)
