@@ -2,7 +2,7 @@
 
 * **batch**: the 174 ``bvh/bandai-1`` takes and the 188 ``asf_amc/hdm05`` clips, with 1 and 2
   workers, against a plain loop over the Python API in one process (goals: 2 workers at least
-  1.7x faster than 1; 1 worker within 1.2x of the plain loop). Each run is a new process, as a
+  1.7x faster than 1; 1 worker within 1.2x of the plain loop), over ``--runs`` rounds. Each run is a new process, as a
   user runs it: the plain loop a script doing what each worker does per take
   (``motionscope.corpus.take.analyse_take``: hash, read, keyframes, symmetry whole and per
   segment), the batches ``motionscope batch`` (starting and closing the ``LocalCluster``,
@@ -15,7 +15,7 @@
   matrix gives (each clip's nearest among the other actors' clips).
 * **estimate**: a 10,000-take archive on a 16-worker cluster, from the measured per-take costs.
 
-    python benchmarks/bench_corpus.py [--parts batch memory match] [--match-takes N]
+    python benchmarks/bench_corpus.py [--parts batch memory match] [--runs 5] [--match-takes N]
         [--match-workers 1 2] [--write-results]
 
 Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
@@ -24,7 +24,6 @@ Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in
 from __future__ import annotations
 
 import argparse
-import os
 import resource
 import subprocess
 import sys
@@ -36,6 +35,7 @@ from pathlib import Path
 from bench_compare import DATA, HDM05_NAME
 from bench_load import machine
 from results import commit, markdown_table, write_subsections
+from timing import Spread, add_runs_option, goal, load_average, load_note, spread_time
 
 import motionscope
 from motionscope.corpus.identity import identify
@@ -51,12 +51,6 @@ ARCHIVE, CLUSTER = 10_000, 16
 def takes_of(collection: str) -> list[Path]:
     folder, pattern = COLLECTIONS[collection]
     return sorted((DATA / folder).glob(pattern))
-
-
-def timed(call) -> float:
-    started = time.perf_counter()
-    call()
-    return time.perf_counter() - started
 
 
 def stage_seconds(takes: list[Path]) -> dict[str, float]:
@@ -99,40 +93,60 @@ def process_seconds(code: str, arguments: list[str]) -> float:
     return time.perf_counter() - started
 
 
-def batch_part(folder: Path) -> tuple[list[str], dict]:
-    """The batch table per collection, and the figures the estimate needs. Every run is a new
-    process, as a user runs them: the plain loop a script over the Python API, the batches
-    ``motionscope batch``; each pays for its own imports and its workers."""
+def batch_round(collection: str, takes: list[str], folder: Path) -> tuple[float, float, float]:
+    """One round of the batch part on a collection: wall seconds of the plain loop, the 1-worker and
+    the 2-worker batch, each a new process."""
+    loop = process_seconds(LOOP, takes)
+    one, two = (process_seconds(BATCH, ["batch", *takes, "-o", str(folder / f"{collection}-{workers}.parquet"),
+                                        "--workers", str(workers), "--quiet"])
+                for workers in (1, 2))  # fmt: skip
+    return loop, one, two
+
+
+def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
+    """The batch table per collection, and the figures the estimate needs, over ``runs`` rounds
+    (after one warm-up run of the plain loop: the files in the page cache, the bytecode written).
+    Every run is a new process, as a user runs them: the plain loop a script over the Python API,
+    the batches ``motionscope batch``; each pays for its own imports and its workers. In each round
+    the three take turns, so that the ratios are of runs side by side."""
     rows, costs = [], {}
     for collection in COLLECTIONS:
         takes = [str(path) for path in takes_of(collection)]
-        loop = process_seconds(LOOP, takes)
-        times = {workers: process_seconds(BATCH, ["batch", *takes, "-o", str(folder / f"{collection}-{workers}.parquet"),
-                                                  "--workers", str(workers), "--quiet"])
-                 for workers in (1, 2)}  # fmt: skip
+        process_seconds(LOOP, takes)
+        rounds = [batch_round(collection, takes, folder) for _ in range(runs)]
+        loop, one, two = (Spread.of(column) for column in zip(*rounds))
+        overhead = Spread.of(b / a for a, b, _ in rounds)
+        gain = Spread.of(b / c for _, b, c in rounds)
         corpus = motionscope.batch(takes, None, workers=2)
-        writing = timed(lambda: write_tables(folder / f"{collection}-w.parquet", corpus.takes, corpus.segments, corpus.errors))  # noqa: B023
-        stages = stage_seconds([Path(take) for take in takes])
+        writing = spread_time(lambda _: write_tables(folder / f"{collection}-w.parquet", corpus.takes, corpus.segments, corpus.errors),  # noqa: B023
+                              runs)  # fmt: skip
+        per_round = [stage_seconds([Path(take) for take in takes]) for _ in range(runs)]
+        stages = {stage: Spread.of(seconds[stage] for seconds in per_round) for stage in per_round[0]}
         rows.append([
-            f"{collection} ({len(takes)} takes, {corpus.errors.num_rows} failed)", f"{loop:.1f}", f"{times[1]:.1f}", f"{times[2]:.1f}",
-            f"{times[1] / loop:.2f}x (goal at most 1.2x)", f"{times[1] / times[2]:.2f}x (goal at least 1.7x)",
+            f"{collection} ({len(takes)} takes, {corpus.errors.num_rows} failed)", f"{loop:.1f}", f"{one:.1f}", f"{two:.1f}",
+            f"{overhead:.2f}x (goal at most 1.2x: {goal(overhead, 1.2)})",
+            f"{gain:.2f}x (goal at least 1.7x: {goal(gain, 1.7, at_most=False)})",
         ])  # fmt: skip
-        costs[collection] = {"takes": len(takes), "loop": loop, "one": times[1], "stages": stages, "writing": writing}
+        costs[collection] = {"takes": len(takes), "loop": loop.median, "one": one.median, "writing": writing.median,
+                             "stages": {stage: spread.median for stage, spread in stages.items()}, "stage spreads": stages}
+    share = lambda c, stage: 100 * c["stages"][stage] / sum(c["stages"].values())  # noqa: E731
     lines = [
         "## batch: 1 and 2 workers against a plain loop",
         "",
-        "Wall seconds of one run each, every run a new process from its start to its end, as a user runs them: the plain loop "
+        f"Wall seconds, medians of {runs} rounds (after a warm-up run of the plain loop), in square brackets the spread over the "
+        "rounds (min-max), every run a new process from its start to its end, as a user runs them: the plain loop "
         "a Python script calling `analyse_take` (what a worker does per take) on each file in turn, the batches "
         "`motionscope batch FILES... -o OUT --workers N --quiet` (starting and closing the `LocalCluster`, writing the three "
-        "Parquet files); robust keyframes.",
+        "Parquet files); robust keyframes. In each round the three run in turn; the ratios are taken round by round.",
         "",
         *markdown_table(["collection", "plain loop", "batch, 1 worker", "batch, 2 workers", "1 worker / loop", "2 workers' gain"], rows),
         "",
-        "Where a take's time goes (a plain loop in this process, each stage timed alone; writing: the three tables of the whole batch):",
+        f"Where a take's time goes (a plain loop in this process, each stage timed alone, {runs} rounds; writing: the three tables "
+        f"of the whole batch, {runs} runs after a warm-up; the share of the medians in brackets):",
         "",
         *markdown_table(
             ["collection", "hash", "read", "keyframes", "symmetry", "writing the tables"],
-            [[name, *(f"{c['stages'][stage]:.2f} s ({100 * c['stages'][stage] / sum(c['stages'].values()):.0f} %)"
+            [[name, *(f"{c['stage spreads'][stage]:.2f} s ({share(c, stage):.0f} %)"
                       for stage in ("hash", "read", "keyframes", "symmetry")), f"{c['writing']:.2f} s"]
              for name, c in costs.items()],
         ),  # fmt: skip
@@ -196,7 +210,8 @@ def match_part(folder: Path, count: int, workers: list[int]) -> list[str]:
     lines = [
         f"## match --all: {len(takes)} HDM05 clips",
         "",
-        f"`match --all` over the first {len(takes)} HDM05 clips (in name order): {pairs:,} pairs, each compared once.",
+        f"`match --all` over the first {len(takes)} HDM05 clips (in name order): {pairs:,} pairs, each compared once; "
+        "one run of each (no spread: a run takes minutes).",
         "",
         *markdown_table(["workers", "seconds", "ms per pair"], rows),
         "",
@@ -223,7 +238,8 @@ def estimate_part(costs: dict) -> list[str]:
     return [
         "## estimate: 10,000 takes on 16 workers",
         "",
-        f"From the batch figures above: {ARCHIVE:,} takes like each collection's, spread evenly over {CLUSTER} one-thread workers "
+        f"From the batch figures above (their medians): {ARCHIVE:,} takes like each collection's, spread evenly over {CLUSTER} "
+        "one-thread workers "
         "(the plain loop's cost per take plus the engine's: the 1-worker batch's time over the loop's, per take, which "
         "also spreads the cluster's start over the takes), and the tables written once at the end (the client's work, "
         "scaled by rows). Per take and in all, the archive's time is reading first.",
@@ -238,34 +254,41 @@ def main() -> None:
     parser.add_argument("--parts", nargs="+", choices=["batch", "memory", "match"], default=["batch", "memory", "match"])
     parser.add_argument("--match-takes", type=int, default=len(takes_of("hdm05")))
     parser.add_argument("--match-workers", type=int, nargs="+", default=[1, 2])
+    add_runs_option(parser, what="rounds of the batch part")
     parser.add_argument("--write-results", action="store_true", help="write the parts run into RESULTS.md")
     args = parser.parse_args()
     info = machine()
-    loads = [os.getloadavg()[0]]
     parts: list[str] = []
     with tempfile.TemporaryDirectory() as folder:
         if "batch" in args.parts:
-            lines, costs = batch_part(Path(folder))
-            parts += lines + estimate_part(costs)
-            loads.append(os.getloadavg()[0])
+            start = load_average()
+            lines, costs = batch_part(Path(folder), args.runs)
+            parts += provenance(lines, start, info) + provenance(estimate_part(costs), start, info)
         if "memory" in args.parts:
-            parts += memory_part(Path(folder))
-            loads.append(os.getloadavg()[0])
+            start = load_average()
+            parts += provenance(memory_part(Path(folder)), start, info)
         if "match" in args.parts:
-            parts += match_part(Path(folder), args.match_takes, args.match_workers)
-            loads.append(os.getloadavg()[0])
+            start = load_average()
+            parts += provenance(match_part(Path(folder), args.match_takes, args.match_workers), start, info)
     text = "\n".join([
         SECTION,
         "",
-        f"`python benchmarks/bench_corpus.py {' '.join(sys.argv[1:])}`, {info['date']}, motionscope at {commit()}; "
-        f"load average {min(loads):.1f}-{max(loads):.1f} on {info['cores']} cores while it ran. "
-        f"Python {info['python']}, numpy {info['numpy']}, pyarrow {info['pyarrow']}; {info['cpu']}, {info['os']}.",
+        "Each part says how, when and at which commit it was measured. "
+        f"Python {info['python']}, numpy {info['numpy']}, pyarrow {info['pyarrow']}; {info['cpu']}, {info['cores']} cores, "
+        f"{info['os']}.",
         "",
         *parts,
     ])  # fmt: skip
     print(text)
     if args.write_results:
-        write_subsections(text)
+        write_subsections(text, keep_head=set(args.parts) != {"batch", "memory", "match"})
+
+
+def provenance(part: list[str], start_load: str, info: dict) -> list[str]:
+    """A part's lines (its ``## `` heading first) with how, when and at which commit it was
+    measured after the heading, and the load average from ``start_load`` to now."""
+    return [*part[:2], f"`python benchmarks/bench_corpus.py {' '.join(sys.argv[1:])}`, {info['date']}, motionscope at "
+            f"{commit()}. {load_note(start_load)}", "", *part[2:]]
 
 
 if __name__ == "__main__":

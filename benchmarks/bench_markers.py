@@ -15,24 +15,25 @@
    ankle from marker pairs or clusters, or have one lateral marker without a marker above it).
 2. **Speed.** Deriving the body of the longest numediart take from its recording in memory
    (gap filling, joint centres, the derived skeleton, ``assemble``), against loading the BVH
-   that ``save`` writes of it (the same frames and joints). Reading the C3D itself is the
-   readers' part.
+   that ``save`` writes of it (the same frames and joints), each over ``--runs`` runs (median
+   and spread). Reading the C3D itself is the readers' part.
 
 Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
 
-    python benchmarks/bench_markers.py [--every N] [--write-results]
+    python benchmarks/bench_markers.py [--every N] [--runs 5] [--only speed] [--write-results]
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
-from results import REPO, commit, markdown_table, write_section
+from results import REPO, commit, markdown_table, write_section, write_subsections
+from timing import add_runs_option, load_average, load_note, spread_time
 
 import motionscope
 from motionscope.io.marker_table import LAYOUTS
@@ -143,23 +144,31 @@ def segment_lengths(every: int) -> tuple[list[str], dict[str, dict[str, tuple[fl
     return [p.name for p in prmd], takes
 
 
-def speed(runs: int) -> dict[str, float]:
+def speed(runs: int) -> dict:
+    """Seconds of deriving the body and of loading its BVH, each over ``runs`` after a warm-up."""
+    start_load = load_average()
     path = max((DATA / "c3d/numediart").glob("*.c3d"), key=lambda p: read_markers(p).n_frames)
     recording = read_markers(path)
-    derive = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        motion = motion_from_markers(recording)
-        derive.append(time.perf_counter() - start)
+    derive = spread_time(lambda _: motion_from_markers(recording), runs)
+    motion = motion_from_markers(recording)
     with tempfile.TemporaryDirectory() as folder:
         bvh = motionscope.save(motion, Path(folder) / "centres.bvh")
-        load = []
-        for _ in range(runs):
-            start = time.perf_counter()
-            motionscope.load(bvh)
-            load.append(time.perf_counter() - start)
-    return {"file": path.name, "frames": recording.n_frames, "markers": len(recording.labels),
-            "joints": motion.skeleton.n_joints, "derive_s": min(derive), "load_bvh_s": min(load)}
+        load = spread_time(lambda _: motionscope.load(bvh), runs)
+    return {"file": path.name, "frames": recording.n_frames, "markers": len(recording.labels), "runs": runs,
+            "joints": motion.skeleton.n_joints, "derive_s": derive, "load_bvh_s": load, "loads": load_note(start_load)}
+
+
+def speed_report(timing: dict) -> list[str]:
+    return [
+        "## Speed",
+        "",
+        f"`python benchmarks/bench_markers.py {' '.join(sys.argv[1:])}` (commit {commit()}). "
+        f"Deriving the body of {timing['file']} ({timing['frames']} frames, {timing['markers']} markers, "
+        f"{timing['joints']} joints) from its recording in memory: {timing['derive_s']:.3f} s; loading the BVH "
+        f"`save` writes of it (same frames and joints): {timing['load_bvh_s']:.3f} s. Medians of {timing['runs']} runs after "
+        f"a warm-up, in square brackets the spread over the runs (min-max). {timing['loads']}",
+        "",
+    ]
 
 
 def opensim_report(takes: dict) -> list[str]:
@@ -206,22 +215,27 @@ def report(takes: dict, opensim: dict, timing: dict, every: int) -> str:
         *markdown_table(header, rows),
         "",
         *opensim_report(opensim),
-        "## Speed",
-        "",
-        f"Deriving the body of {timing['file']} ({timing['frames']} frames, {timing['markers']} markers, "
-        f"{timing['joints']} joints) from its recording in memory: {timing['derive_s']:.3f} s; loading the BVH "
-        f"`save` writes of it (same frames and joints): {timing['load_bvh_s']:.3f} s (best of 3).",
+        *speed_report(timing),
     ]
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--every", type=int, default=10, help="every N-th UI-PRMD take (default 10)")
     parser.add_argument("--write-results", action="store_true", help="write the Markers section of RESULTS.md")
+    parser.add_argument("--only", choices=["speed"], help="measure and write only the speed part, keeping the others")
+    add_runs_option(parser, what="timed runs of deriving and of loading in the speed part")
     args = parser.parse_args()
+    timing = speed(args.runs)
+    if args.only == "speed":
+        text = "\n".join(["# Markers", "", *speed_report(timing)])
+        print(text)
+        if args.write_results:
+            write_subsections(text, keep_head=True)
+        return
     _, takes = segment_lengths(args.every)
-    text = report(takes, opensim_lengths(), speed(3), args.every)
+    text = report(takes, opensim_lengths(), timing, args.every)
     print(text)
     if args.write_results:
         write_section(text)

@@ -3,7 +3,7 @@ process, against ``python -c pass`` (issue 13: at most 0.3 s of wall time).
 
 Runs the commands in turn (pass, --help, info, pass, ...) so that a drift of the machine's speed
 falls on all alike; reports median wall and CPU seconds (the children's user + system time
-from ``os.wait4``) and the medians of the ratios run by run.
+from ``os.wait4``) and the ratios run by run, each as its median and spread (min-max) over ``--runs``.
 
 ``--python PATH`` runs them with another interpreter, that of a virtual environment where
 motionscope was installed as a user installs it (``python -m venv V && V/bin/pip install .``):
@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import subprocess
 import sys
 import time
@@ -25,10 +24,12 @@ from pathlib import Path
 
 from bench_load import machine
 from results import write_section
+from timing import Spread, add_runs_option, goal, load_average, load_note
 
 REPO = Path(__file__).resolve().parents[1]
 SMALL_BVH = Path("bvh/bandai-2/dataset-2_raise-up-left-hand_normal_001.bvh")
 MOTIONSCOPE = "from motionscope.cli import main; main()"
+GOAL_S = 0.3
 
 
 def timed(command: list[str], env: dict[str, str]) -> tuple[float, float]:
@@ -45,7 +46,7 @@ def timed(command: list[str], env: dict[str, str]) -> tuple[float, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--runs", type=int, default=10)
+    add_runs_option(parser, default=10, what="runs of each command")
     parser.add_argument("--data", type=Path, default=Path(os.environ.get("MOTIONSCOPE_DATA", REPO.parent / "shared" / "data")))
     parser.add_argument("--python", type=Path, default=None, help="the interpreter of a venv where motionscope is installed")
     parser.add_argument("--write-results", action="store_true", help="add the table to benchmarks/RESULTS.md")
@@ -59,6 +60,7 @@ def main() -> None:
         "motionscope --help": [python, "-c", MOTIONSCOPE, "--help"],
         f"motionscope info {SMALL_BVH.name}": [python, "-c", MOTIONSCOPE, "info", str(args.data / SMALL_BVH)],
     }
+    start_load = load_average()
     for command in commands.values():  # warm-up: the files in the page cache, the bytecode written
         timed(command, env)
     runs: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
@@ -66,27 +68,28 @@ def main() -> None:
         for name, command in commands.items():
             runs[name].append(timed(command, env))
     base = runs["python -c pass"]
-    rows = []
+    rows, walls = [], {}
     for name, measured in runs.items():
-        wall = statistics.median(w for w, _ in measured)
-        cpu = statistics.median(c for _, c in measured)
-        ratio = statistics.median(w / b for (w, _), (b, _) in zip(measured, base))
+        walls[name] = wall = Spread.of(w for w, _ in measured)
+        cpu = Spread.of(c for _, c in measured)
+        ratio = Spread.of(w / b for (w, _), (b, _) in zip(measured, base))
         rows.append(f"| {name} | {wall:.3f} | {cpu:.3f} | {ratio:.1f} |")
     info = machine()
-    load = os.getloadavg()[0]
+    verdicts = "; ".join(f"`{name}` {goal(wall, GOAL_S)}" for name, wall in walls.items() if name != "python -c pass")
     text = "\n".join([
         "# Start-up benchmark",
         "",
         f"`python benchmarks/bench_startup.py {' '.join(sys.argv[1:])}`, {info['date']}: each command a new process, "
-        f"{args.runs} runs each in turn after a warm-up; medians; ratio = the run's wall time / the `python -c pass` "
-        "run beside it (median of the ratios). Goal (issue 13): `--help` and `info` on a small BVH in at most 0.3 s of wall time.",
+        f"{args.runs} runs each in turn after a warm-up; medians, in square brackets the spread over the runs (min-max); "
+        "ratio = the run's wall time / the `python -c pass` run beside it (median and spread of the ratios, run by run). "
+        f"Goal (issue 13): `--help` and `info` on a small BVH in at most {GOAL_S:g} s of wall time.",
         "",
         "| command | wall s | CPU s | / python -c pass |",
         "|---|---:|---:|---:|",
         *rows,
         "",
-        f"- Load average {load:.1f} on {info['cores']} cores during the run: on a shared machine the absolute "
-        "times are indicative only, the ratios hold better.",
+        f"- **Goal, at most {GOAL_S:g} s of wall time: {verdicts}.**",
+        f"- {load_note(start_load)} On a shared machine the absolute times are indicative only, the ratios hold better.",
         f"- Python {info['python']}, numpy {info['numpy']}; {info['cpu']}, {info['os']}.",
         "",
     ])  # fmt: skip
