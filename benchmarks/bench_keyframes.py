@@ -445,7 +445,8 @@ def report_reconstruction(takes: list[TakeErrors], skipped: list[str], every: in
     return [
         "## 3. Reconstruction error",
         "",
-        f"{len(takes)} takes{f' (every {every}th, --quick)' if every > 1 else ''}: bandai-1 `*_normal_001`, bandai-2 `*_normal_001` and `_002`, CMU BVH "
+        f"{len(takes)} takes{f' (every {every}th, --quick)' if every > 1 else ''}: bandai-1 `*_normal_001`, "
+        "bandai-2 `*_normal_001` and `_002`, CMU BVH "
         "01_01, every CMU AMC in `asf_amc/cmu` (01_01, 02_01-02_10, 11_01) and the five CMU "
         f"exercise AMCs; left out as too short (fewer than 3 keyframes at {min(KEEP_RATES):.0%}): "
         f"{', '.join(skipped) or 'none'}. Keep K frames (the first and last always among them), rebuild "
@@ -501,14 +502,16 @@ def speed(runs: int) -> dict:
                 if run:
                     seconds[name].append(time.perf_counter() - began)
     times = {name: Spread.of(values) for name, values in seconds.items()}
+    loads = seconds["motionscope.load"]
+    ratios = {name: Spread.of(step / load for step, load in zip(values, loads)) for name, values in seconds.items()}
     refined = spread_time(lambda _: extract_keyframes(motion, "simplify", refine=True), runs)
-    return {"times": times | {"keyframes, simplify refined": refined}, "load note": load_note(start_load)}
+    ratios["keyframes, simplify refined"] = refined.over(times["motionscope.load"])
+    return {"times": times | {"keyframes, simplify refined": refined}, "ratios": ratios, "load note": load_note(start_load)}
 
 
 def report_speed(measured: dict, runs: int, info: dict) -> list[str]:
-    times = measured["times"]
-    load = times["motionscope.load"]
-    slowest = max((times[f"keyframes, {name}"] for name in METHODS), key=lambda spread: spread.median)
+    times, ratios = measured["times"], measured["ratios"]
+    slowest = max((ratios[f"keyframes, {name}"] for name in METHODS), key=lambda spread: spread.median)
     return [
         "## 5. Speed",
         "",
@@ -517,15 +520,16 @@ def report_speed(measured: dict, runs: int, info: dict) -> list[str]:
         f"medians of {runs} runs after a warm-up, the load and the methods taking turns, in one process, "
         "before the other measures, with their spread (min-max) in brackets; each "
         "method on the loaded motion with its defaults (`simplify`: 10 %, finding its robust "
-        f"candidates too); `simplify refined`: `refine=True`, {runs} runs after a warm-up. / load: the "
-        "ratio of the medians, in brackets the step's fastest run over load's slowest and back. "
+        f"candidates too); `simplify refined`: `refine=True`, {runs} runs after a warm-up, apart. / load: the "
+        "median and spread of the step's time over the load's beside it, run by run (`simplify refined`: the ratio of "
+        "the medians, in brackets its fastest run over load's slowest and back). "
         + measured["load note"],
         "",
-        *markdown_table(["step", "seconds", "/ load"], [[n, f"{s:.3f}", f"{s.over(load):.2f}"] for n, s in times.items()]),
+        *markdown_table(["step", "seconds", "/ load"], [[n, f"{s:.3f}", f"{ratios[n]:.2f}"] for n, s in times.items()]),
         "",
         f"- **Goal, keyframes by each method with its defaults in less time than loading: "
-        f"{goal(slowest.over(load), 1.0)}** (slowest {slowest.over(load):.2f} x load). `refine=True` is "
-        f"the slower setting: {times['keyframes, simplify refined'].over(load):.0f} x load.",
+        f"{goal(slowest, 1.0)}** (slowest {slowest:.2f} x load). `refine=True` is "
+        f"the slower setting: {ratios['keyframes, simplify refined']:.0f} x load.",
         "",
     ]
 

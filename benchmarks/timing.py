@@ -44,14 +44,14 @@ class Spread:
 
 def goal(figure: Spread, limit: float, at_most: bool = True) -> str:
     """Whether ``figure`` meets a goal of at most (or at least) ``limit``, as far as its spread says:
-    ``met`` when every run does, ``NOT met`` when the median does not, else met by the median only."""
+    ``met`` when the whole spread does, ``NOT met`` when the median does not, else met by the median only."""
     worst, best = (figure.high, figure.low) if at_most else (figure.low, figure.high)
     meets = (lambda value: value <= limit) if at_most else (lambda value: value >= limit)
     if meets(worst):
         return "met"
     if meets(figure.median):
-        return f"met by the median, not by every run (the worst {worst:.3g})"
-    return "NOT met" + (f" by the median (met by the best run, {best:.3g})" if meets(best) else "")
+        return f"met by the median, not over the whole spread (up to {worst:.3g})"
+    return "NOT met" + (f" by the median (met at the spread's best end, {best:.3g})" if meets(best) else "")
 
 
 def spread_time(function, runs: int, setup=lambda: None) -> Spread:

@@ -20,13 +20,13 @@ def test_a_ratio_of_runs_not_paired_spans_the_widest_it_can_be():
     assert (ratio.median, ratio.low, ratio.high) == (3.0, 2.0 / 1.25, 4.0 / 0.8)
 
 
-def test_a_goal_is_met_only_when_every_run_meets_it():
+def test_a_goal_is_met_only_when_its_whole_spread_meets_it():
     assert goal(Spread(0.9, 0.8, 0.95), 1.0) == "met"
-    assert goal(Spread(0.9, 0.8, 1.1), 1.0).startswith("met by the median, not by every run")
-    assert goal(Spread(1.1, 0.9, 1.2), 1.0).startswith("NOT met by the median (met by the best run")
+    assert goal(Spread(0.9, 0.8, 1.1), 1.0).startswith("met by the median, not over the whole spread")
+    assert goal(Spread(1.1, 0.9, 1.2), 1.0).startswith("NOT met by the median (met at the spread's best end")
     assert goal(Spread(1.1, 1.05, 1.2), 1.0) == "NOT met"
     assert goal(Spread(2.0, 1.8, 2.2), 1.7, at_most=False) == "met"
-    assert goal(Spread(1.6, 1.5, 1.8), 1.7, at_most=False).startswith("NOT met by the median (met by the best run")
+    assert goal(Spread(1.6, 1.5, 1.8), 1.7, at_most=False).startswith("NOT met by the median (met at the spread's best end")
 
 
 def test_spread_time_runs_the_function_once_to_warm_up_then_runs_times_on_fresh_setups():
