@@ -397,7 +397,6 @@ def main() -> None:
     interactive = Spread.of(measured["interactive_ms"])
     dcl = statistics.median(n["dom_content_loaded_ms"] for n in measured["navigation"])
     draws = {view: draw_summary(runs) for view, runs in measured["draw_ms"].items()}
-    worst_median = max((d[0] for d in draws.values()), key=lambda spread: spread.median)
     lines = [
         "# Viewer benchmark",
         "",
@@ -425,7 +424,8 @@ def main() -> None:
         ],
         "",
         f"- **Goals: page at most 6 MB: {'met' if size <= SIZE_GOAL_BYTES else 'NOT met'}; "
-        f"median draw at most 4 ms: {goal(worst_median, DRAW_GOAL_MS)}.**",
+        "median draw at most 4 ms: " + "; ".join(f"{view} view {goal(summary[0], DRAW_GOAL_MS)}" for view, summary in draws.items())
+        + ".**",
         "- Write: `write_viewer(motion, out)` on a motion just loaded (untimed, so nothing is "
         "cached: the orientations it needs are computed in the time), so it counts the robust "
         "keyframes it extracts by default, the payload's features and the HTML; the next row is "
