@@ -50,8 +50,8 @@ def goal(figure: Spread, limit: float, at_most: bool = True) -> str:
     if meets(worst):
         return "met"
     if meets(figure.median):
-        return f"met by the median, not over the whole spread (up to {worst:.3g})"
-    return "NOT met" + (f" by the median (met at the spread's best end, {best:.3g})" if meets(best) else "")
+        return f"met by the median, not over the whole spread (up to {worst:.4g})"
+    return "NOT met" + (f" by the median (met at the spread's best end, {best:.4g})" if meets(best) else "")
 
 
 def spread_time(function, runs: int, setup=lambda: None) -> Spread:
