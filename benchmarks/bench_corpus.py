@@ -95,9 +95,11 @@ def process_seconds(code: str, arguments: list[str]) -> float:
 
 def batch_round(collection: str, takes: list[str], folder: Path) -> tuple[float, float, float]:
     """One round of the batch part on a collection: wall seconds of the plain loop, the 1-worker and
-    the 2-worker batch, each a new process."""
+    the 2-worker batch, each a new process. Each batch writes into a new folder: given its former
+    output, a batch would reuse the rows of the takes it finds unchanged there and analyse none."""
     loop = process_seconds(LOOP, takes)
-    one, two = (process_seconds(BATCH, ["batch", *takes, "-o", str(folder / f"{collection}-{workers}.parquet"),
+    fresh = Path(tempfile.mkdtemp(dir=folder))
+    one, two = (process_seconds(BATCH, ["batch", *takes, "-o", str(fresh / f"{collection}-{workers}.parquet"),
                                         "--workers", str(workers), "--quiet"])
                 for workers in (1, 2))  # fmt: skip
     return loop, one, two
