@@ -93,16 +93,21 @@ def process_seconds(code: str, arguments: list[str]) -> float:
     return time.perf_counter() - started
 
 
-def batch_round(collection: str, takes: list[str], folder: Path) -> tuple[float, float, float]:
+def batch_round(collection: str, takes: list[str], folder: Path) -> tuple[float, float, float, float]:
     """One round of the batch part on a collection: wall seconds of the plain loop, the 1-worker and
-    the 2-worker batch, each a new process. Each batch writes into a new folder: given its former
-    output, a batch would reuse the rows of the takes it finds unchanged there and analyse none."""
+    the 2-worker batch, and the 1-worker batch of the collection's shortest take alone (its fixed
+    cost: imports, the cluster's start and close, writing), each a new process. Each batch writes
+    into a new folder: given its former output, a batch would reuse the rows of the takes it finds
+    unchanged there and analyse none."""
     loop = process_seconds(LOOP, takes)
     fresh = Path(tempfile.mkdtemp(dir=folder))
-    one, two = (process_seconds(BATCH, ["batch", *takes, "-o", str(fresh / f"{collection}-{workers}.parquet"),
-                                        "--workers", str(workers), "--quiet"])
-                for workers in (1, 2))  # fmt: skip
-    return loop, one, two
+
+    def batch_seconds(inputs: list[str], workers: int, name: str) -> float:
+        return process_seconds(BATCH, ["batch", *inputs, "-o", str(fresh / f"{name}.parquet"), "--workers", str(workers), "--quiet"])
+
+    one, two = (batch_seconds(takes, workers, f"{collection}-{workers}") for workers in (1, 2))
+    fixed = batch_seconds([min(takes, key=lambda take: Path(take).stat().st_size)], 1, f"{collection}-fixed")
+    return loop, one, two, fixed
 
 
 def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
@@ -116,9 +121,11 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         takes = [str(path) for path in takes_of(collection)]
         process_seconds(LOOP, takes)
         rounds = [batch_round(collection, takes, folder) for _ in range(runs)]
-        loop, one, two = (Spread.of(column) for column in zip(*rounds))
-        overhead = Spread.of(b / a for a, b, _ in rounds)
-        gain = Spread.of(b / c for _, b, c in rounds)
+        loop, one, two, fixed = (Spread.of(column) for column in zip(*rounds))
+        overhead = Spread.of(b / a for a, b, _, _ in rounds)
+        gain = Spread.of(b / c for _, b, c, _ in rounds)
+        # Two workers at best halve what a batch does beyond its fixed cost: T2 >= F + (T1 - F) / 2.
+        bound = Spread.of(b / (f + (b - f) / 2) for _, b, _, f in rounds)
         corpus = motionscope.batch(takes, None, workers=2)
         writing = spread_time(lambda _: write_tables(folder / f"{collection}-w.parquet", corpus.takes, corpus.segments, corpus.errors),  # noqa: B023
                               runs)  # fmt: skip
@@ -127,7 +134,7 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         rows.append([
             f"{collection} ({len(takes)} takes, {corpus.errors.num_rows} failed)", f"{loop:.1f}", f"{one:.1f}", f"{two:.1f}",
             f"{overhead:.2f}x (goal at most 1.2x: {goal(overhead, 1.2)})",
-            f"{gain:.2f}x (goal at least 1.7x: {goal(gain, 1.7, at_most=False)})",
+            f"{gain:.2f}x (goal at least 1.7x: {goal(gain, 1.7, at_most=False)})", f"{fixed:.2f}", f"{bound:.2f}x",
         ])  # fmt: skip
         costs[collection] = {"takes": len(takes), "loop": loop.median, "one": one.median, "writing": writing.median,
                              "stages": {stage: spread.median for stage, spread in stages.items()}, "stage spreads": stages}
@@ -141,7 +148,13 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         "`motionscope batch FILES... -o OUT --workers N --quiet` (starting and closing the `LocalCluster`, writing the three "
         "Parquet files); robust keyframes. In each round the three run in turn; the ratios are taken round by round.",
         "",
-        *markdown_table(["collection", "plain loop", "batch, 1 worker", "batch, 2 workers", "1 worker / loop", "2 workers' gain"], rows),
+        *markdown_table(["collection", "plain loop", "batch, 1 worker", "batch, 2 workers", "1 worker / loop", "2 workers' gain",
+                         "fixed cost", "most 2 workers can gain"], rows),
+        "",
+        "The fixed cost `F` is a 1-worker batch of the collection's smallest take alone: Python, numpy, scipy and the analysis "
+        "imported, Dask's distributed imported, the `LocalCluster` started and closed, the tables written. A second worker "
+        "can at best halve the rest, so the most it can gain is `T1 / (F + (T1 - F) / 2)` (round by round), on two cores "
+        "that the client and scheduler share with the workers.",
         "",
         f"Where a take's time goes (a plain loop in this process, each stage timed alone, {runs} rounds; writing: the three tables "
         f"of the whole batch, {runs} runs after a warm-up; the share of the medians in brackets):",
