@@ -1,6 +1,7 @@
 """The kernels that work in blocks of frames (issue 14: bounded memory, linear time) give, to the
-last bit, what the straightforward whole-take computation gives, on real takes: the bone angles,
-the stick figure's bones and the feature table. Blocks are made small here (97 frames, so a take
+last bit, what the straightforward whole-take computation gives, on real takes: the bone angles
+and their rates, the stick figure's bones, a joint's vectors (hand direction, body front), the
+missing frames and the feature table. Blocks are made small here (97 frames, so a take
 is many blocks and its last one partial), and the real default too on the longest take."""
 
 from __future__ import annotations
@@ -10,13 +11,23 @@ import warnings
 
 import numpy as np
 import pytest
+from scipy.signal import butter, filtfilt
 
 import motionscope
-from motionscope import stick
+from motionscope import channels, stick
 from motionscope.errors import MotionscopeWarning
 from motionscope.features import angles
-from motionscope.features.angles import CENTRE, DEFAULT_BONES, ZERO_LENGTH_M, bone_angle_rates, bone_angles
-from motionscope.features.directions import angular_speed, body_front, hand_direction
+from motionscope.features.angles import (
+    CENTRE,
+    DEFAULT_BONES,
+    POSE_SMOOTHING,
+    ZERO_LENGTH_M,
+    Smoothing,
+    bone_angle_rates,
+    bone_angles,
+    fill_gaps,
+)
+from motionscope.features.directions import angular_speed, body_front, hand_bone, hand_direction, rest_positions
 from motionscope.features.facing import facing_yaw
 from motionscope.features.speed import hand_speed
 from motionscope.features.symmetry import frontal_plane
@@ -43,6 +54,7 @@ def blocks(request, monkeypatch):
     if request.param is not None:
         monkeypatch.setattr(angles, "BLOCK_FRAMES", request.param)
         monkeypatch.setattr(stick, "BLOCK_FRAMES", request.param)
+        monkeypatch.setattr(channels, "BLOCK_FRAMES", request.param)
 
 
 def reference_angles(motion) -> np.ndarray:
@@ -119,3 +131,65 @@ def test_the_feature_table_is_its_columns_stacked(take, blocks):
     columns += [hand_speed(take, side) for side in ("right", "left")]
     assert table.shape == (take.n_frames, len(names)) and table.flags.c_contiguous
     assert np.array_equal(table, np.column_stack(columns), equal_nan=True)
+
+
+def test_a_joints_vectors_in_blocks_are_its_orientations_applied(take, blocks):
+    """``Motion.oriented`` (the hand directions, the body front) turns a vector by each block's
+    orientations and keeps none: the bits of ``orientation(role) @ vector`` over the whole take,
+    from the joint's chain and from every joint's orientations."""
+    rest = rest_positions(take)
+    across = rest[take.roles.index("right_hip")] - rest[take.roles.index("left_hip")]
+    cases = [("right_wrist", hand_bone(take, "right")), ("left_wrist", hand_bone(take, "left")), ("waist", across)]
+    for role, vector in cases:
+        fresh = dataclasses.replace(take)  # nothing computed yet
+        found = fresh.oriented(role, vector)
+        assert "_chain_orientations" not in fresh.__dict__ and "orientations" not in fresh.__dict__
+        chained, every = dataclasses.replace(take), dataclasses.replace(take)
+        assert np.array_equal(found, chained.orientation(role) @ vector, equal_nan=True)
+        assert np.array_equal(found, every.orientations[:, every.roles.index(role)] @ vector, equal_nan=True)
+        assert np.array_equal(chained.oriented(role, vector), found, equal_nan=True)  # from the chain at hand
+        assert np.isfinite(found).all(axis=1).mean() > 0.5 and not np.allclose(found, found[0])  # a moving joint
+
+
+def test_missing_frames_in_blocks_are_the_whole_takes(take, blocks):
+    gaps = take.positions.copy()
+    gaps[take.n_frames // 3 :: 7, take.roles.index("left_elbow"), 1] = np.nan
+    gaps[-1, -1, 2] = np.nan
+    motion = dataclasses.replace(take, positions=gaps)
+    assert np.array_equal(motion.missing_frames, np.isnan(gaps).any(axis=(1, 2)))
+    expected = np.union1d(np.arange(take.n_frames)[take.n_frames // 3 :: 7], [take.n_frames - 1])
+    assert np.array_equal(np.flatnonzero(motion.missing_frames), expected)
+
+
+def reference_rates(motion, smoothing: Smoothing) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Smoothed angles, velocity and acceleration as ``bone_angle_rates`` computed them before it
+    went bone by bone: every bone's column filtered and differenced at once, ``(F, K)``."""
+    _, raw = bone_angles(motion)
+    lost = np.isnan(raw) & np.isnan(motion.positions).any(axis=(1, 2))[:, None]
+    smoothed = fill_gaps(raw)
+    if smoothing.method == "butterworth":
+        b, a = butter(smoothing.order, smoothing.cutoff_hz, fs=motion.fps)
+        smoothed = filtfilt(b, a, smoothed, axis=0, padlen=angles._padding(smoothing, motion.fps, len(raw)))
+    velocity = np.gradient(smoothed, 1 / motion.fps, axis=0)
+    acceleration = np.gradient(velocity, 1 / motion.fps, axis=0)
+    for values in (smoothed, velocity, acceleration):
+        values[lost] = np.nan
+    return smoothed, velocity, acceleration
+
+
+@pytest.mark.parametrize("smoothing", [Smoothing(), POSE_SMOOTHING, Smoothing("none")], ids=["6 Hz", "3 Hz", "none"])
+def test_bone_rates_bone_by_bone_are_the_whole_takes(take, smoothing):
+    glitched = take.positions.copy()
+    elbow, wrist = take.roles.index("right_elbow"), take.roles.index("right_wrist")
+    glitched[take.n_frames // 2, wrist] = glitched[take.n_frames // 2, elbow]  # a zero-length forearm: filled
+    glitched[take.n_frames // 4 : take.n_frames // 4 + 5, take.roles.index("left_knee")] = np.nan  # a joint missing: lost
+    for motion in (take, dataclasses.replace(take, positions=glitched)):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", MotionscopeWarning)
+            rates = bone_angle_rates(motion, smoothing=smoothing)
+            expected = reference_rates(motion, angles._applicable(smoothing, motion.n_frames, motion.fps))
+        found = (rates.angles_deg, rates.velocity_deg_s, rates.acceleration_deg_s2)
+        for values, reference in zip(found, expected):
+            assert np.array_equal(values, reference, equal_nan=True)
+        assert np.isfinite(rates.velocity_deg_s).any() and np.abs(np.nan_to_num(rates.velocity_deg_s)).max() > 1.0
+    assert np.isnan(rates.angles_deg).any() and not np.isnan(rates.angles_deg).all()  # the lost frames stay lost

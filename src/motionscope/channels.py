@@ -10,6 +10,8 @@ plain arrays.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from motionscope.kinematics import Buffers, forward_kinematics
@@ -40,7 +42,8 @@ def local_rotations(
     n_frames = values.shape[0]
     # (F, turns) arrays, used as (turns, F) views: the same memory order as values[:, columns]
     angles = buffers.empty("rotations.angles", (n_frames, len(turns)))
-    np.take(values, columns, axis=1, out=angles)
+    for slot, column in enumerate(columns):  # column by column: 3x np.take(axis=1)'s speed (27x for a short chain)
+        angles[:, slot] = values[:, column]
     np.radians(angles, out=angles)
     cosines = np.cos(angles, out=buffers.empty("rotations.cosines", angles.shape)).T
     sines = np.sin(angles, out=buffers.empty("rotations.sines", angles.shape)).T
@@ -170,21 +173,58 @@ def chain_orientations(
 ) -> np.ndarray:
     """``(F, len(joints), 3, 3)`` global orientations of a few joints, computing only them and
     their ancestors (a hand needs its arm and spine, not the legs)."""
+    values = np.asarray(channel_values, dtype=np.float64)
+    orientations = np.empty((len(joints), 3, 3, values.shape[0])).transpose(3, 0, 1, 2)  # frame-last, as global_poses's
+    chain = _chain_kernel(skeleton, joints, root_rotation)
+    by_blocks(values, lambda block: (chain(block),), orientations)
+    return orientations
+
+
+def chain_vectors(
+    skeleton: Skeleton,
+    channel_values: np.ndarray,
+    joint: int,
+    vector: np.ndarray,
+    *,
+    root_rotation: np.ndarray | None = None,
+) -> np.ndarray:
+    """``(F, 3)`` a ``(3,)`` vector fixed in ``joint``'s own axes, in the global frame of every
+    frame: ``chain_orientations(...)[:, 0] @ vector``, the same bits, but a block at a time, so
+    the joint's ``(F, 3, 3)`` orientations are never held (72 bytes per frame)."""
+    values = np.asarray(channel_values, dtype=np.float64)
+    vectors = np.empty((values.shape[0], 3))
+    chain = _chain_kernel(skeleton, [joint], root_rotation)
+    # a block's orientations laid out frame-last as chain_orientations's are, so that the
+    # product meets the same layout (numpy's matmul then takes the same path: the same bits)
+    staged = np.empty((1, 3, 3, BLOCK_FRAMES)).transpose(3, 0, 1, 2)
+
+    def block_vectors(block: np.ndarray) -> tuple[np.ndarray]:
+        frames = staged[: len(block)]
+        frames[...] = chain(block)
+        return (frames[:, 0] @ vector,)
+
+    by_blocks(values, block_vectors, vectors)
+    return vectors
+
+
+def _chain_kernel(
+    skeleton: Skeleton, joints: list[int], root_rotation: np.ndarray | None
+) -> Callable[[np.ndarray], np.ndarray]:
+    """A function of a block's ``(B, C)`` channel values giving ``(B, len(joints), 3, 3)`` the
+    global orientations of ``joints``, from forward kinematics of them and their ancestors
+    alone, its working arrays reused from block to block."""
     keep = sorted({j for joint in joints for j in [joint, *skeleton.ancestors(joint)]})
     index = {joint: slot for slot, joint in enumerate(keep)}
     parents = np.array([-1 if skeleton.parents[j] < 0 else index[int(skeleton.parents[j])] for j in keep])
     translations = np.zeros((len(keep), 3))  # orientations do not depend on translations
     chosen = [index[j] for j in joints]
-    values = np.asarray(channel_values, dtype=np.float64)
-    orientations = np.empty((len(joints), 3, 3, values.shape[0])).transpose(3, 0, 1, 2)  # frame-last, as global_poses's
     buffers = Buffers()
 
-    def block_orientations(block: np.ndarray) -> tuple[np.ndarray]:
+    def block_orientations(block: np.ndarray) -> np.ndarray:
         _, chain = forward_kinematics(
             parents, translations, local_rotations(skeleton, block, keep, buffers), root_rotation=root_rotation, buffers=buffers
         )
         assert chain is not None  # asked for
-        return (chain[:, chosen],)
+        return chain[:, chosen]
 
-    by_blocks(values, block_orientations, orientations)
-    return orientations
+    return block_orientations

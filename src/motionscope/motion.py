@@ -13,7 +13,7 @@ from typing import Generic, Literal, TypeVar
 
 import numpy as np
 
-from motionscope.channels import chain_orientations, global_poses
+from motionscope.channels import by_blocks, chain_orientations, chain_vectors, global_poses
 from motionscope.errors import MissingFramesError
 from motionscope.roles import ROLE_NAMES, Roles
 from motionscope.skeleton import Skeleton
@@ -117,6 +117,16 @@ class Motion:
             )[:, 0]
         return cache[joint]
 
+    def oriented(self, role: str, vector: np.ndarray) -> np.ndarray:
+        """``(F, 3)`` a ``(3,)`` vector fixed in the axes of the joint playing ``role`` (or so
+        named), in the canonical frame of every frame: ``orientation(role) @ vector``, the same
+        bits. Unless the joint's orientations are at hand, they are computed a block of frames
+        at a time and neither held nor kept (``channels.chain_vectors``)."""
+        joint = self.roles.index(role) if role in ROLE_NAMES else self.skeleton.index(role)
+        if "orientations" in self.__dict__ or joint in self.__dict__.get("_chain_orientations", {}):
+            return self.orientation(role) @ vector
+        return chain_vectors(self.skeleton, self.channel_values, joint, vector, root_rotation=self.to_canonical)
+
     @cached_property
     def orientations(self) -> np.ndarray:
         _, orientations = global_poses(
@@ -140,7 +150,9 @@ class Motion:
     def missing_frames(self) -> np.ndarray:
         """``(F,)`` bool, True in a frame where some joint is missing (NaN): only a motion
         derived from markers has any, where its markers were missing too long to fill."""
-        return np.isnan(self.positions).any(axis=(1, 2))
+        missing = np.empty(self.n_frames, dtype=bool)
+        by_blocks(self.positions, lambda block: (np.isnan(block).any(axis=(1, 2)),), missing)  # no (F, J, 3) mask
+        return missing
 
     def require_complete(self, purpose: str) -> None:
         """Raise ``MissingFramesError`` naming the missing frames (as ranges) if there are any,

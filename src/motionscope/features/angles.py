@@ -250,11 +250,12 @@ def _frame_list(frames: np.ndarray, shown: int = 5) -> str:
 
 
 def fill_gaps(angles: np.ndarray) -> np.ndarray:
-    """``(F, K)`` angles with every NaN replaced by linear interpolation in time between the
-    nearest measured frames of its column (the first or last measured value at the ends)."""
+    """``(F, K)`` (or ``(F,)``) angles with every NaN replaced by linear interpolation in time
+    between the nearest measured frames of its column (the first or last measured value at the
+    ends)."""
     filled = np.array(angles, dtype=np.float64)
     frames = np.arange(len(filled))
-    for column in filled.T:
+    for column in (filled[:, None] if filled.ndim == 1 else filled).T:
         missing = np.isnan(column)
         if missing.any() and not missing.all():
             column[missing] = np.interp(frames[missing], frames[~missing], column[~missing])
@@ -287,7 +288,7 @@ def _padding(smoothing: Smoothing, fps: float, n_frames: int) -> int:
 
 
 def _differences(angles: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
-    """Central-difference velocity and acceleration of ``(F, K)`` angles; zeros for one frame."""
+    """Central-difference velocity and acceleration of ``(F, K)`` (or ``(F,)``) angles; zeros for one frame."""
     if len(angles) < 2:
         return np.zeros_like(angles), np.zeros_like(angles)
     velocity = np.gradient(angles, 1 / fps, axis=0)
@@ -308,21 +309,28 @@ def bone_angle_rates(
     """
     names, raw = bone_angles(motion, bones)
     lost = np.isnan(raw) & motion.missing_frames[:, None]
-    measured = fill_gaps(raw)
     fps = motion.fps
     smoothing = _applicable(smoothing, len(raw), fps)
     if smoothing.method == "savgol":
+        measured = fill_gaps(raw)
         window = _window_frames(smoothing.window_s, fps)
         smoothed, velocity, acceleration = (
             savgol_filter(measured, window, smoothing.polyorder, deriv=d, delta=1 / fps, axis=0)
             for d in (0, 1, 2)
         )
     else:
-        smoothed = measured
+        # Bone by bone: each column is filtered and differenced along the frames on its own
+        # (as filtfilt and gradient over axis 0 do), so the temporaries are (F,), not (F, K).
+        smoothed, velocity, acceleration = np.empty_like(raw), np.empty_like(raw), np.empty_like(raw)
         if smoothing.method == "butterworth":
             b, a = butter(smoothing.order, smoothing.cutoff_hz, fs=fps)
-            smoothed = filtfilt(b, a, measured, axis=0, padlen=_padding(smoothing, fps, len(raw)))
-        velocity, acceleration = _differences(smoothed, fps)
+            padding = _padding(smoothing, fps, len(raw))
+        for bone in range(raw.shape[1]):
+            column = fill_gaps(raw[:, bone])
+            if smoothing.method == "butterworth":
+                column = filtfilt(b, a, column, padlen=padding)
+            smoothed[:, bone] = column
+            velocity[:, bone], acceleration[:, bone] = _differences(column, fps)
     for values in (smoothed, velocity, acceleration):
         values[lost] = np.nan
     return BoneAngles(names, smoothed, velocity, acceleration, raw, smoothing, fps)

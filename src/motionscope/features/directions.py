@@ -50,7 +50,7 @@ def hand_bone(motion: Motion, side: str) -> np.ndarray:
 
 def hand_direction(motion: Motion, side: str) -> np.ndarray:
     """``(F, 3)`` unit vector the ``side`` ("left"/"right") hand points along, canonical frame."""
-    return motion.orientation(f"{side}_wrist") @ hand_bone(motion, side)
+    return motion.oriented(f"{side}_wrist", hand_bone(motion, side))
 
 
 def body_front(motion: Motion, method: Literal["waist", "hips"] = "waist") -> np.ndarray:
@@ -58,7 +58,7 @@ def body_front(motion: Motion, method: Literal["waist", "hips"] = "waist") -> np
     left, right = motion.roles.index("left_hip"), motion.roles.index("right_hip")
     if method == "waist":
         rest = rest_positions(motion)
-        across = motion.orientation("waist") @ (rest[right] - rest[left])
+        across = motion.oriented("waist", rest[right] - rest[left])
     elif method == "hips":
         across = motion.positions[:, right] - motion.positions[:, left]
     else:
