@@ -16,7 +16,7 @@ from scipy.signal import butter, filtfilt
 import motionscope
 from motionscope import channels, stick
 from motionscope.errors import MotionscopeWarning
-from motionscope.features import angles
+from motionscope.features import angles, symmetry
 from motionscope.features.angles import (
     CENTRE,
     DEFAULT_BONES,
@@ -28,11 +28,12 @@ from motionscope.features.angles import (
     fill_gaps,
 )
 from motionscope.features.directions import angular_speed, body_front, hand_bone, hand_direction, rest_positions
-from motionscope.features.facing import facing_yaw
+from motionscope.features.facing import facing_heading, facing_yaw
 from motionscope.features.speed import hand_speed
 from motionscope.features.symmetry import frontal_plane
 from motionscope.features.table import feature_table
 from motionscope.stick import MIN_BONE_M, body_bones
+from motionscope.transform import turned_about_vertical
 
 TAKES = [
     "bvh/cmu/01_01.bvh",
@@ -55,6 +56,7 @@ def blocks(request, monkeypatch):
         monkeypatch.setattr(angles, "BLOCK_FRAMES", request.param)
         monkeypatch.setattr(stick, "BLOCK_FRAMES", request.param)
         monkeypatch.setattr(channels, "BLOCK_FRAMES", request.param)
+        monkeypatch.setattr(symmetry, "BLOCK_FRAMES", request.param)
 
 
 def reference_angles(motion) -> np.ndarray:
@@ -193,3 +195,16 @@ def test_bone_rates_bone_by_bone_are_the_whole_takes(take, smoothing):
             assert np.array_equal(values, reference, equal_nan=True)
         assert np.isfinite(rates.velocity_deg_s).any() and np.abs(np.nan_to_num(rates.velocity_deg_s)).max() > 1.0
     assert np.isnan(rates.angles_deg).any() and not np.isnan(rates.angles_deg).all()  # the lost frames stay lost
+
+
+@pytest.mark.parametrize("facing", ["per_frame", "global"])
+def test_the_frontal_plane_in_blocks_is_the_whole_takes(take, blocks, facing):
+    """Back-to-hand vectors turned a block at a time: the bits of every frame's turned at once."""
+    heading = facing_heading(take, facing)
+    back = take.position("back")
+    hands = np.stack([take.position("right_wrist") - back, take.position("left_wrist") - back], axis=1)
+    right, left = np.moveaxis(turned_about_vertical(hands, -heading), 1, 0)
+    plane = frontal_plane(take, facing)
+    assert np.array_equal(plane.right, right, equal_nan=True) and np.array_equal(plane.left, left, equal_nan=True)
+    assert np.array_equal(plane.mirror_distance_m, np.linalg.norm(right[:, 1:] - left[:, 1:] * [-1.0, 1.0], axis=1), equal_nan=True)
+    assert np.nanmax(np.abs(plane.height_difference_m)) > 0.01  # the hands do move apart

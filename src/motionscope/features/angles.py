@@ -308,20 +308,29 @@ def bone_angle_rates(
     the gap is bridged for the filter, never reported.
     """
     names, raw = bone_angles(motion, bones)
+    smoothed, velocity, acceleration = np.empty_like(raw), np.empty_like(raw), np.empty_like(raw)
+    applied = smoothed_rates(raw, motion, smoothing, (smoothed, velocity, acceleration))
+    return BoneAngles(names, smoothed, velocity, acceleration, raw, applied, motion.fps)
+
+
+def smoothed_rates(
+    raw: np.ndarray, motion: Motion, smoothing: Smoothing, out: tuple[np.ndarray, np.ndarray, np.ndarray]
+) -> Smoothing:
+    """``bone_angle_rates``'s smoothed angles, velocity and acceleration of ``(F, K)`` ``raw``
+    bone angles (``bone_angles(motion)``'s) written into the three ``(F, K)`` arrays of
+    ``out`` (views will do, such as a table's columns); returns the smoothing applied."""
+    smoothed, velocity, acceleration = out
     lost = np.isnan(raw) & motion.missing_frames[:, None]
     fps = motion.fps
     smoothing = _applicable(smoothing, len(raw), fps)
     if smoothing.method == "savgol":
         measured = fill_gaps(raw)
         window = _window_frames(smoothing.window_s, fps)
-        smoothed, velocity, acceleration = (
-            savgol_filter(measured, window, smoothing.polyorder, deriv=d, delta=1 / fps, axis=0)
-            for d in (0, 1, 2)
-        )
+        for values, deriv in zip(out, (0, 1, 2)):
+            values[...] = savgol_filter(measured, window, smoothing.polyorder, deriv=deriv, delta=1 / fps, axis=0)
     else:
         # Bone by bone: each column is filtered and differenced along the frames on its own
         # (as filtfilt and gradient over axis 0 do), so the temporaries are (F,), not (F, K).
-        smoothed, velocity, acceleration = np.empty_like(raw), np.empty_like(raw), np.empty_like(raw)
         if smoothing.method == "butterworth":
             b, a = butter(smoothing.order, smoothing.cutoff_hz, fs=fps)
             padding = _padding(smoothing, fps, len(raw))
@@ -331,9 +340,9 @@ def bone_angle_rates(
                 column = filtfilt(b, a, column, padlen=padding)
             smoothed[:, bone] = column
             velocity[:, bone], acceleration[:, bone] = _differences(column, fps)
-    for values in (smoothed, velocity, acceleration):
+    for values in out:
         values[lost] = np.nan
-    return BoneAngles(names, smoothed, velocity, acceleration, raw, smoothing, fps)
+    return smoothing
 
 
 POSE_SMOOTHING = Smoothing("butterworth", cutoff_hz=3.0)

@@ -45,6 +45,7 @@ from typing import Literal, NamedTuple
 import numpy as np
 from scipy.signal import correlate, correlation_lags
 
+from motionscope.channels import BLOCK_FRAMES
 from motionscope.errors import OptionError, frame_ranges
 from motionscope.features.facing import facing_heading
 from motionscope.motion import Motion
@@ -139,9 +140,13 @@ def frontal_plane(
     """The take's back-to-hand vectors as ``face_front(motion, facing, smooth_s)`` has them
     (turned by the removed heading; being differences, they need no centring)."""
     heading = facing_heading(motion, facing, smooth_s)
-    back = motion.position("back")
-    hands = np.stack([motion.position("right_wrist") - back, motion.position("left_wrist") - back], axis=1)
-    right, left = np.moveaxis(turned_about_vertical(hands, -heading), 1, 0)
+    back, right_hand, left_hand = (motion.roles.index(role) for role in ("back", "right_wrist", "left_wrist"))
+    right, left = np.empty((motion.n_frames, 3)), np.empty((motion.n_frames, 3))
+    for start in range(0, motion.n_frames, BLOCK_FRAMES):  # a block at a time: no take-long (F, 2, 3) temporaries
+        block = slice(start, start + BLOCK_FRAMES)
+        points = motion.positions[block]
+        hands = np.stack([points[:, right_hand] - points[:, back], points[:, left_hand] - points[:, back]], axis=1)
+        right[block], left[block] = np.moveaxis(turned_about_vertical(hands, -heading[block]), 1, 0)
     return FrontalPlane(right=right, left=left, arm_length_m=arm_length(motion))
 
 

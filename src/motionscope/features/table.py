@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from motionscope.features.angles import DEFAULT_BONES, bone_angle_rates
+from motionscope.features.angles import DEFAULT_BONES, Smoothing, bone_angles, smoothed_rates
 from motionscope.features.directions import angular_speed, body_front, hand_direction
 from motionscope.features.facing import facing_yaw
 from motionscope.features.speed import hand_speed
@@ -34,17 +34,22 @@ def feature_names() -> list[str]:
 def feature_table(motion: Motion) -> tuple[list[str], np.ndarray]:
     """Column names and the ``(F, N)`` float64 table of every feature, one row per frame.
 
-    Each feature is written into the table as soon as it is computed and then let go, so the
-    table is the only ``(F, N)`` array the call holds."""
+    Each feature is written into the table as soon as it is computed and then let go (the
+    bone rates are computed into their columns), so the table is the only ``(F, N)`` array
+    the call holds."""
     names = feature_names()
     table = np.empty((motion.n_frames, len(names)))
     filled = 0
 
-    def put(values: np.ndarray) -> None:
+    def columns(count: int) -> np.ndarray:
+        """The table's next ``count`` columns, ``(F, count)``, to be written."""
         nonlocal filled
-        columns = values.reshape(motion.n_frames, -1)
-        table[:, filled : filled + columns.shape[1]] = columns
-        filled += columns.shape[1]
+        filled += count
+        return table[:, filled - count : filled]
+
+    def put(values: np.ndarray) -> None:
+        block = values.reshape(motion.n_frames, -1)
+        columns(block.shape[1])[...] = block
 
     put(frame_and_time(motion))
     for side in SIDES:
@@ -62,11 +67,10 @@ def feature_table(motion: Motion) -> tuple[list[str], np.ndarray]:
         put(measure)
     del plane, height, distance
 
-    angles = bone_angle_rates(motion)
-    put(angles.angles_deg)
-    put(angles.velocity_deg_s)
-    put(angles.acceleration_deg_s2)
-    del angles
+    _, raw = bone_angles(motion)
+    bones = len(DEFAULT_BONES)  # bone_angle_rates(motion), computed into the table: angles, velocity, acceleration
+    smoothed_rates(raw, motion, Smoothing(), (columns(bones), columns(bones), columns(bones)))
+    del raw
     for side in SIDES:
         put(hand_speed(motion, side))
     assert filled == len(names)  # every column written, in the order of feature_names
