@@ -139,6 +139,18 @@ def test_a_joints_vectors_in_blocks_are_its_orientations_applied(take, blocks):
     """``Motion.oriented`` (the hand directions, the body front) turns a vector by each block's
     orientations and keeps none: the bits of ``orientation(role) @ vector`` over the whole take,
     from the joint's chain and from every joint's orientations."""
+    assert_oriented_as_orientations(take)
+
+
+def test_a_joints_vectors_with_joint_axes_are_its_orientations_applied(data_dir, monkeypatch):
+    """The same for an ASF take, whose joints carry axis frames, in blocks of 100 frames."""
+    monkeypatch.setattr(channels, "BLOCK_FRAMES", 100)
+    take = motionscope.load(data_dir / "asf_amc/cmu/02_01.amc")
+    assert take.skeleton.axes is not None and take.n_frames > 3 * 100
+    assert_oriented_as_orientations(take)
+
+
+def assert_oriented_as_orientations(take) -> None:
     rest = rest_positions(take)
     across = rest[take.roles.index("right_hip")] - rest[take.roles.index("left_hip")]
     cases = [("right_wrist", hand_bone(take, "right")), ("left_wrist", hand_bone(take, "left")), ("waist", across)]
