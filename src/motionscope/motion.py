@@ -107,7 +107,7 @@ class Motion:
     def orientation(self, role: str) -> np.ndarray:
         """``(F, 3, 3)`` global orientation of the joint playing ``role`` (or so named),
         canonical frame; computes only its chain unless all orientations are at hand."""
-        joint = self.roles.index(role) if role in ROLE_NAMES else self.skeleton.index(role)
+        joint = self._joint(role)
         if "orientations" in self.__dict__:
             return self.orientations[:, joint]
         cache = self.__dict__.setdefault("_chain_orientations", {})
@@ -117,12 +117,16 @@ class Motion:
             )[:, 0]
         return cache[joint]
 
+    def _joint(self, role: str) -> int:
+        """The index of the joint playing ``role``, or else of the joint so named."""
+        return self.roles.index(role) if role in ROLE_NAMES else self.skeleton.index(role)
+
     def oriented(self, role: str, vector: np.ndarray) -> np.ndarray:
         """``(F, 3)`` a ``(3,)`` vector fixed in the axes of the joint playing ``role`` (or so
         named), in the canonical frame of every frame: ``orientation(role) @ vector``, the same
         bits. Unless the joint's orientations are at hand, they are computed a block of frames
         at a time and neither held nor kept (``channels.chain_vectors``)."""
-        joint = self.roles.index(role) if role in ROLE_NAMES else self.skeleton.index(role)
+        joint = self._joint(role)
         if "orientations" in self.__dict__ or joint in self.__dict__.get("_chain_orientations", {}):
             return self.orientation(role) @ vector
         return chain_vectors(self.skeleton, self.channel_values, joint, vector, root_rotation=self.to_canonical)
