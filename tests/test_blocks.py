@@ -11,7 +11,6 @@ import warnings
 
 import numpy as np
 import pytest
-from scipy.signal import butter, filtfilt
 
 import motionscope
 from motionscope import channels, stick
@@ -32,6 +31,7 @@ from motionscope.features.facing import facing_heading, facing_yaw
 from motionscope.features.speed import hand_speed
 from motionscope.features.symmetry import frontal_plane
 from motionscope.features.table import feature_table
+from motionscope.filters import butterworth_lowpass, zero_phase
 from motionscope.stick import MIN_BONE_M, body_bones
 from motionscope.transform import turned_about_vertical
 
@@ -182,8 +182,8 @@ def reference_rates(motion, smoothing: Smoothing) -> tuple[np.ndarray, np.ndarra
     lost = np.isnan(raw) & np.isnan(motion.positions).any(axis=(1, 2))[:, None]
     smoothed = fill_gaps(raw)
     if smoothing.method == "butterworth":
-        b, a = butter(smoothing.order, smoothing.cutoff_hz, fs=motion.fps)
-        smoothed = filtfilt(b, a, smoothed, axis=0, padlen=angles._padding(smoothing, motion.fps, len(raw)))
+        b, a = butterworth_lowpass(smoothing.order, smoothing.cutoff_hz, motion.fps)
+        smoothed = zero_phase(b, a, smoothed, angles._padding(smoothing, motion.fps, len(raw)))
     velocity = np.gradient(smoothed, 1 / motion.fps, axis=0)
     acceleration = np.gradient(velocity, 1 / motion.fps, axis=0)
     for values in (smoothed, velocity, acceleration):
