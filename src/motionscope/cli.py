@@ -681,6 +681,9 @@ def print_comparison(result: Comparison, reference: Motion, take: Motion, consol
     if result.deviation is not None:
         typer.echo(f"deviation {result.deviation:.2f} (about 1: as far from the references as they are from one another; "
                    "each part weighed by how far they move it)")
+    if result.combined_deviation is not None:
+        typer.echo(f"range deviation {result.range_deviation:.2f} (the same for how far each part turns from its start, "
+                   f"every part alike); combined {result.combined_deviation:.2f} (about 2: within the references)")
 
 
 def _name(motion: Motion) -> str:

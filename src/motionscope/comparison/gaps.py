@@ -106,4 +106,4 @@ def placed_spread(spread: Spread, kept: np.ndarray, n_frames: int) -> Spread:
     if len(kept) == n_frames:
         return spread
     centres, radii, own = ({n: held(v, kept, n_frames) for n, v in values.items()} for values in (spread.centres, spread.radii, spread.own))
-    return Spread(centres, radii, own, spread.moved_deg)
+    return Spread(centres, radii, own, spread.moved_deg, spread.ranges_deg)

@@ -46,6 +46,13 @@ class Comparison:
             (``comparison.spread``; about 1 inside their variation, larger outside it), each
             weighted by its ``moved_deg``, how far the references move it; None with one
             reference, or where the references are copies of one take.
+        range_deviation: with several references, how far the learner's range of motion lies
+            from theirs against how far theirs lie from one another: the plain mean of the
+            reported parts' ``range_deviation`` (``comparison.ranges``; about 1 inside their
+            variation); None with one reference.
+        combined_deviation: ``deviation + range_deviation`` (about 2 inside the references'
+            variation): the poses along the movement and how far each part travels; None
+            where either is None. The measure ranked in UI-PRMD (docs/markers.md).
         differences_deg: reported part -> ``(P,)`` its angular difference at each matched pair
             of ``alignment``, degrees (what the figure's heat strip shows; not in the JSON).
         differences_cm: reported reach -> ``(P,)`` its position difference at each matched
@@ -68,6 +75,8 @@ class Comparison:
     mirror: bool = False
     references: int = 1
     deviation: float | None = None
+    range_deviation: float | None = None
+    combined_deviation: float | None = None
     differences_deg: dict[str, np.ndarray] = field(default_factory=dict)
     differences_cm: dict[str, np.ndarray] = field(default_factory=dict)
     reference_motion: Motion | None = None
@@ -97,6 +106,8 @@ class Comparison:
             "mirror": self.mirror,
             "references": self.references,
             "deviation": self.deviation,
+            "range_deviation": self.range_deviation,
+            "combined_deviation": self.combined_deviation,
         }
 
     def pair_table(self) -> tuple[list[str], np.ndarray]:

@@ -19,6 +19,7 @@ from motionscope.comparison.differences import angles_deg, offsets
 from motionscope.comparison.findings import Finding, part_peaks
 from motionscope.comparison.gaps import complete_frames, kept_at, own_path, placed, placed_spread, rows
 from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_features
+from motionscope.comparison.ranges import range_deg, range_deviation
 from motionscope.comparison.result import Comparison
 from motionscope.comparison.spread import better_side, reference_spread
 from motionscope.comparison.timing import at_keyframe, matched_keyframes, ranked, timing_findings, with_differences
@@ -150,6 +151,9 @@ def compare(
             measures[name]["spread_deg"] = spread.mean_radius(name, ref_frames)
             measures[name]["deviation"] = spread.deviation(name, learner.directions[name], ref_frames, take_frames)
             measures[name]["moved_deg"] = spread.moved_deg[name]
+            measures[name]["range_deg"] = range_deg(learner.directions[name][np.unique(take_frames)])
+            measures[name]["reference_range_deg"] = float(spread.ranges_deg[name].mean())
+            measures[name]["range_deviation"] = range_deviation(measures[name]["range_deg"], spread.ranges_deg[name])
         for top, value, word, (first, last) in peaks:
             when, start, end = (_when(take_frames[pair], ref.fps, take_fps) for pair in (top, first, last))
             found.append(Finding(
@@ -179,6 +183,9 @@ def compare(
     rms_deg = float(np.sqrt(np.mean(np.concatenate(list(all_angles.values())) ** 2)))
     judged = [m for m in measures.values() if m.get("deviation") is not None and m.get("moved_deg", 0.0) > 0.0]
     moved = sum(m["moved_deg"] for m in judged)
+    deviation = sum(m["deviation"] * m["moved_deg"] for m in judged) / moved if judged else None
+    ranged = [m["range_deviation"] for m in measures.values() if m.get("range_deviation") is not None]
+    in_range = float(np.mean(ranged)) if ranged else None
     return Comparison(
         score=float(100.0 * max(0.0, 1.0 - rms_deg / SCORE_ZERO_DEG)),
         distance=aligned_distance(compact_ref, compact_take, shared, compared_rows),
@@ -193,7 +200,9 @@ def compare(
         take_fps=take_fps,
         mirror=mirror,
         references=1 + len(others),
-        deviation=sum(m["deviation"] * m["moved_deg"] for m in judged) / moved if judged else None,
+        deviation=deviation,
+        range_deviation=in_range,
+        combined_deviation=None if deviation is None or in_range is None else deviation + in_range,
         differences_deg=all_angles,
         differences_cm=all_reaches,
         reference_motion=reference_motion,

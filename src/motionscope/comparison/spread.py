@@ -26,6 +26,8 @@ the references as each of them is from the rest; 3 for one three times as far. A
 in arm lengths. The take's deviation weighs each part by how far the references move it
 (``moved_deg``, the centre's mean angle from its first frame): an exercise is judged on the parts
 it works, not on a hand held still, whose few degrees of sway would make its ratio noisy.
+Each reference's range of each part (``ranges``), over its own frames, goes with the spread:
+the learner's range is judged against them.
 
 A one-sided exercise (a hurdle step, a lunge) may be recorded on either side. With ``sides``,
 each extra reference is aligned to the primary both as recorded and mirrored
@@ -42,6 +44,7 @@ import numpy as np
 
 from motionscope.comparison.align import align
 from motionscope.comparison.parts import REACHES, BodyFeatures
+from motionscope.comparison.ranges import range_deg
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,12 +59,15 @@ class Spread:
             one's own deviation (to the mean of the others): deg^2, or arm lengths^2 for a reach.
         moved_deg: part name -> the mean angle, over the primary's frames, of the centre from
             its direction at the first frame: how far the references move the part (degrees).
+        ranges_deg: part name -> ``(R,)`` each reference's range of the part over its own
+            complete frames (``ranges.range_deg``; the primary first), degrees.
     """
 
     centres: dict[str, np.ndarray]
     radii: dict[str, np.ndarray]
     own: dict[str, np.ndarray]
     moved_deg: dict[str, float]
+    ranges_deg: dict[str, np.ndarray]
 
     def judged_direction(
         self, name: str, angle: np.ndarray, shift: np.ndarray, take: np.ndarray, ref_frames: np.ndarray, take_frames: np.ndarray
@@ -127,7 +133,7 @@ def reference_spread(
     def on_primary(values: np.ndarray, path) -> np.ndarray:
         return matched_means(values, path.reference, path.take, primary.n_frames)
 
-    centres, radii, own, moved_deg = {}, {}, {}, {}
+    centres, radii, own, moved_deg, ranges_deg = {}, {}, {}, {}, {}
     for name in names:
         directions = np.stack([primary.directions[name]] + [on_primary(o.directions[name], p) for o, p in zip(others, paths)])
         norms = np.linalg.norm(directions, axis=2, keepdims=True)
@@ -138,12 +144,13 @@ def reference_spread(
         centres[name], radii[name] = centre, _angle_deg(centre[None], directions).max(axis=0)
         own[name] = np.mean(_angle_deg(directions, _without_each(directions, unit=True)) ** 2, axis=0)
         moved_deg[name] = float(np.mean(_angle_deg(centre, centre[:1])))
+        ranges_deg[name] = np.array([range_deg(features.directions[name]) for features in (primary, *others)])
     for name, reach in primary.reaches.items():
         points = np.stack([reach] + [on_primary(o.reaches[name], p) for o, p in zip(others, paths)])
         centre = points.mean(axis=0)
         centres[name], radii[name] = centre, np.linalg.norm(points - centre[None], axis=2).max(axis=0)
         own[name] = np.mean(np.sum((points - _without_each(points, unit=False)) ** 2, axis=2), axis=0)
-    return Spread(centres, radii, own, moved_deg)
+    return Spread(centres, radii, own, moved_deg, ranges_deg)
 
 
 def matched_means(values: np.ndarray, ref_frames: np.ndarray, take_frames: np.ndarray, n_frames: int) -> np.ndarray:
