@@ -553,7 +553,10 @@ def compare(
         bool, typer.Option("--mirror-auto", help="Swap the reference's left and right if the take matches it better so (a one-sided "
                            "exercise done on the other side); each --reference on the side that matches the first.")
     ] = False,
-    parts: Annotated[str, typer.Option("--parts", help="arms, legs or all")] = "all",
+    parts: Annotated[
+        str, typer.Option("--parts", help="arms, legs or all; or part names separated by commas ('right thigh,right shank'; "
+                          "docs/compare.md lists them): the parts an instructor judges the exercise on")
+    ] = "all",
     more_references: Annotated[
         list[Path] | None,
         typer.Option("--reference", metavar="MORE", help="Another correct take of the movement, read with the same options "
@@ -572,6 +575,7 @@ def compare(
 
     E.g. an instructor's BVH in cm with Y up and a learner's AMC: --reference-units cm --reference-up y --take-skeleton learner.asf
     """
+    from motionscope.comparison.parts import reported_parts
     from motionscope.comparison.run import compare as run
 
     if repetitions and plot_path is not None:
@@ -587,8 +591,10 @@ def compare(
 
         if plot_path.suffix.lower().lstrip(".") not in FORMATS:
             raise OptionError(f"--plot {plot_path}: expected a figure file ending in {', '.join('.' + f for f in FORMATS)}")
-    if parts not in ("arms", "legs", "all"):
-        raise OptionError(f"--parts {parts}: expected arms, legs or all")
+    named = parts if parts in ("arms", "legs", "all") else [name.strip() for name in parts.split(",")]
+    if repetitions and not isinstance(named, str):
+        raise OptionError(f"--parts {parts}: --repetitions takes arms, legs or all")
+    reported_parts(named)  # an unknown name fails here, before any take is read
     if mirror_auto and (mirror or repetitions):
         raise OptionError(f"--mirror-auto chooses the side itself: not with {'--mirror' if mirror else '--repetitions'}")
     if output is not None and output.suffix.lower() not in (".json", ".csv"):
@@ -603,7 +609,7 @@ def compare(
     with protected_inputs([file for given in extra for file in input_files(given, dict(load_options["reference"]))]):
         references = [_load_side("reference", file, load_options["reference"]) for file in (path, *extra)]
         take_motion = _load_side("take", take, load_options["take"])
-        result = run(references, take_motion, mirror="auto" if mirror_auto else mirror, parts=cast(Literal["arms", "legs", "all"], parts))
+        result = run(references, take_motion, mirror="auto" if mirror_auto else mirror, parts=named)
         if output is not None:
             result.write(output)
             typer.echo(f"wrote {output}", err=as_json)

@@ -10,10 +10,12 @@ so that people of different sizes compare.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from motionscope.errors import OptionError
 from motionscope.features.facing import facing_heading
 from motionscope.features.symmetry import arm_length
 from motionscope.motion import Motion
@@ -62,6 +64,24 @@ GROUPS: dict[str, tuple[str, ...]] = {
     "all": tuple(PARTS),
 }
 """``--parts`` choices: which parts are reported (alignment always uses all of them)."""
+
+
+def reported_parts(parts: str | Sequence[str]) -> tuple[str, ...]:
+    """The part names ``parts`` names: a group of ``GROUPS`` (``"arms"``, ``"legs"``,
+    ``"all"``), or a sequence of names of ``PARTS`` (``["right thigh", "right shank"]``: the
+    parts an instructor says the exercise is judged on), in ``PARTS``' order.
+
+    Raises:
+        OptionError: an unknown group or part name, or no part.
+    """
+    if isinstance(parts, str):
+        if parts not in GROUPS:
+            raise OptionError(f"parts '{parts}': expected {', '.join(GROUPS)} or part names ({', '.join(PARTS)})")
+        return GROUPS[parts]
+    unknown = [name for name in parts if name not in PARTS]
+    if unknown or not parts:
+        raise OptionError(f"parts {', '.join(map(repr, unknown)) or 'none'}: expected part names among {', '.join(PARTS)}")
+    return tuple(name for name in PARTS if name in parts)
 
 SIDE_OF = {name: name.split()[0] for name in (*PARTS, *REACHES) if name.split()[0] in ("left", "right")}
 

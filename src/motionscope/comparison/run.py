@@ -18,7 +18,7 @@ from motionscope.comparison.align import Alignment, align
 from motionscope.comparison.differences import angles_deg, offsets
 from motionscope.comparison.findings import Finding, part_peaks
 from motionscope.comparison.gaps import complete_frames, kept_at, own_path, placed, placed_spread, rows
-from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_features
+from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_features, reported_parts
 from motionscope.comparison.ranges import range_deg, range_deviation
 from motionscope.comparison.result import Comparison
 from motionscope.comparison.spread import better_side, reference_spread
@@ -62,7 +62,7 @@ def compare(
     take: Motion | str | os.PathLike[str],
     *,
     mirror: bool | Literal["auto"] = False,
-    parts: Literal["arms", "legs", "all"] = "all",
+    parts: Literal["arms", "legs", "all"] | Sequence[str] = "all",
     max_findings: int = 5,
 ) -> Comparison:
     """Compare ``take`` (the learner's) with ``reference`` (the instructor's).
@@ -75,17 +75,19 @@ def compare(
             swap them if the take matches the primary better so (a one-sided exercise done on
             the other side), and take each extra reference on the side that matches the primary
             better (``spread.better_side``); ``mirror`` in the result says what was chosen.
-        parts: which parts are reported and scored; alignment always uses every part both takes have.
+        parts: which parts are reported and scored: ``"arms"``, ``"legs"``, ``"all"``, or a
+            sequence of part names (``parts.PARTS``: ``["right thigh", "right shank"]``, the
+            parts an instructor judges the exercise on); alignment always uses every part both
+            takes have.
         max_findings: at most this many findings, the largest.
 
     Raises:
         MotionFormatError: a take shorter than ``MIN_DURATION_S`` (its complete frames, for a
             body from markers with frames left missing, which are skipped: ``gaps``) or one that
             does not move.
-        OptionError: an unknown ``parts`` or ``mirror``; an empty sequence of references; dtaidistance missing.
+        OptionError: an unknown ``parts`` (group or part name) or ``mirror``; an empty sequence of references; dtaidistance missing.
     """
-    if parts not in GROUPS:
-        raise OptionError(f"parts '{parts}': expected {', '.join(GROUPS)}")
+    named = reported_parts(parts)
     if not isinstance(mirror, bool) and mirror != "auto":
         raise OptionError(f"mirror '{mirror}': expected True, False or 'auto'")
     references = [reference] if isinstance(reference, Motion | str | os.PathLike) else list(reference)
@@ -121,7 +123,7 @@ def compare(
     compared_rows = Alignment(on_rows.reference[compared], on_rows.take[compared], on_rows.cost)
     ref_frames, take_frames = path.reference, path.take
 
-    reported = [name for name in shared if name in GROUPS[parts]]
+    reported = [name for name in shared if name in named]
     take_fps = float(take_motion.fps)
     keyframes = matched_keyframes(reference_motion, path, take_fps)
     measures: dict[str, dict] = {}
