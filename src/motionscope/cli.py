@@ -548,7 +548,10 @@ def compare(
         bool, typer.Option("--mirror-auto", help="Swap the reference's left and right if the take matches it better so (a one-sided "
                            "exercise done on the other side); each --reference on the side that matches the first.")
     ] = False,
-    parts: Annotated[str, typer.Option("--parts", help="arms, legs or all")] = "all",
+    parts: Annotated[
+        str, typer.Option("--parts", help="arms, legs or all; or part names separated by commas ('right thigh,right shank'; "
+                          "docs/compare.md lists them): the parts an instructor judges the exercise on")
+    ] = "all",
     more_references: Annotated[
         list[Path] | None,
         typer.Option("--reference", metavar="MORE", help="Another correct take of the movement, read with the same options "
@@ -567,6 +570,7 @@ def compare(
 
     E.g. an instructor's BVH in cm with Y up and a learner's AMC: --reference-units cm --reference-up y --take-skeleton learner.asf
     """
+    from motionscope.comparison.parts import GROUPS, PARTS
     from motionscope.comparison.run import compare as run
 
     if repetitions and plot_path is not None:
@@ -582,8 +586,10 @@ def compare(
 
         if plot_path.suffix.lower().lstrip(".") not in FORMATS:
             raise OptionError(f"--plot {plot_path}: expected a figure file ending in {', '.join('.' + f for f in FORMATS)}")
-    if parts not in ("arms", "legs", "all"):
-        raise OptionError(f"--parts {parts}: expected arms, legs or all")
+    named = parts if parts in GROUPS else [name.strip() for name in parts.split(",")]
+    if not isinstance(named, str) and (repetitions or any(name not in PARTS for name in named)):
+        raise OptionError(f"--parts {parts}: expected arms, legs or all" + (
+            "" if repetitions else f", or part names separated by commas ({', '.join(PARTS)})"))
     if mirror_auto and (mirror or repetitions):
         raise OptionError(f"--mirror-auto chooses the side itself: not with {'--mirror' if mirror else '--repetitions'}")
     if output is not None and output.suffix.lower() not in (".json", ".csv"):
@@ -598,7 +604,7 @@ def compare(
     with protected_inputs([file for given in extra for file in input_files(given, dict(load_options["reference"]))]):
         references = [_load_side("reference", file, load_options["reference"]) for file in (path, *extra)]
         take_motion = _load_side("take", take, load_options["take"])
-        result = run(references, take_motion, mirror="auto" if mirror_auto else mirror, parts=cast(Literal["arms", "legs", "all"], parts))
+        result = run(references, take_motion, mirror="auto" if mirror_auto else mirror, parts=named)
         if output is not None:
             result.write(output)
             typer.echo(f"wrote {output}", err=as_json)
@@ -676,6 +682,9 @@ def print_comparison(result: Comparison, reference: Motion, take: Motion, consol
     if result.deviation is not None:
         typer.echo(f"deviation {result.deviation:.2f} (about 1: as far from the references as they are from one another; "
                    "each part weighed by how far they move it)")
+    if result.combined_deviation is not None:
+        typer.echo(f"range deviation {result.range_deviation:.2f} (the same for how far each part turns from its start, "
+                   f"every part alike); combined {result.combined_deviation:.2f} (about 2: within the references)")
 
 
 def _name(motion: Motion) -> str:

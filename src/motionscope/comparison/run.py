@@ -18,7 +18,8 @@ from motionscope.comparison.align import Alignment, align
 from motionscope.comparison.differences import angles_deg, offsets
 from motionscope.comparison.findings import Finding, part_peaks
 from motionscope.comparison.gaps import complete_frames, kept_at, own_path, placed, placed_spread, rows
-from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_features
+from motionscope.comparison.parts import GROUPS, PARENTS, BodyFeatures, body_features, reported_parts
+from motionscope.comparison.ranges import range_deg, range_deviation
 from motionscope.comparison.result import Comparison
 from motionscope.comparison.spread import better_side, reference_spread
 from motionscope.comparison.timing import at_keyframe, matched_keyframes, ranked, timing_findings, with_differences
@@ -61,7 +62,7 @@ def compare(
     take: Motion | str | os.PathLike[str],
     *,
     mirror: bool | Literal["auto"] = False,
-    parts: Literal["arms", "legs", "all"] = "all",
+    parts: Literal["arms", "legs", "all"] | Sequence[str] = "all",
     max_findings: int = 5,
 ) -> Comparison:
     """Compare ``take`` (the learner's) with ``reference`` (the instructor's).
@@ -74,17 +75,19 @@ def compare(
             swap them if the take matches the primary better so (a one-sided exercise done on
             the other side), and take each extra reference on the side that matches the primary
             better (``spread.better_side``); ``mirror`` in the result says what was chosen.
-        parts: which parts are reported and scored; alignment always uses every part both takes have.
+        parts: which parts are reported and scored: ``"arms"``, ``"legs"``, ``"all"``, or a
+            sequence of part names (``parts.PARTS``: ``["right thigh", "right shank"]``, the
+            parts an instructor judges the exercise on); alignment always uses every part both
+            takes have.
         max_findings: at most this many findings, the largest.
 
     Raises:
         MotionFormatError: a take shorter than ``MIN_DURATION_S`` (its complete frames, for a
             body from markers with frames left missing, which are skipped: ``gaps``) or one that
             does not move.
-        OptionError: an unknown ``parts`` or ``mirror``; an empty sequence of references; dtaidistance missing.
+        OptionError: an unknown ``parts`` (group or part name) or ``mirror``; an empty sequence of references; dtaidistance missing.
     """
-    if parts not in GROUPS:
-        raise OptionError(f"parts '{parts}': expected {', '.join(GROUPS)}")
+    named = reported_parts(parts)
     if not isinstance(mirror, bool) and mirror != "auto":
         raise OptionError(f"mirror '{mirror}': expected True, False or 'auto'")
     references = [reference] if isinstance(reference, Motion | str | os.PathLike) else list(reference)
@@ -120,7 +123,7 @@ def compare(
     compared_rows = Alignment(on_rows.reference[compared], on_rows.take[compared], on_rows.cost)
     ref_frames, take_frames = path.reference, path.take
 
-    reported = [name for name in shared if name in GROUPS[parts]]
+    reported = [name for name in shared if name in named]
     take_fps = float(take_motion.fps)
     keyframes = matched_keyframes(reference_motion, path, take_fps)
     measures: dict[str, dict] = {}
@@ -150,6 +153,9 @@ def compare(
             measures[name]["spread_deg"] = spread.mean_radius(name, ref_frames)
             measures[name]["deviation"] = spread.deviation(name, learner.directions[name], ref_frames, take_frames)
             measures[name]["moved_deg"] = spread.moved_deg[name]
+            measures[name]["range_deg"] = range_deg(learner.directions[name][np.unique(take_frames)])
+            measures[name]["reference_range_deg"] = float(spread.ranges_deg[name].mean())
+            measures[name]["range_deviation"] = range_deviation(measures[name]["range_deg"], spread.ranges_deg[name])
         for top, value, word, (first, last) in peaks:
             when, start, end = (_when(take_frames[pair], ref.fps, take_fps) for pair in (top, first, last))
             found.append(Finding(
@@ -179,6 +185,9 @@ def compare(
     rms_deg = float(np.sqrt(np.mean(np.concatenate(list(all_angles.values())) ** 2)))
     judged = [m for m in measures.values() if m.get("deviation") is not None and m.get("moved_deg", 0.0) > 0.0]
     moved = sum(m["moved_deg"] for m in judged)
+    deviation = sum(m["deviation"] * m["moved_deg"] for m in judged) / moved if judged else None
+    ranged = [m["range_deviation"] for m in measures.values() if m.get("range_deviation") is not None]
+    in_range = float(np.mean(ranged)) if ranged else None
     return Comparison(
         score=float(100.0 * max(0.0, 1.0 - rms_deg / SCORE_ZERO_DEG)),
         distance=aligned_distance(compact_ref, compact_take, shared, compared_rows),
@@ -193,7 +202,9 @@ def compare(
         take_fps=take_fps,
         mirror=mirror,
         references=1 + len(others),
-        deviation=sum(m["deviation"] * m["moved_deg"] for m in judged) / moved if judged else None,
+        deviation=deviation,
+        range_deviation=in_range,
+        combined_deviation=None if deviation is None or in_range is None else deviation + in_range,
         differences_deg=all_angles,
         differences_cm=all_reaches,
         reference_motion=reference_motion,
