@@ -13,10 +13,11 @@
    ``opensim-walk``, recognised from the labels; ``OPENSIM_STICKS`` names their stick figures'
    markers), derived against stick figure (no medial variant: those sets place the knee and
    ankle from marker pairs or clusters, or have one lateral marker without a marker above it).
-2. **Speed.** Deriving the body of the longest numediart take from its recording in memory
-   (gap filling, joint centres, the derived skeleton, ``assemble``), against loading the BVH
-   that ``save`` writes of it (the same frames and joints), each over ``--runs`` runs (median
-   and spread). Reading the C3D itself is the readers' part.
+2. **Speed.** ``motionscope.load`` of the longest numediart C3D (reading it with ezc3d, gap
+   filling, joint centres, the derived skeleton, ``assemble``), against ``motionscope.load`` of
+   the BVH that ``save`` writes of it (the same frames and joints), taking turns, each over
+   ``--runs`` runs (median and spread; the ratio run by run); and deriving the body from the
+   recording in memory alone.
 
 Data: ``$MOTIONSCOPE_DATA`` or ``../shared/data`` beside the repository, read in place.
 
@@ -29,11 +30,12 @@ import argparse
 import os
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
 from results import REPO, commit, markdown_table, write_section, write_subsections
-from timing import add_runs_option, load_average, load_note, spread_time
+from timing import Spread, add_runs_option, goal, load_average, load_note, spread_time
 
 import motionscope
 from motionscope.io.marker_table import LAYOUTS
@@ -145,7 +147,9 @@ def segment_lengths(every: int) -> tuple[list[str], dict[str, dict[str, tuple[fl
 
 
 def speed(runs: int) -> dict:
-    """Seconds of deriving the body and of loading its BVH, each over ``runs`` after a warm-up."""
+    """Seconds of loading the C3D (reading and deriving the body), of loading its BVH, the two
+    taking turns, and of deriving the body from the recording in memory, each over ``runs``
+    after a warm-up."""
     start_load = load_average()
     path = max((DATA / "c3d/numediart").glob("*.c3d"), key=lambda p: read_markers(p).n_frames)
     recording = read_markers(path)
@@ -153,9 +157,17 @@ def speed(runs: int) -> dict:
     motion = motion_from_markers(recording)
     with tempfile.TemporaryDirectory() as folder:
         bvh = motionscope.save(motion, Path(folder) / "centres.bvh")
-        load = spread_time(lambda _: motionscope.load(bvh), runs)
+        pairs = []
+        for _ in range(runs + 1):  # the first pair a warm-up
+            started = time.perf_counter()
+            motionscope.load(path)
+            middle = time.perf_counter()
+            motionscope.load(bvh)
+            pairs.append((middle - started, time.perf_counter() - middle))
+    c3d, load, ratio = (Spread.of(column) for column in zip(*((a, b, a / b) for a, b in pairs[1:]), strict=True))
     return {"file": path.name, "frames": recording.n_frames, "markers": len(recording.labels), "runs": runs,
-            "joints": motion.skeleton.n_joints, "derive_s": derive, "load_bvh_s": load, "loads": load_note(start_load)}
+            "joints": motion.skeleton.n_joints, "derive_s": derive, "load_c3d_s": c3d, "load_bvh_s": load, "ratio": ratio,
+            "loads": load_note(start_load)}
 
 
 def speed_report(timing: dict) -> list[str]:
@@ -163,10 +175,12 @@ def speed_report(timing: dict) -> list[str]:
         "## Speed",
         "",
         f"`python benchmarks/bench_markers.py {' '.join(sys.argv[1:])}` (commit {commit()}). "
-        f"Deriving the body of {timing['file']} ({timing['frames']} frames, {timing['markers']} markers, "
-        f"{timing['joints']} joints) from its recording in memory: {timing['derive_s']:.3f} s; loading the BVH "
-        f"`save` writes of it (same frames and joints): {timing['load_bvh_s']:.3f} s. Medians of {timing['runs']} runs after "
-        f"a warm-up, in square brackets the spread over the runs (min-max). {timing['loads']}",
+        f"`motionscope.load` of {timing['file']} ({timing['frames']} frames, {timing['markers']} markers, {timing['joints']} "
+        f"joints; reading the C3D and deriving the body): {timing['load_c3d_s']:.3f} s; `motionscope.load` of the BVH `save` "
+        f"writes of it (same frames and joints): {timing['load_bvh_s']:.3f} s; the C3D's over the BVH's, run by run: "
+        f"{timing['ratio']:.2f}x (goal below 1: {goal(timing['ratio'], 1.0)}). Deriving the body from the recording in "
+        f"memory alone: {timing['derive_s']:.3f} s. Medians of {timing['runs']} runs after a warm-up (the two loads taking "
+        f"turns), in square brackets the spread over the runs (min-max). {timing['loads']}",
         "",
     ]
 
