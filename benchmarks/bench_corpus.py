@@ -124,8 +124,6 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         loop, one, two, fixed = (Spread.of(column) for column in zip(*rounds))
         overhead = Spread.of(b / a for a, b, _, _ in rounds)
         gain = Spread.of(b / c for _, b, c, _ in rounds)
-        # Two workers at best halve what a batch does beyond its fixed cost: T2 >= F + (T1 - F) / 2.
-        bound = Spread.of(b / (f + (b - f) / 2) for _, b, _, f in rounds)
         corpus = motionscope.batch(takes, None, workers=2)
         writing = spread_time(lambda _: write_tables(folder / f"{collection}-w.parquet", corpus.takes, corpus.segments, corpus.errors),  # noqa: B023
                               runs)  # fmt: skip
@@ -134,7 +132,7 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         rows.append([
             f"{collection} ({len(takes)} takes, {corpus.errors.num_rows} failed)", f"{loop:.1f}", f"{one:.1f}", f"{two:.1f}",
             f"{overhead:.2f}x (goal at most 1.2x: {goal(overhead, 1.2)})",
-            f"{gain:.2f}x (goal at least 1.7x: {goal(gain, 1.7, at_most=False)})", f"{fixed:.2f}", f"{bound:.2f}x",
+            f"{gain:.2f}x (goal at least 1.7x: {goal(gain, 1.7, at_most=False)})", f"{fixed:.2f}",
         ])  # fmt: skip
         costs[collection] = {"takes": len(takes), "loop": loop.median, "one": one.median, "writing": writing.median,
                              "stages": {stage: spread.median for stage, spread in stages.items()}, "stage spreads": stages}
@@ -149,12 +147,11 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         "Parquet files); robust keyframes. In each round the three run in turn; the ratios are taken round by round.",
         "",
         *markdown_table(["collection", "plain loop", "batch, 1 worker", "batch, 2 workers", "1 worker / loop", "2 workers' gain",
-                         "fixed cost", "most 2 workers can gain"], rows),
+                         "fixed cost"], rows),
         "",
-        "The fixed cost `F` is a 1-worker batch of the collection's smallest take alone: Python, numpy, scipy and the analysis "
-        "imported, Dask's distributed imported, the `LocalCluster` started and closed, the tables written. A second worker "
-        "can at best halve the rest, so the most it can gain is `T1 / (F + (T1 - F) / 2)` (round by round), on two cores "
-        "that the client and scheduler share with the workers.",
+        "The fixed cost is a 1-worker batch of the collection's smallest take alone: Python, numpy, scipy and the analysis "
+        "imported, Dask's distributed imported, the `LocalCluster` started and closed, the tables written, the process "
+        "ended: what a batch pays however few its takes, against which both goals are measured on corpora of 4-7 s of work.",
         "",
         f"Where a take's time goes (a plain loop in this process, each stage timed alone, {runs} rounds; writing: the three tables "
         f"of the whole batch, {runs} runs after a warm-up; the share of the medians in brackets):",
