@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -37,6 +41,26 @@ def test_info_readable_summary(data_dir):
     result = run("info", data_dir / "bvh/cmu/01_01.bvh")
     assert result.exit_code == 0
     assert "120.000 fps" in result.stdout and "left_wrist" in result.stdout and "LeftHand" in result.stdout
+
+
+INFO_THREADS = (
+    "import os, sys\n"
+    "from motionscope.cli import main\n"
+    "sys.argv = ['motionscope', 'info', sys.argv[1]]\n"
+    "try:\n    main()\nexcept SystemExit:\n    pass\n"
+    "print(os.environ.get('OPENBLAS_NUM_THREADS'), len(os.listdir('/proc/self/task')), file=sys.stderr)\n"
+)
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="counts threads in /proc (Linux)")
+def test_info_runs_numpy_without_blas_helper_threads_unless_the_user_chose(data_dir):
+    take = str(data_dir / "bvh/bandai-1/dataset-1_bow_active_001.bvh")
+    env = {name: value for name, value in os.environ.items() if name != "OPENBLAS_NUM_THREADS"}
+    ours = subprocess.run([sys.executable, "-c", INFO_THREADS, take], env=env, capture_output=True, text=True, check=True)
+    assert ours.stderr.split()[-2:] == ["1", "1"], "one thread: numpy's OpenBLAS started no helper"
+    theirs = subprocess.run([sys.executable, "-c", INFO_THREADS, take], env=env | {"OPENBLAS_NUM_THREADS": "2"},
+                            capture_output=True, text=True, check=True)
+    assert theirs.stderr.split()[-2] == "2", "the user's own setting is kept"
 
 
 def test_roles_file_override(data_dir, tmp_path):

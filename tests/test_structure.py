@@ -85,7 +85,7 @@ def test_the_layers_are_one_way():
 
 
 LAYERS = [
-    "errors", "kinematics", "filters", "peaks", "skeleton", "channels", "roles", "motion", "canonical", "raw", "assemble",
+    "errors", "kinematics", "filters", "peaks", "quantiles", "skeleton", "channels", "roles", "motion", "canonical", "raw", "assemble",
     "transform", "stick", "markers", "io", "features", "keyframes", "comparison", "figures", "viewer", "view", "summary",
     "corpus", "demo", "synthetic", "injected", "text", "cli", "",
 ]

@@ -21,6 +21,7 @@ import numpy as np
 
 from motionscope.errors import MotionscopeWarning, OptionError, RoleError
 from motionscope.motion import Decided
+from motionscope.quantiles import median, quantile
 from motionscope.roles import Roles
 from motionscope.skeleton import Skeleton
 
@@ -108,24 +109,24 @@ def standing_height(positions: np.ndarray, skeleton: Skeleton, roles: Roles, up_
         head = roles.index("head")
         legs = [[roles.index(f"{side}_{part}") for part in ("hip", "knee", "ankle")] for side in ("left", "right")]
     except RoleError:
-        return float(np.percentile(up.max(axis=1) - up.min(axis=1), 95))
+        return quantile(up.max(axis=1) - up.min(axis=1), 0.95)
 
     def distance(a, b) -> np.ndarray:
         return np.linalg.norm(a - b, axis=-1)
 
     hips = positions[:, [legs[0][0], legs[1][0]]].mean(axis=1)
-    trunk = np.percentile(distance(positions[:, head], hips), 95)
+    trunk = quantile(distance(positions[:, head], hips), 0.95)
     leg = np.mean([
-        np.median(distance(positions[:, hip], positions[:, knee]))
-        + np.median(distance(positions[:, knee], positions[:, ankle]))
+        median(distance(positions[:, hip], positions[:, knee]))
+        + median(distance(positions[:, knee], positions[:, ankle]))
         for hip, knee, ankle in legs
     ])
     sole = np.mean([
-        np.median(up[:, ankle] - up[:, _descendants(skeleton, ankle)].min(axis=1)) for _, _, ankle in legs
+        median(up[:, ankle] - up[:, _descendants(skeleton, ankle)].min(axis=1)) for _, _, ankle in legs
     ])
     height = trunk + leg + sole
     above = _descendants(skeleton, head)[1:]
-    crown = np.percentile(distance(positions[:, above], positions[:, [head]]).max(axis=1), 95) if above else 0.0
+    crown = quantile(distance(positions[:, above], positions[:, [head]]).max(axis=1), 0.95) if above else 0.0
     if crown < HEAD_TOP_MIN_SHARE * height:
         return float(height / HEAD_JOINT_SHARE)
     return float(height + crown)

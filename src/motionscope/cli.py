@@ -15,6 +15,7 @@ import functools
 import importlib
 import inspect
 import os
+import sys
 import typing
 import warnings
 from collections.abc import Mapping
@@ -134,6 +135,23 @@ def user_errors(command):
     return run
 
 
+def without_blas_threads(command):
+    """Run ``command`` (one that multiplies no large matrices) with numpy's OpenBLAS asked for
+    no helper thread, if numpy is still to be imported; the user's own ``OPENBLAS_NUM_THREADS``
+    wins. At import OpenBLAS starts a thread per core that spins for about 0.1 s of CPU waiting
+    for work; with the other core busy, ``info`` took 0.06 s longer beside it (docs/corpus.md,
+    "Start-up"). Not for the analyses: the thread count changes the last bits of OpenBLAS's
+    matrix-vector products, and so of ``simplify``'s keyframe search."""
+
+    @functools.wraps(command)
+    def run(*args, **kwargs):
+        if "numpy" not in sys.modules:
+            os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+        return command(*args, **kwargs)
+
+    return run
+
+
 def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
     """A warning as one line on stderr: ``motionscope: warning: ...``."""
     typer.echo(f"motionscope: warning: {message}", err=True)
@@ -212,6 +230,7 @@ def input_files(path: Path, load_options: dict) -> list[Path]:
 
 @app.command()
 @user_errors
+@without_blas_threads
 @reads_motion
 def info(
     path: MotionPath,

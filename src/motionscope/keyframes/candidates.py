@@ -21,13 +21,14 @@ import numpy as np
 from motionscope.features.angles import DEFAULT_BONES, Smoothing
 from motionscope.keyframes.result import Keyframes
 from motionscope.motion import Motion
+from motionscope import quantiles
 
 
 def take_scale(values: np.ndarray, quantile: float) -> float:
     """The take's typical large value: the ``quantile`` (0..1) of ``(F,)`` ``values``; 0 for
     no frames. Thresholds are fractions of it, so they follow the take's units, frame rate and
     performer (a high quantile rather than the maximum, so one glitch does not set it)."""
-    return float(np.quantile(values, quantile)) if len(values) else 0.0
+    return quantiles.quantile(values, quantile) if len(values) else 0.0
 
 
 def frames_in(seconds: float, fps: float) -> int:
