@@ -1,8 +1,10 @@
 """Corpus benchmark (issue 13): ``motionscope.batch`` and ``match --all`` on Dask.
 
-* **batch**: the 174 ``bvh/bandai-1`` takes and the 188 ``asf_amc/hdm05`` clips, with 1 and 2
-  workers, against a plain loop over the Python API in one process (goals: 2 workers at least
-  1.7x faster than 1; 1 worker within 1.2x of the plain loop), over ``--runs`` rounds. Each run is a new process, as a
+* **batch**: the 174 ``bvh/bandai-1`` takes, the 188 ``asf_amc/hdm05`` clips, and both with the
+  112 ``bvh/bandai-2`` takes (three times the work), with 1 and 2 workers, against a plain loop
+  over the Python API in one process (goals: 2 workers at least 1.7x faster than 1; 1 worker
+  within 1.2x of the plain loop), over ``--runs`` rounds; beside them, in the same rounds, what
+  Dask alone costs (``DASK_ALONE``) and so the best any batch on Dask could do. Each run is a new process, as a
   user runs it: the plain loop a script doing what each worker does per take
   (``motionscope.corpus.take.analyse_take``: hash, read, keyframes, symmetry whole and per
   segment), the batches ``motionscope batch`` (starting and closing the ``LocalCluster``,
@@ -30,6 +32,7 @@ import sys
 import tempfile
 import time
 from collections import defaultdict
+from dataclasses import dataclass
 from pathlib import Path
 
 from bench_compare import DATA, HDM05_NAME
@@ -43,14 +46,20 @@ from motionscope.corpus.match import match_all
 from motionscope.corpus.tables import write_tables
 
 SECTION = "# Corpus benchmark"
-COLLECTIONS = {"bandai-1": ("bvh/bandai-1", "*.bvh"), "hdm05": ("asf_amc/hdm05", "*.amc")}
+COLLECTIONS = {
+    "bandai-1": (("bvh/bandai-1", "*.bvh"),),
+    "hdm05": (("asf_amc/hdm05", "*.amc"),),
+    "all three": (("bvh/bandai-1", "*.bvh"), ("bvh/bandai-2", "*.bvh"), ("asf_amc/hdm05", "*.amc")),
+}
+"""The collections the batch part runs: name -> its (folder, pattern)s. The third, Bandai-1,
+Bandai-2 and HDM05 together, is three times the work of either alone: how the engine does once
+its fixed cost is spread over more takes."""
 MEMORY_SIZES = (50, 100, 174)
 ARCHIVE, CLUSTER = 10_000, 16
 
 
 def takes_of(collection: str) -> list[Path]:
-    folder, pattern = COLLECTIONS[collection]
-    return sorted((DATA / folder).glob(pattern))
+    return sorted(path for folder, pattern in COLLECTIONS[collection] for path in (DATA / folder).glob(pattern))
 
 
 def stage_seconds(takes: list[Path]) -> dict[str, float]:
@@ -84,6 +93,17 @@ LOOP = (
 )
 """The plain loop, as a script would run it: what each worker does per take."""
 BATCH = "from motionscope.cli import main; main()"
+DASK_ALONE = (
+    "import logging, sys\n"
+    "import dask, distributed\n"
+    "from motionscope.corpus.engine import LOCAL_WORKERS\n"
+    "with dask.config.set(LOCAL_WORKERS), distributed.LocalCluster(n_workers=int(sys.argv[1]), threads_per_worker=1,\n"
+    "        processes=True, dashboard_address=None, silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as client:\n"
+    "    client.submit(sum, [1, 2]).result()\n"
+)
+"""What Dask alone costs, with none of motionscope's analysis: its import, a ``LocalCluster`` of
+N workers started as a batch starts it (``engine.LOCAL_WORKERS``), one task, the cluster closed,
+the process ended; a floor under any batch's fixed cost."""
 
 
 def process_seconds(code: str, arguments: list[str]) -> float:
@@ -93,21 +113,48 @@ def process_seconds(code: str, arguments: list[str]) -> float:
     return time.perf_counter() - started
 
 
-def batch_round(collection: str, takes: list[str], folder: Path) -> tuple[float, float, float, float]:
-    """One round of the batch part on a collection: wall seconds of the plain loop, the 1-worker and
-    the 2-worker batch, and the 1-worker batch of the collection's shortest take alone (its fixed
-    cost: imports, the cluster's start and close, writing), each a new process. Each batch writes
-    into a new folder: given its former output, a batch would reuse the rows of the takes it finds
-    unchanged there and analyse none."""
+@dataclass(frozen=True)
+class Round:
+    """Wall seconds of one round of the batch part on a collection, each a new process: the plain
+    loop, the 1-worker and the 2-worker batch; the plain loop and the 1-worker batch of the
+    collection's smallest take alone (their fixed costs: imports, for the batch also the cluster's
+    start and close and the writing); Dask alone with 1 and 2 workers (``DASK_ALONE``)."""
+
+    loop: float
+    one: float
+    two: float
+    loop_fixed: float
+    fixed: float
+    dask_one: float
+    dask_two: float
+
+    @property
+    def best_overhead(self) -> float:
+        """The least a 1-worker batch can take over the loop: the loop's work and imports, plus Dask alone."""
+        return (self.loop + self.dask_one) / self.loop
+
+    @property
+    def best_gain(self) -> float:
+        """The most 2 workers can gain over 1 on 2 cores: Dask alone plus the loop's imports, and the
+        loop's work with 1 worker whole, with 2 halved (nothing else running on either core)."""
+        work = self.loop - self.loop_fixed
+        return (self.dask_one + self.loop_fixed + work) / (self.dask_two + self.loop_fixed + work / 2)
+
+
+def batch_round(collection: str, takes: list[str], folder: Path) -> Round:
+    """One round of the batch part on a collection. Each batch writes into a new folder: given its
+    former output, a batch would reuse the rows of the takes it finds unchanged there and analyse none."""
     loop = process_seconds(LOOP, takes)
     fresh = Path(tempfile.mkdtemp(dir=folder))
+    smallest = min(takes, key=lambda take: Path(take).stat().st_size)
 
     def batch_seconds(inputs: list[str], workers: int, name: str) -> float:
         return process_seconds(BATCH, ["batch", *inputs, "-o", str(fresh / f"{name}.parquet"), "--workers", str(workers), "--quiet"])
 
     one, two = (batch_seconds(takes, workers, f"{collection}-{workers}") for workers in (1, 2))
-    fixed = batch_seconds([min(takes, key=lambda take: Path(take).stat().st_size)], 1, f"{collection}-fixed")
-    return loop, one, two, fixed
+    fixed = batch_seconds([smallest], 1, f"{collection}-fixed")
+    dask_one, dask_two = (process_seconds(DASK_ALONE, [str(workers)]) for workers in (1, 2))
+    return Round(loop, one, two, process_seconds(LOOP, [smallest]), fixed, dask_one, dask_two)
 
 
 def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
@@ -116,14 +163,18 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
     Every run is a new process, as a user runs them: the plain loop a script over the Python API,
     the batches ``motionscope batch``; each pays for its own imports and its workers. In each round
     the three take turns, so that the ratios are of runs side by side."""
-    rows, costs = [], {}
+    rows, floors, costs = [], [], {}
     for collection in COLLECTIONS:
         takes = [str(path) for path in takes_of(collection)]
         process_seconds(LOOP, takes)
         rounds = [batch_round(collection, takes, folder) for _ in range(runs)]
-        loop, one, two, fixed = (Spread.of(column) for column in zip(*rounds))
-        overhead = Spread.of(b / a for a, b, _, _ in rounds)
-        gain = Spread.of(b / c for _, b, c, _ in rounds)
+        loop, one, two, loop_fixed, fixed, dask_one, dask_two = (
+            Spread.of(getattr(each, name) for each in rounds)
+            for name in ("loop", "one", "two", "loop_fixed", "fixed", "dask_one", "dask_two"))  # fmt: skip
+        overhead = Spread.of(each.one / each.loop for each in rounds)
+        gain = Spread.of(each.one / each.two for each in rounds)
+        best_overhead = Spread.of(each.best_overhead for each in rounds)
+        best_gain = Spread.of(each.best_gain for each in rounds)
         corpus = motionscope.batch(takes, None, workers=2)
         writing = spread_time(lambda _: write_tables(folder / f"{collection}-w.parquet", corpus.takes, corpus.segments, corpus.errors),  # noqa: B023
                               runs)  # fmt: skip
@@ -134,6 +185,9 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
             f"{overhead:.2f}x (goal at most 1.2x: {goal(overhead, 1.2)})",
             f"{gain:.2f}x (goal at least 1.7x: {goal(gain, 1.7, at_most=False)})", f"{fixed:.2f}",
         ])  # fmt: skip
+        floors.append([collection, f"{loop_fixed:.2f}", f"{dask_one:.2f}", f"{dask_two:.2f}",
+                       f"{best_overhead:.2f}x (goal at most 1.2x: {goal(best_overhead, 1.2)})",
+                       f"{best_gain:.2f}x (goal at least 1.7x: {goal(best_gain, 1.7, at_most=False)})"])  # fmt: skip
         costs[collection] = {"takes": len(takes), "loop": loop.median, "one": one.median, "writing": writing.median,
                              "stages": {stage: spread.median for stage, spread in stages.items()}, "stage spreads": stages}
     share = lambda c, stage: 100 * c["stages"][stage] / sum(c["stages"].values())  # noqa: E731
@@ -152,6 +206,18 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         "The fixed cost is a 1-worker batch of the collection's smallest take alone: Python, numpy, scipy and the analysis "
         "imported, Dask's distributed imported, the `LocalCluster` started and closed, the tables written, the process "
         "ended: what a batch pays however few its takes, against which both goals are measured on corpora of 4-7 s of work.",
+        "",
+        "What Dask alone allows, in the same rounds: the plain loop over the smallest take alone (its fixed cost: Python, "
+        "numpy and the analysis imported), and Dask alone, with none of motionscope's analysis (a process importing "
+        "`distributed`, starting a `LocalCluster` of 1 or 2 workers as a batch starts it, running one task, closing it). "
+        "Any batch pays at least the loop's work and imports plus Dask alone, so the best 1 worker can do is (loop + Dask "
+        "alone, 1 worker) / loop; and 2 workers on 2 cores can at best halve the work and nothing else, so the most they "
+        "can gain is (Dask alone, 1 worker + the loop's fixed cost + its work) / (Dask alone, 2 workers + the loop's "
+        "fixed cost + half its work), the work being the loop less its fixed cost. A goal NOT met in this table cannot "
+        "be met by any batch on Dask on this machine for that collection: docs/corpus.md, \"Batch speed on small corpora\".",
+        "",
+        *markdown_table(["collection", "plain loop, smallest take", "Dask alone, 1 worker", "Dask alone, 2 workers",
+                         "best possible 1 worker / loop", "best possible 2 workers' gain"], floors),
         "",
         f"Where a take's time goes (a plain loop in this process, each stage timed alone, {runs} rounds; writing: the three tables "
         f"of the whole batch, {runs} runs after a warm-up; the share of the medians in brackets):",
