@@ -7,6 +7,7 @@ Z up, metres; the skeleton keeps the source's units and axes (``motionscope.skel
 from __future__ import annotations
 
 import os
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Generic, Literal, TypeVar
@@ -130,6 +131,19 @@ class Motion:
         if "orientations" in self.__dict__ or joint in self.__dict__.get("_chain_orientations", {}):
             return self.orientation(role) @ vector
         return chain_vectors(self.skeleton, self.channel_values, joint, vector, root_rotation=self.to_canonical)
+
+    def derived(self, key: Hashable, compute: Callable[[], np.ndarray]) -> np.ndarray:
+        """The quantity ``key`` of this take (a name and every argument it depends on, e.g.
+        ``("body_front", "waist")``), ``compute()``d the first time it is asked for and kept with
+        the motion, read-only, so that a view asking for it in several places computes it once.
+        For small results of the take's data alone (an ``(F,)`` or ``(F, 3)`` array); a motion made
+        from this one (``segment``, ``dataclasses.replace``) starts with none."""
+        memo = self.__dict__.setdefault("_derived", {})
+        if key not in memo:
+            value = compute()
+            value.flags.writeable = False  # shared by every caller: none may change it for the others
+            memo[key] = value
+        return memo[key]
 
     @cached_property
     def orientations(self) -> np.ndarray:

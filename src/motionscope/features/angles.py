@@ -355,8 +355,11 @@ def pose_rates(
     motion: Motion, bones: Mapping[str, tuple[str, str]] | None = None, smoothing: Smoothing = POSE_SMOOTHING
 ) -> BoneAngles:
     """``bone_angle_rates`` smoothed as the pose speed is (``POSE_SMOOTHING`` by default); its
-    ``pose_speed_deg_s`` is the curve keyframes, figures and the viewer use."""
-    return bone_angle_rates(motion, bones, smoothing)
+    ``pose_speed_deg_s`` is the curve keyframes, figures and the viewer use, and is kept with
+    the motion for ``pose_speed`` to give again (``Motion.derived``)."""
+    rates = bone_angle_rates(motion, bones, smoothing)
+    motion.derived(_pose_speed_key(bones, smoothing), lambda: rates.pose_speed_deg_s)
+    return rates
 
 
 def pose_speed(
@@ -364,5 +367,12 @@ def pose_speed(
 ) -> np.ndarray:
     """``(F,)`` deg/s: how fast the whole posture changes, the norm of every bone's angular
     velocity under ``POSE_SMOOTHING`` (method ``robust``'s keyframes follow it; the keyframe
-    figure and the viewer's timeline draw it)."""
-    return pose_rates(motion, bones, smoothing).pose_speed_deg_s
+    figure and the viewer's timeline draw it). Computed once per motion, bones and smoothing,
+    by ``pose_rates`` (which the keyframes call first in a view) or here, and kept with the
+    motion (``Motion.derived``), so read-only."""
+    return motion.derived(_pose_speed_key(bones, smoothing), lambda: bone_angle_rates(motion, bones, smoothing).pose_speed_deg_s)
+
+
+def _pose_speed_key(bones: Mapping[str, tuple[str, str]] | None, smoothing: Smoothing) -> tuple:
+    """What ``pose_speed`` depends on besides the motion, hashable."""
+    return ("pose_speed", None if bones is None else tuple((name, tuple(pair)) for name, pair in bones.items()), smoothing)

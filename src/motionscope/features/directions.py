@@ -54,7 +54,13 @@ def hand_direction(motion: Motion, side: str) -> np.ndarray:
 
 
 def body_front(motion: Motion, method: Literal["waist", "hips"] = "waist") -> np.ndarray:
-    """``(F, 3)`` horizontal unit vector the body faces, canonical frame."""
+    """``(F, 3)`` horizontal unit vector the body faces, canonical frame; computed once per
+    motion and method and kept with it (``Motion.derived``: the heading, the frontal plane and
+    the viewer's arrow all ask for it), so read-only."""
+    return motion.derived(("body_front", method), lambda: _body_front(motion, method))
+
+
+def _body_front(motion: Motion, method: str) -> np.ndarray:
     left, right = motion.roles.index("left_hip"), motion.roles.index("right_hip")
     if method == "waist":
         rest = rest_positions(motion)
