@@ -174,7 +174,7 @@ def test_a_take_shorter_than_a_second_is_a_clear_error(raise_take, raise_path, t
 
 
 def test_unknown_parts_is_an_option_error(raise_take):
-    with pytest.raises(OptionError, match="arms, legs, all"):
+    with pytest.raises(OptionError, match="parts hands: expected arms, legs or all"):
         motionscope.compare(raise_take, raise_take, parts="hands")
 
 

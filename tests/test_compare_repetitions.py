@@ -199,7 +199,7 @@ def test_the_starts_are_those_of_dtaidistances_best_paths(wave, walk):
 
 
 def test_unknown_parts_is_an_option_error(wave):
-    with pytest.raises(OptionError, match="arms, legs, all"):
+    with pytest.raises(OptionError, match="parts hands: expected arms, legs or all$"):
         motionscope.repetitions(wave, wave, parts="hands")
 
 

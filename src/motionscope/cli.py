@@ -570,7 +570,7 @@ def compare(
 
     E.g. an instructor's BVH in cm with Y up and a learner's AMC: --reference-units cm --reference-up y --take-skeleton learner.asf
     """
-    from motionscope.comparison.parts import GROUPS, PARTS
+    from motionscope.comparison.parts import GROUPS, reported_parts
     from motionscope.comparison.run import compare as run
 
     if repetitions and plot_path is not None:
@@ -586,10 +586,8 @@ def compare(
 
         if plot_path.suffix.lower().lstrip(".") not in FORMATS:
             raise OptionError(f"--plot {plot_path}: expected a figure file ending in {', '.join('.' + f for f in FORMATS)}")
-    named = parts if parts in GROUPS else [name.strip() for name in parts.split(",")]
-    if not isinstance(named, str) and (repetitions or any(name not in PARTS for name in named)):
-        raise OptionError(f"--parts {parts}: expected arms, legs or all" + (
-            "" if repetitions else f", or part names separated by commas ({', '.join(PARTS)})"))
+    named = parts if parts in GROUPS else [name.strip() for name in parts.split(",")]  # a group, or part names
+    reported_parts(named, "--parts", groups_only=repetitions)
     if mirror_auto and (mirror or repetitions):
         raise OptionError(f"--mirror-auto chooses the side itself: not with {'--mirror' if mirror else '--repetitions'}")
     if output is not None and output.suffix.lower() not in (".json", ".csv"):

@@ -66,22 +66,32 @@ GROUPS: dict[str, tuple[str, ...]] = {
 """``--parts`` choices: which parts are reported (alignment always uses all of them)."""
 
 
-def reported_parts(parts: str | Sequence[str]) -> tuple[str, ...]:
+def reported_parts(parts: str | Sequence[str], option: str = "parts", groups_only: bool = False) -> tuple[str, ...]:
     """The part names ``parts`` names: a group of ``GROUPS`` (``"arms"``, ``"legs"``,
     ``"all"``), or a sequence of names of ``PARTS`` (``["right thigh", "right shank"]``: the
-    parts an instructor says the exercise is judged on), in ``PARTS``' order.
+    parts an instructor says the exercise is judged on), in ``PARTS``' order. The one check of
+    a parts choice, for the Python API (``option="parts"``) and ``compare --parts``
+    (``option="--parts"``).
 
     Raises:
-        OptionError: an unknown group or part name, or no part.
+        OptionError: an unknown group or part name, no part, or part names where
+            ``groups_only`` (``compare --repetitions``, which searches with a group); the
+            message starts with ``option`` and what it was given, then lists the choices.
     """
-    if isinstance(parts, str):
-        if parts not in GROUPS:
-            raise OptionError(f"parts '{parts}': expected {', '.join(GROUPS)} or part names ({', '.join(PARTS)})")
+    if isinstance(parts, str) and parts in GROUPS:
         return GROUPS[parts]
-    unknown = [name for name in parts if name not in PARTS]
-    if unknown or not parts:
-        raise OptionError(f"parts {', '.join(map(repr, unknown)) or 'none'}: expected part names among {', '.join(PARTS)}")
-    return tuple(name for name in PARTS if name in parts)
+    names = () if isinstance(parts, str) else tuple(parts)
+    unknown = [name for name in names if name not in PARTS]
+    if names and not unknown and not groups_only:
+        return tuple(name for name in PARTS if name in names)
+    *others, last = GROUPS
+    expected = f"expected {', '.join(others)} or {last}"
+    if not groups_only:
+        expected += f", or part names ({', '.join(PARTS)})" + (f"; not a part: {', '.join(map(repr, unknown))}" if unknown else "")
+        expected += f"; one part goes in a sequence: [{parts!r}]" if isinstance(parts, str) and parts in PARTS else ""
+    given = parts if isinstance(parts, str) else ",".join(names) or "none"
+    raise OptionError(f"{option} {given}: {expected}")
+
 
 SIDE_OF = {name: name.split()[0] for name in (*PARTS, *REACHES) if name.split()[0] in ("left", "right")}
 

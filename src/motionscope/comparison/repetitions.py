@@ -22,7 +22,7 @@ from typing import Literal
 import numpy as np
 
 from motionscope.comparison.align import STEP_PENALTY, dtw_module
-from motionscope.comparison.parts import GROUPS
+from motionscope.comparison.parts import reported_parts
 from motionscope.comparison.result import Comparison
 from motionscope.comparison.run import MIN_DURATION_S, _stacked, alignment_features, compare
 from motionscope.errors import OptionError
@@ -105,8 +105,7 @@ def repetitions(
     Raises:
         MotionFormatError, OptionError: as ``compare``.
     """
-    if parts not in GROUPS:
-        raise OptionError(f"parts '{parts}': expected {', '.join(GROUPS)}")
+    reported_parts(parts, groups_only=True)
     reference_motion, take_motion = (m if isinstance(m, Motion) else load(m) for m in (reference, take))
     ref, learner, shared = alignment_features(reference_motion, take_motion, mirror)
     rate = ref.fps / max(1, round(ref.fps / SEARCH_FPS))
