@@ -18,7 +18,6 @@ import contextlib
 import contextvars
 import os
 import re
-import secrets
 import signal
 import stat
 import threading
@@ -113,7 +112,7 @@ def _create_temporary(target: Path) -> tuple[Path, int]:
     """``.<name>.motionscope-<pid>-<random>.tmp`` beside ``target``, created as ``open`` would
     (mode 0666 less the umask), never over an existing file."""
     while True:
-        tmp = target.with_name(f".{target.name}.motionscope-{os.getpid()}-{secrets.token_hex(4)}.tmp")
+        tmp = target.with_name(f".{target.name}.motionscope-{os.getpid()}-{os.urandom(4).hex()}.tmp")
         try:
             return tmp, os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o666)
         except FileExistsError:

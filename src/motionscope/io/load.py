@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import json
 import os
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -101,6 +99,9 @@ def read_roles_file(path: str | os.PathLike[str]) -> dict[str, str]:
     path = Path(path)
     if not path.is_file():
         raise MotionFileNotFoundError(path, "no such roles file")
+    import json  # here, not at the top: a load without a roles file needs neither (7 ms of imports)
+    import tomllib
+
     text = path.read_text(encoding="utf-8")
     try:
         table = json.loads(text) if path.suffix.lower() == ".json" else tomllib.loads(text)
