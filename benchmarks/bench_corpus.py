@@ -103,7 +103,10 @@ DASK_ALONE = (
 )
 """What Dask alone costs, with none of motionscope's analysis: its import, a ``LocalCluster`` of
 N workers started as a batch starts it (``engine.LOCAL_WORKERS``), one task, the cluster closed,
-the process ended; a floor under any batch's fixed cost."""
+the process ended. Less ``NUMPY_ALONE`` (which the plain loop pays too), a floor under what a
+batch pays beyond the plain loop."""
+NUMPY_ALONE = "import numpy"
+"""Python started, numpy imported, the process ended: the part of ``DASK_ALONE`` a plain loop pays too."""
 
 
 def process_seconds(code: str, arguments: list[str]) -> float:
@@ -118,7 +121,8 @@ class Round:
     """Wall seconds of one round of the batch part on a collection, each a new process: the plain
     loop, the 1-worker and the 2-worker batch; the plain loop and the 1-worker batch of the
     collection's smallest take alone (their fixed costs: imports, for the batch also the cluster's
-    start and close and the writing); Dask alone with 1 and 2 workers (``DASK_ALONE``)."""
+    start and close and the writing); Dask alone with 1 and 2 workers (``DASK_ALONE``), and
+    Python with numpy alone (``NUMPY_ALONE``)."""
 
     loop: float
     one: float
@@ -127,18 +131,21 @@ class Round:
     fixed: float
     dask_one: float
     dask_two: float
+    numpy: float
 
     @property
     def best_overhead(self) -> float:
-        """The least a 1-worker batch can take over the loop: the loop's work and imports, plus Dask alone."""
-        return (self.loop + self.dask_one) / self.loop
+        """The least a 1-worker batch can take over the loop: the loop's work and imports, plus
+        what Dask alone costs beyond Python and numpy."""
+        return (self.loop + self.dask_one - self.numpy) / self.loop
 
     @property
     def best_gain(self) -> float:
-        """The most 2 workers can gain over 1 on 2 cores: Dask alone plus the loop's imports, and the
-        loop's work with 1 worker whole, with 2 halved (nothing else running on either core)."""
+        """The most 2 workers could gain over the 1-worker batch beside them, on 2 cores: the
+        2-worker batch pays at least Dask alone beyond Python and numpy, the loop's imports (before
+        the workers fork) and half the loop's work (nothing else running on either core)."""
         work = self.loop - self.loop_fixed
-        return (self.dask_one + self.loop_fixed + work) / (self.dask_two + self.loop_fixed + work / 2)
+        return self.one / (self.dask_two - self.numpy + self.loop_fixed + work / 2)
 
 
 def batch_round(collection: str, takes: list[str], folder: Path) -> Round:
@@ -154,7 +161,7 @@ def batch_round(collection: str, takes: list[str], folder: Path) -> Round:
     one, two = (batch_seconds(takes, workers, f"{collection}-{workers}") for workers in (1, 2))
     fixed = batch_seconds([smallest], 1, f"{collection}-fixed")
     dask_one, dask_two = (process_seconds(DASK_ALONE, [str(workers)]) for workers in (1, 2))
-    return Round(loop, one, two, process_seconds(LOOP, [smallest]), fixed, dask_one, dask_two)
+    return Round(loop, one, two, process_seconds(LOOP, [smallest]), fixed, dask_one, dask_two, process_seconds(NUMPY_ALONE, []))
 
 
 def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
@@ -168,9 +175,9 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         takes = [str(path) for path in takes_of(collection)]
         process_seconds(LOOP, takes)
         rounds = [batch_round(collection, takes, folder) for _ in range(runs)]
-        loop, one, two, loop_fixed, fixed, dask_one, dask_two = (
+        loop, one, two, loop_fixed, fixed, dask_one, dask_two, numpy = (
             Spread.of(getattr(each, name) for each in rounds)
-            for name in ("loop", "one", "two", "loop_fixed", "fixed", "dask_one", "dask_two"))  # fmt: skip
+            for name in ("loop", "one", "two", "loop_fixed", "fixed", "dask_one", "dask_two", "numpy"))  # fmt: skip
         overhead = Spread.of(each.one / each.loop for each in rounds)
         gain = Spread.of(each.one / each.two for each in rounds)
         best_overhead = Spread.of(each.best_overhead for each in rounds)
@@ -185,7 +192,7 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
             f"{overhead:.2f}x (goal at most 1.2x: {goal(overhead, 1.2)})",
             f"{gain:.2f}x (goal at least 1.7x: {goal(gain, 1.7, at_most=False)})", f"{fixed:.2f}",
         ])  # fmt: skip
-        floors.append([collection, f"{loop_fixed:.2f}", f"{dask_one:.2f}", f"{dask_two:.2f}",
+        floors.append([collection, f"{loop_fixed:.2f}", f"{numpy:.2f}", f"{dask_one:.2f}", f"{dask_two:.2f}",
                        f"{best_overhead:.2f}x (goal at most 1.2x: {goal(best_overhead, 1.2)})",
                        f"{best_gain:.2f}x (goal at least 1.7x: {goal(best_gain, 1.7, at_most=False)})"])  # fmt: skip
         costs[collection] = {"takes": len(takes), "loop": loop.median, "one": one.median, "writing": writing.median,
@@ -208,16 +215,17 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         "ended: what a batch pays however few its takes, against which both goals are measured on corpora of 4-7 s of work.",
         "",
         "What Dask alone allows, in the same rounds: the plain loop over the smallest take alone (its fixed cost: Python, "
-        "numpy and the analysis imported), and Dask alone, with none of motionscope's analysis (a process importing "
-        "`distributed`, starting a `LocalCluster` of 1 or 2 workers as a batch starts it, running one task, closing it). "
-        "Any batch pays at least the loop's work and imports plus Dask alone, so the best 1 worker can do is (loop + Dask "
-        "alone, 1 worker) / loop; and 2 workers on 2 cores can at best halve the work and nothing else, so the most they "
-        "can gain is (Dask alone, 1 worker + the loop's fixed cost + its work) / (Dask alone, 2 workers + the loop's "
-        "fixed cost + half its work), the work being the loop less its fixed cost. A goal NOT met in this table cannot "
-        "be met by any batch on Dask on this machine for that collection: docs/corpus.md, \"Batch speed on small corpora\".",
+        "numpy and the analysis imported), Python importing numpy alone, and Dask alone, with none of motionscope's "
+        "analysis (a process importing `distributed`, starting a `LocalCluster` of 1 or 2 workers as a batch starts it, "
+        "running one task, closing it). A batch pays at least the loop's work and imports plus what Dask alone costs "
+        "beyond Python and numpy, so the best 1 worker can do is (loop + Dask alone, 1 worker - numpy alone) / loop: a "
+        "goal NOT met there cannot be met by any batch on Dask on this machine for that collection. And 2 workers on 2 "
+        "cores pay at least Dask alone beyond numpy, the loop's fixed cost (imported before the workers fork) and half the "
+        "loop's work (the loop less its fixed cost), so the most they could gain over the 1-worker batch beside them is "
+        "that batch's time over that sum. docs/corpus.md, \"Batch speed on small corpora\", reads the table.",
         "",
-        *markdown_table(["collection", "plain loop, smallest take", "Dask alone, 1 worker", "Dask alone, 2 workers",
-                         "best possible 1 worker / loop", "best possible 2 workers' gain"], floors),
+        *markdown_table(["collection", "plain loop, smallest take", "numpy alone", "Dask alone, 1 worker", "Dask alone, 2 workers",
+                         "best possible 1 worker / loop", "most 2 workers could gain"], floors),
         "",
         f"Where a take's time goes (a plain loop in this process, each stage timed alone, {runs} rounds; writing: the three tables "
         f"of the whole batch, {runs} runs after a warm-up; the share of the medians in brackets):",
