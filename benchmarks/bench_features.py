@@ -9,6 +9,7 @@ than loading.
 from __future__ import annotations
 
 import argparse
+import copy
 import importlib.metadata
 import sys
 import tempfile
@@ -25,6 +26,15 @@ from motionscope.features.facing import face_front
 from motionscope.features.speed import hand_speed
 from motionscope.features.symmetry import frontal_plane
 from motionscope.features.table import feature_table
+from motionscope.motion import Motion
+
+
+def unremembered(motion: Motion) -> Motion:
+    """``motion`` with its orientation chains but nothing ``Motion.derived`` keeps (the body
+    front, the pose speed): each step computes what it computes once per take."""
+    copied = copy.copy(motion)
+    copied.__dict__.pop("_derived", None)
+    return copied
 
 
 def main() -> None:
@@ -44,14 +54,14 @@ def main() -> None:
         steps = {
             "motionscope load (parse + positions)": lambda _: motionscope.load(path),
             "pybvh load (parse + positions)": lambda _: pybvh.read_bvh_file(str(path)).node_positions(),
-            "hand directions + angular speed": lambda _: [angular_speed(hand_direction(motion, s), motion.fps) for s in ("left", "right")],
-            "body front": lambda _: body_front(motion),
-            "facing normalization": lambda _: face_front(motion),
-            "frontal plane + symmetry measures": lambda _: frontal_plane(motion),
-            "bone angles + velocity + acceleration": lambda _: bone_angle_rates(motion),
-            "hand speeds": lambda _: [hand_speed(motion, s) for s in ("left", "right")],
+            "hand directions + angular speed": lambda m: [angular_speed(hand_direction(m, s), m.fps) for s in ("left", "right")],
+            "body front": body_front,
+            "facing normalization": face_front,
+            "frontal plane + symmetry measures": frontal_plane,
+            "bone angles + velocity + acceleration": bone_angle_rates,
+            "hand speeds": lambda m: [hand_speed(m, s) for s in ("left", "right")],
         }
-        times = {name: spread_time(step, args.runs) for name, step in steps.items()}
+        times = {name: spread_time(step, args.runs, lambda: unremembered(motion)) for name, step in steps.items()}
         # orientations are computed on first use, so time them on motions loaded untimed
         fresh = lambda: motionscope.load(path)  # noqa: E731  (loaded untimed, nothing cached yet)
         times["all joints' orientations (first use)"] = spread_time(lambda m: m.orientations, args.runs, fresh)
