@@ -111,8 +111,16 @@ NUMPY_ALONE = "import numpy"
 
 def process_seconds(code: str, arguments: list[str]) -> float:
     """Wall seconds of ``python -c code arguments...`` as a new process, from its start to its end."""
+    return processes_seconds(code, [arguments])
+
+
+def processes_seconds(code: str, argument_lists: list[list[str]]) -> float:
+    """Wall seconds of one new ``python -c code arguments...`` process per argument list, all
+    started together, from their start to the end of the last."""
     started = time.perf_counter()
-    subprocess.run([sys.executable, "-c", code, *arguments], check=True, stdout=subprocess.DEVNULL)
+    running = [subprocess.Popen([sys.executable, "-c", code, *arguments], stdout=subprocess.DEVNULL) for arguments in argument_lists]
+    if any(process.wait() != 0 for process in running):
+        raise SystemExit(f"a process of {code!r} failed")
     return time.perf_counter() - started
 
 
@@ -121,8 +129,9 @@ class Round:
     """Wall seconds of one round of the batch part on a collection, each a new process: the plain
     loop, the 1-worker and the 2-worker batch; the plain loop and the 1-worker batch of the
     collection's smallest take alone (their fixed costs: imports, for the batch also the cluster's
-    start and close and the writing); Dask alone with 1 and 2 workers (``DASK_ALONE``), and
-    Python with numpy alone (``NUMPY_ALONE``)."""
+    start and close and the writing); Dask alone with 1 and 2 workers (``DASK_ALONE``),
+    Python with numpy alone (``NUMPY_ALONE``), and two plain loops side by side, each over every
+    other take (``pair``: what 2 cores give 2 processes with no engine at all)."""
 
     loop: float
     one: float
@@ -132,6 +141,7 @@ class Round:
     dask_one: float
     dask_two: float
     numpy: float
+    pair: float
 
     @property
     def best_overhead(self) -> float:
@@ -140,12 +150,16 @@ class Round:
         return (self.loop + self.dask_one - self.numpy) / self.loop
 
     @property
+    def pair_gain(self) -> float:
+        """What two processes gain over one on this machine with no engine: the loop over the pair."""
+        return self.loop / self.pair
+
+    @property
     def best_gain(self) -> float:
-        """The most 2 workers could gain over the 1-worker batch beside them, on 2 cores: the
-        2-worker batch pays at least Dask alone beyond Python and numpy, the loop's imports (before
-        the workers fork) and half the loop's work (nothing else running on either core)."""
-        work = self.loop - self.loop_fixed
-        return self.one / (self.dask_two - self.numpy + self.loop_fixed + work / 2)
+        """The most 2 workers could gain over the 1-worker batch beside them: the 2-worker batch
+        pays at least Dask alone beyond Python and numpy, and what two plain loops side by side
+        take (each importing the analysis and doing half the takes)."""
+        return self.one / (self.dask_two - self.numpy + self.pair)
 
 
 def batch_round(collection: str, takes: list[str], folder: Path) -> Round:
@@ -161,7 +175,8 @@ def batch_round(collection: str, takes: list[str], folder: Path) -> Round:
     one, two = (batch_seconds(takes, workers, f"{collection}-{workers}") for workers in (1, 2))
     fixed = batch_seconds([smallest], 1, f"{collection}-fixed")
     dask_one, dask_two = (process_seconds(DASK_ALONE, [str(workers)]) for workers in (1, 2))
-    return Round(loop, one, two, process_seconds(LOOP, [smallest]), fixed, dask_one, dask_two, process_seconds(NUMPY_ALONE, []))
+    pair = processes_seconds(LOOP, [takes[0::2], takes[1::2]])
+    return Round(loop, one, two, process_seconds(LOOP, [smallest]), fixed, dask_one, dask_two, process_seconds(NUMPY_ALONE, []), pair)
 
 
 def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
@@ -175,9 +190,10 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         takes = [str(path) for path in takes_of(collection)]
         process_seconds(LOOP, takes)
         rounds = [batch_round(collection, takes, folder) for _ in range(runs)]
-        loop, one, two, loop_fixed, fixed, dask_one, dask_two, numpy = (
+        loop, one, two, loop_fixed, fixed, dask_one, dask_two, numpy, pair = (
             Spread.of(getattr(each, name) for each in rounds)
-            for name in ("loop", "one", "two", "loop_fixed", "fixed", "dask_one", "dask_two", "numpy"))  # fmt: skip
+            for name in ("loop", "one", "two", "loop_fixed", "fixed", "dask_one", "dask_two", "numpy", "pair"))  # fmt: skip
+        pair_gain = Spread.of(each.pair_gain for each in rounds)
         overhead = Spread.of(each.one / each.loop for each in rounds)
         gain = Spread.of(each.one / each.two for each in rounds)
         best_overhead = Spread.of(each.best_overhead for each in rounds)
@@ -193,6 +209,7 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
             f"{gain:.2f}x (goal at least 1.7x: {goal(gain, 1.7, at_most=False)})", f"{fixed:.2f}",
         ])  # fmt: skip
         floors.append([collection, f"{loop_fixed:.2f}", f"{numpy:.2f}", f"{dask_one:.2f}", f"{dask_two:.2f}",
+                       f"{pair:.1f} ({pair_gain:.2f}x)",
                        f"{best_overhead:.2f}x (goal at most 1.2x: {goal(best_overhead, 1.2)})",
                        f"{best_gain:.2f}x (goal at least 1.7x: {goal(best_gain, 1.7, at_most=False)})"])  # fmt: skip
         costs[collection] = {"takes": len(takes), "loop": loop.median, "one": one.median, "writing": writing.median,
@@ -219,13 +236,14 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         "analysis (a process importing `distributed`, starting a `LocalCluster` of 1 or 2 workers as a batch starts it, "
         "running one task, closing it). A batch pays at least the loop's work and imports plus what Dask alone costs "
         "beyond Python and numpy, so the best 1 worker can do is (loop + Dask alone, 1 worker - numpy alone) / loop: a "
-        "goal NOT met there cannot be met by any batch on Dask on this machine for that collection. And 2 workers on 2 "
-        "cores pay at least Dask alone beyond numpy, the loop's fixed cost (imported before the workers fork) and half the "
-        "loop's work (the loop less its fixed cost), so the most they could gain over the 1-worker batch beside them is "
-        "that batch's time over that sum. docs/corpus.md, \"Batch speed on small corpora\", reads the table.",
+        "goal NOT met there cannot be met by any batch on Dask on this machine for that collection. Two plain loops side "
+        "by side, each a new process over every other take, show what this machine's 2 cores give 2 processes with no "
+        "engine at all (in brackets: the loop's time over theirs). A 2-worker batch pays at least that and Dask alone "
+        "beyond numpy, so the most it could gain over the 1-worker batch beside it is that batch's time over their sum. "
+        "docs/corpus.md, \"Batch speed on small corpora\", reads the table.",
         "",
         *markdown_table(["collection", "plain loop, smallest take", "numpy alone", "Dask alone, 1 worker", "Dask alone, 2 workers",
-                         "best possible 1 worker / loop", "most 2 workers could gain"], floors),
+                         "two plain loops side by side", "best possible 1 worker / loop", "most 2 workers could gain"], floors),
         "",
         f"Where a take's time goes (a plain loop in this process, each stage timed alone, {runs} rounds; writing: the three tables "
         f"of the whole batch, {runs} runs after a warm-up; the share of the medians in brackets):",
