@@ -18,10 +18,10 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from motionscope import quantiles
 from motionscope.features.angles import DEFAULT_BONES, Smoothing
 from motionscope.keyframes.result import Keyframes
 from motionscope.motion import Motion
-from motionscope import quantiles
 
 
 def take_scale(values: np.ndarray, quantile: float) -> float:
