@@ -220,3 +220,20 @@ def test_the_frontal_plane_in_blocks_is_the_whole_takes(take, blocks, facing):
     assert np.array_equal(plane.right, right, equal_nan=True) and np.array_equal(plane.left, left, equal_nan=True)
     assert np.array_equal(plane.mirror_distance_m, np.linalg.norm(right[:, 1:] - left[:, 1:] * [-1.0, 1.0], axis=1), equal_nan=True)
     assert np.nanmax(np.abs(plane.height_difference_m)) > 0.01  # the hands do move apart
+
+
+def test_the_viewers_packed_positions_in_blocks_are_the_whole_takes(take, blocks):
+    """The page's int16 position steps (NaN where a marker body's joint is missing), packed in
+    blocks of frames, against the same steps of every frame at once."""
+    import base64
+
+    from motionscope.viewer.payload import INT16_MAX, MISSING_STEP, packed_positions
+
+    entry = packed_positions(take.positions)
+    flat = take.positions.reshape(-1, 3)
+    low, high = np.nanmin(flat, axis=0), np.nanmax(flat, axis=0)
+    assert entry["step"] == max(0.001, float((high - low).max()) / (2 * INT16_MAX - 2))
+    steps = np.clip(np.rint((take.positions - (low + high) / 2) / entry["step"]), -INT16_MAX, INT16_MAX)
+    expected = np.where(np.isnan(steps), MISSING_STEP, steps).astype("<i2")
+    got = np.frombuffer(base64.b64decode(entry["data"]), dtype="<i2").reshape(take.positions.shape)
+    assert np.array_equal(got, expected)

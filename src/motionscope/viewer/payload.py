@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from motionscope.channels import by_blocks
 from motionscope.errors import OptionError, frame_ranges
 from motionscope.features.angles import pose_speed
 from motionscope.features.directions import body_front, hand_direction
@@ -53,8 +54,9 @@ def packed(values: np.ndarray, dtype: str, step: float | None = None, origin: np
         if origin is None:  # none: 0 for each of the last axis' values (a 1-D array: one 0 for all)
             origin = np.zeros(values.shape[-1] if values.ndim > 1 else 1)
         origin = np.asarray(origin, dtype=np.float64)
-        steps = np.clip(np.rint((values - origin) / step), -INT16_MAX, INT16_MAX)
-        data = np.where(np.isnan(steps), MISSING_STEP, steps).astype("<i2")
+        data = np.empty(values.shape, dtype="<i2")
+        # frames in blocks, so that the temporaries stay small whatever the take's length
+        by_blocks(values, lambda block: (_steps(block, origin, step),), data)
         entry.update(step=float(step), origin=origin.tolist())
     elif dtype == "float32":
         data = values.astype("<f4")
@@ -62,6 +64,12 @@ def packed(values: np.ndarray, dtype: str, step: float | None = None, origin: np
         raise OptionError(f"dtype {dtype!r}: expected 'int16' or 'float32'")
     entry["data"] = base64.b64encode(np.ascontiguousarray(data).tobytes()).decode("ascii")
     return entry
+
+
+def _steps(values: np.ndarray, origin: np.ndarray, step: float) -> np.ndarray:
+    """``packed``'s int16 steps of ``values`` (as float64 holding whole numbers)."""
+    steps = np.clip(np.rint((values - origin) / step), -INT16_MAX, INT16_MAX)
+    return np.where(np.isnan(steps), MISSING_STEP, steps)
 
 
 def deflated_steps(entry: dict) -> dict:
