@@ -63,6 +63,34 @@ def test_info_runs_numpy_without_blas_helper_threads_unless_the_user_chose(data_
     assert theirs.stderr.split()[-2] == "2", "the user's own setting is kept"
 
 
+COMMANDS = ("info", "export", "features", "symmetry", "keyframes", "view", "plot", "compare", "demo", "batch", "match")
+
+
+@pytest.mark.parametrize("args", [
+    *([name, "--help"] for name in COMMANDS),
+    *([name, "--no-such-option"] for name in COMMANDS),
+    ["info"], ["compare", "only-one.bvh"], ["--help"], [], ["inf"], ["--version"],
+])
+def test_the_app_built_for_the_named_command_answers_as_the_whole_app(args):
+    from motionscope.cli import named_app
+
+    whole, named = runner.invoke(app, args), runner.invoke(named_app(args[:1]), args)
+    assert (named.exit_code, named.output) == (whole.exit_code, whole.output)
+    expected = [command.callback.__name__ for command in app.registered_commands]
+    assert len(expected) == len(COMMANDS) and set(expected) == set(COMMANDS)
+    built = [command.callback.__name__ for command in named_app(args[:1]).registered_commands]
+    assert built == ([args[0]] if args[:1] and args[0] in COMMANDS else expected)
+
+
+def test_the_named_command_runs_on_a_real_take_as_through_the_whole_app(data_dir):
+    from motionscope.cli import named_app
+
+    args = ["info", str(data_dir / "bvh/cmu/01_01.bvh"), "--json"]
+    whole, named = runner.invoke(app, args), runner.invoke(named_app(args[:1]), args)
+    assert named.exit_code == whole.exit_code == 0
+    assert json.loads(named.stdout) == json.loads(whole.stdout)
+
+
 def test_roles_file_override(data_dir, tmp_path):
     roles = tmp_path / "roles.toml"
     roles.write_text('[roles]\nleft_wrist = "LeftFingerBase"\n')

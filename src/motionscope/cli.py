@@ -11,6 +11,7 @@ with ``MOTIONSCOPE_DEBUG=1``.
 from __future__ import annotations
 
 import contextlib
+import copy
 import functools
 import importlib
 import inspect
@@ -78,6 +79,11 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
 )
+
+
+@app.callback()
+def commands() -> None:
+    """Motion-capture recordings turned into features, keyframes and pictures."""
 
 MotionPath = Annotated[
     Path,
@@ -850,5 +856,23 @@ def match(
     rich_console().print(table)
 
 
+def named_app(args: list[str]) -> typer.Typer:
+    """The app with only the command that ``args[0]`` names, or the whole app when it names none.
+
+    typer builds every registered command's options before it parses a word (about 2 ms per
+    command, 20 ms of ``info``'s start-up); a command's own parsing, help and errors are the
+    same with the others left out. The group's callback keeps one command a group, so that its
+    name is still read as the command's. ``--help``, no command or an unknown one (whose error
+    suggests the names) get the whole app.
+    """
+    for command in app.registered_commands:
+        callback = command.callback
+        if args[:1] == [command.name or typer.main.get_command_name(callback.__name__ if callback else "")]:
+            named = copy.copy(app)
+            named.registered_commands = [command]
+            return named
+    return app
+
+
 def main() -> None:
-    app()
+    named_app(sys.argv[1:2])()
