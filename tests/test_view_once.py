@@ -1,4 +1,4 @@
-"""A view computes the pose speed and the body front once (``Motion.derived``), and its page is
+"""A view computes the pose speed, the body front and its heading once (``Motion.derived``), and its page is
 what it was when each was computed wherever it was asked for: the robust keyframes' pose speed
 is the payload's timeline, the heading's body front is the arrow's. Real takes: a Bandai BVH,
 an HDM05 AMC, a UI-PRMD body from markers whose thorax is lost in frames 0-16 (keyframes per
@@ -13,7 +13,7 @@ import pytest
 
 import motionscope
 from motionscope.comparison.run import compare
-from motionscope.features import angles, directions
+from motionscope.features import angles, directions, facing
 from motionscope.features.angles import POSE_SMOOTHING, bone_angle_rates, pose_speed
 from motionscope.features.directions import body_front
 from motionscope.features.facing import facing_heading
@@ -82,9 +82,9 @@ def test_the_payload_holds_the_pose_speed_and_front_of_a_fresh_motion(data_dir, 
     assert np.ptp(speed) > 10 and np.ptp(heading) > 0  # the take moves: the comparisons say something
 
 
-def test_a_view_computes_the_pose_speed_and_the_body_front_once(data_dir, monkeypatch):
-    calls = {"rates": 0, "front": 0}
-    rates, front = angles.bone_angle_rates, directions._body_front
+def test_a_view_computes_the_pose_speed_the_body_front_and_its_heading_once(data_dir, monkeypatch):
+    calls = {"rates": 0, "front": 0, "heading": 0}
+    rates, front, heading = angles.bone_angle_rates, directions._body_front, facing._facing_yaw
 
     def counted_rates(*args, **kwargs):
         calls["rates"] += 1
@@ -95,9 +95,15 @@ def test_a_view_computes_the_pose_speed_and_the_body_front_once(data_dir, monkey
         return front(*args, **kwargs)
 
     monkeypatch.setattr(angles, "bone_angle_rates", counted_rates)
+    def counted_heading(*args, **kwargs):
+        calls["heading"] += 1
+        return heading(*args, **kwargs)
+
     monkeypatch.setattr(directions, "_body_front", counted_front)
+    monkeypatch.setattr(facing, "_facing_yaw", counted_heading)
     view(data_dir / TAKES[0][0], {})
-    assert calls == {"rates": 1, "front": 1}  # before: 2 (keyframes, timeline) and 3 (frontal plane, heading, arrow)
+    # before: rates 2 (keyframes, timeline), front 3 (frontal plane, heading, arrow), heading 2 (frontal plane, payload)
+    assert calls == {"rates": 1, "front": 1, "heading": 1}
 
 
 def test_what_is_kept_is_read_only_and_not_shared_with_motions_made_from_it(data_dir):

@@ -23,7 +23,12 @@ from motionscope.transform import move_rigidly, turned_about_vertical
 def facing_yaw(motion: Motion, smooth_s: float | None = None) -> np.ndarray:
     """``(F,)`` unwrapped heading of the body front from the world X axis, radians; NaN where
     the front is missing (a body from markers whose pelvis is lost), unwrapped across such a
-    gap by the smaller turn, each stretch present smoothed on its own."""
+    gap by the smaller turn, each stretch present smoothed on its own. Kept with the motion
+    (``Motion.derived``, read-only): a view asks for it in several places."""
+    return motion.derived(("facing_yaw", smooth_s), lambda: _facing_yaw(motion, smooth_s))
+
+
+def _facing_yaw(motion: Motion, smooth_s: float | None) -> np.ndarray:
     front = body_front(motion)
     heading = np.arctan2(front[:, 1], front[:, 0])
     present = np.isfinite(heading)
