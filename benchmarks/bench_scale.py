@@ -15,7 +15,10 @@ each round through the public API, in this order on the motion it loaded:
   them computed.
 
 Every step reports microseconds per frame, the median over the rounds and its spread (min to
-max), and its ratio per-frame(N) / per-frame(smallest size measured): 1.0 is linear. A last
+max), and its ratio per-frame(N) / per-frame(smallest size measured): 1.0 is linear. A second
+table splits each step's time into the CPU time of the thread running it in user mode (the
+computing) and in system mode (the kernel zeroing fresh pages on first touch), which tells a
+step whose own work grows from one that pays for new memory. A last
 fresh process measures the peak RSS of load + feature table + robust keyframes on the largest
 size, per frame. The machine's load average is reported with the figures: measure on a quiet
 machine, compare the ratios within one run.
@@ -44,6 +47,7 @@ from results import commit, markdown_table, write_section
 SIZES = (10_000, 100_000, 300_000, 1_000_000)
 WARM_UP_FRAMES = 1_000
 STEPS = ("load", "feature table", "keyframes paper", "keyframes robust", "keyframes simplify", "viewer page", "orientations")
+CLOCKS = ("wall", "user", "system")
 DATA_BYTES_PER_FRAME = 8 * (96 + 3 * 38)  # float64 channels (96) and positions (38 nodes x 3)
 
 
@@ -58,19 +62,21 @@ def bvh_file(folder: Path, frames: int) -> Path:
     return path
 
 
-def one_round(path: Path) -> dict[str, float]:
-    """Seconds of each step on the take at ``path``, in ``STEPS`` order, on one loaded motion."""
+def one_round(path: Path) -> dict[str, dict[str, float]]:
+    """Seconds of each step on the take at ``path``, in ``STEPS`` order, on one loaded motion:
+    its wall time, and the CPU time of this thread in user and in system (kernel) mode."""
     import motionscope
     from motionscope.features.table import feature_table
     from motionscope.keyframes import extract_keyframes
     from motionscope.viewer import viewer_html, viewer_payload
 
-    seconds: dict[str, float] = {}
+    seconds: dict[str, dict[str, float]] = {}
 
     def timed(step: str, function):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), resource.getrusage(resource.RUSAGE_THREAD)
         result = function()
-        seconds[step] = time.perf_counter() - start
+        wall, after = time.perf_counter() - start, resource.getrusage(resource.RUSAGE_THREAD)
+        seconds[step] = {"wall": wall, "user": after.ru_utime - cpu.ru_utime, "system": after.ru_stime - cpu.ru_stime}
         return result
 
     motion = timed("load", lambda: motionscope.load(path))
@@ -90,7 +96,7 @@ def measure(path: Path, warm_up: Path, runs: int) -> dict:
     for _ in range(runs):
         gc.collect()
         rounds.append(one_round(path))
-    return {step: [r[step] for r in rounds] for step in STEPS}
+    return {step: {kind: [r[step][kind] for r in rounds] for kind in CLOCKS} for step in STEPS}
 
 
 def peak(path: Path, warm_up: Path) -> dict:
@@ -126,18 +132,35 @@ def per_frame_us(seconds: list[float], frames: int) -> tuple[float, float, float
     return (statistics.median(seconds) / frames * 1e6, min(seconds) / frames * 1e6, max(seconds) / frames * 1e6)
 
 
+def _median_us(seconds: list[float], frames: int) -> float:
+    return per_frame_us(seconds, frames)[0]
+
+
+def scaling_rows(times: dict[int, dict], sizes: list[int], clock: str, spread: bool = True) -> list[list[str]]:
+    """A row per step: its ``clock`` ("wall", "user" or "system") in us per frame at each size
+    (median, and with ``spread`` its min-max), then its median's ratio to the smallest size's."""
+    rows = []
+    for step in STEPS:
+        cells = [per_frame_us(times[n][step][clock], n) for n in sizes]
+        rows.append([
+            step,
+            *(f"{median:.2f} ({low:.2f}-{high:.2f})" if spread else f"{median:.2f}" for median, low, high in cells),
+            *(f"{cell[0] / cells[0][0]:.2f}" for cell in cells[1:]),
+        ])
+    return rows
+
+
 def report(times: dict[int, dict], memory: dict, args, loads: tuple, info: dict) -> str:
     sizes = sorted(times)
     base = sizes[0]
     header = ["step", *(f"{n:,} frames, us/frame (min-max)" for n in sizes), *(f"{n:,} / {base:,}" for n in sizes[1:])]
-    rows = []
-    for step in STEPS:
-        cells = [per_frame_us(times[n][step], n) for n in sizes]
-        rows.append([
-            step,
-            *(f"{median:.2f} ({low:.2f}-{high:.2f})" for median, low, high in cells),
-            *(f"{cell[0] / cells[0][0]:.2f}" for cell in cells[1:]),
-        ])
+    rows = scaling_rows(times, sizes, "wall")
+    cpu_header = ["step", *(f"{n:,} frames, user (system) us/frame" for n in sizes), *(f"user {n:,} / {base:,}" for n in sizes[1:])]
+    cpu_rows = [
+        [step, *(f"{user} ({_median_us(times[n][step]['system'], n):.2f})" for n, user in zip(sizes, cells)), *ratios]
+        for (step, *cells_and_ratios) in scaling_rows(times, sizes, "user", spread=False)
+        for cells, ratios in [(cells_and_ratios[: len(sizes)], cells_and_ratios[len(sizes) :])]
+    ]
     frames = memory["frames"]
     growth = (memory["after"] - memory["before"]) / frames
     whole = memory["after"] / frames
@@ -158,6 +181,15 @@ def report(times: dict[int, dict], memory: dict, args, loads: tuple, info: dict)
         "",
         f"- Largest ratio to {base:,} frames: {worst:.2f} "
         f"({'within' if worst <= 1.2 else 'OVER'} the goal of 1.2).",
+        "",
+        "Where the time goes: the CPU time of the thread that runs the steps, in user mode (the computing) and, "
+        "in brackets, in system mode (the kernel: chiefly handing out fresh pages of memory, zeroed, on first touch), "
+        "medians in microseconds per frame over the same rounds; the last columns are the user time's ratio to its "
+        f"value at {base:,} frames. Helper threads (OpenBLAS's, in `simplify`) are not counted; the kernel counts CPU "
+        "time in ticks of a few milliseconds, so a step of under 0.1 s is coarse here.",
+        "",
+        *markdown_table(cpu_header, cpu_rows),
+        "",
         f"- Peak memory, {frames:,} frames, load + feature table + robust keyframes in a fresh process: "
         f"{growth:,.0f} bytes per frame over the process after its imports and a warm-up ({whole:,.0f} for the whole process; "
         f"load alone {at_load:,.0f}); the goal is at most 2,500. The data themselves (channels and positions as "
