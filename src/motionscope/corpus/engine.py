@@ -48,11 +48,14 @@ LOCAL_WORKERS = {
 """How a ``LocalCluster``'s workers start: forked from this process once it has imported the
 analysis, so that each worker starts in a tenth of a second with numpy, scipy and motionscope
 already imported (spawned, each took about 2.5 s to start and import them: more than the
-whole work of a hundred short takes); with glibc's default memory trimming, not Dask's
-eager one, under which the analysis's fresh arrays cost page faults (about 10 % of a take);
-and without what only a dashboard reads (there is none): the statistical profiler, which
-samples the running take's stack every 10 ms, a system monitor every 0.5 s and an event-loop
-check every 20 ms took 8-10 % of a worker's CPU beside the take, 2 % without them."""
+whole work of a hundred short takes); without Dask's ``MALLOC_TRIM_THRESHOLD_``, which its
+nanny writes into this process's own ``os.environ`` before starting a worker (a forked worker
+keeps the allocator this process started with, since glibc reads that variable only at a
+process's start, so the setting would change nothing in the workers and only leave the
+variable behind in the caller's environment); and without what only a dashboard reads
+(there is none): the statistical profiler, which samples the running take's stack every
+10 ms, a system monitor every 0.5 s and an event-loop check every 20 ms took 8-10 % of a
+worker's CPU beside the take, 2 % without them."""
 
 
 @dataclass
