@@ -32,6 +32,9 @@ from motionscope.features.speed import hand_speed
 from motionscope.features.symmetry import frontal_plane
 from motionscope.features.table import feature_table
 from motionscope.filters import butterworth_lowpass, zero_phase
+from motionscope.io.jsontext import json_text
+from motionscope.keyframes import paper
+from motionscope.keyframes.candidates import take_scale
 from motionscope.stick import MIN_BONE_M, body_bones
 from motionscope.transform import turned_about_vertical
 
@@ -57,6 +60,7 @@ def blocks(request, monkeypatch):
         monkeypatch.setattr(stick, "BLOCK_FRAMES", request.param)
         monkeypatch.setattr(channels, "BLOCK_FRAMES", request.param)
         monkeypatch.setattr(symmetry, "BLOCK_FRAMES", request.param)
+        monkeypatch.setattr(paper, "BLOCK_FRAMES", request.param)
 
 
 def reference_angles(motion) -> np.ndarray:
@@ -237,3 +241,29 @@ def test_the_viewers_packed_positions_in_blocks_are_the_whole_takes(take, blocks
     expected = np.where(np.isnan(steps), MISSING_STEP, steps).astype("<i2")
     got = np.frombuffer(base64.b64decode(entry["data"]), dtype="<i2").reshape(take.positions.shape)
     assert np.array_equal(got, expected)
+
+
+def test_the_paper_methods_static_candidates_in_blocks_are_the_whole_takes(take, blocks):
+    velocity = bone_angle_rates(take, None, paper.INTER_FRAME).velocity_deg_s
+    zero = 0.01 * take_scale(np.abs(velocity).max(axis=1), 0.95)
+    whole = ((np.abs(velocity) <= zero) | paper.sign_changes(velocity)).any(axis=1)
+    assert np.array_equal(paper.static_candidates(velocity, zero), whole)
+    assert whole.any()  # the take has candidates (in a short one, sign changes make every frame one)
+
+
+@pytest.mark.parametrize("block", [1, 2, 7])
+def test_sign_changes_across_block_edges_are_found_from_either_side(monkeypatch, block):
+    velocity = np.random.default_rng(block).normal(size=(103, 3))  # a sign change every other frame or so
+    monkeypatch.setattr(paper, "BLOCK_FRAMES", block)
+    whole = ((np.abs(velocity) <= 0.05) | paper.sign_changes(velocity)).any(axis=1)
+    assert np.array_equal(paper.static_candidates(velocity, 0.05), whole)
+    assert 0 < whole.sum() < len(whole)
+
+
+def test_the_paper_keyframes_in_blocks_are_those_of_one_block(take, blocks, monkeypatch):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MotionscopeWarning)  # a marker body's lost frames
+        found = json_text(paper.paper_keyframes(take).as_dict())
+        for module in (angles, stick, channels, symmetry, paper):
+            monkeypatch.setattr(module, "BLOCK_FRAMES", 10**9)  # the whole take at once
+        assert json_text(paper.paper_keyframes(take).as_dict()) == found

@@ -31,6 +31,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from motionscope.channels import BLOCK_FRAMES, by_blocks
 from motionscope.features.angles import Smoothing, bone_angle_rates
 from motionscope.features.speed import hand_speed
 from motionscope.keyframes.candidates import (
@@ -59,6 +60,22 @@ def sign_changes(velocity: np.ndarray) -> np.ndarray:
     marks[1:] |= changed & later
     marks[:-1] |= changed & ~later
     return marks
+
+
+def static_candidates(velocity: np.ndarray, zero_deg_s: float) -> np.ndarray:
+    """``(F,)`` True at a frame where some bone's ``(F, K)`` velocity is at most ``zero_deg_s``
+    or changes sign (``sign_changes``): the merged static candidates. Worked out ``BLOCK_FRAMES``
+    frames at a time, each block with a frame either side for its sign changes, so that no
+    ``(F, K)`` temporary is made (at a million frames each was a fresh 100 MiB, paid for in
+    page faults): the same frames as over the whole take at once."""
+    n_frames = len(velocity)
+    candidate = np.empty(n_frames, dtype=bool)
+    for start in range(0, n_frames, BLOCK_FRAMES):
+        stop, before = min(start + BLOCK_FRAMES, n_frames), min(start, 1)
+        around = velocity[start - before : stop + 1]
+        marks = (np.abs(around) <= zero_deg_s) | sign_changes(around)
+        candidate[start:stop] = marks[before : before + stop - start].any(axis=1)
+    return candidate
 
 
 def paper_keyframes(
@@ -105,17 +122,19 @@ def paper_keyframes(
         ValueError: a bone has zero length in some frame.
     """
     rates = bone_angle_rates(motion, bones, smoothing)
-    speed = np.abs(rates.velocity_deg_s)
-    zero_deg_s = zero_velocity * take_scale(speed.max(axis=1), scale_quantile)
-    candidates = (speed <= zero_deg_s) | sign_changes(rates.velocity_deg_s)
-    still = candidates.any(axis=1)
+    fastest = np.empty(motion.n_frames)
+    by_blocks(rates.velocity_deg_s, lambda block: (np.abs(block).max(axis=1),), fastest)
+    zero_deg_s = zero_velocity * take_scale(fastest, scale_quantile)
+    candidate = static_candidates(rates.velocity_deg_s, zero_deg_s)
+    still = candidate.copy()
     hand = hand_speed(motion, "right")
     moving_m_s = hand_moving * take_scale(hand, scale_quantile)
     if refine:
         still &= hand <= moving_m_s
     runs = pauses(still, frames_in(merge_s, motion.fps))
     static = pause_states(runs, still.astype(np.float64), motion.fps, pair_s)
-    acceleration = np.linalg.norm(rates.acceleration_deg_s2, axis=1)
+    acceleration = np.empty(motion.n_frames)
+    by_blocks(rates.acceleration_deg_s2, lambda block: (np.linalg.norm(block, axis=1),), acceleration)
     action = movement_peaks(static, lambda a, b: acceleration[a + 1 : b])
     parameters = {
         "bones": bone_parameters(bones),
@@ -129,7 +148,7 @@ def paper_keyframes(
         "zero_velocity_deg_s": zero_deg_s,
         "hand_moving_m_s": moving_m_s,
     }
-    return keyframes("paper", motion, static, action, parameters, _no_pause(candidates.any(axis=1), parameters))
+    return keyframes("paper", motion, static, action, parameters, _no_pause(candidate, parameters))
 
 
 def _no_pause(candidate: np.ndarray, parameters: dict) -> str:
