@@ -2,9 +2,12 @@
 the peak memory of a million-frame analysis.
 
 A 31-joint CMU-style BVH of each size is generated (``bench_load.write_cmu_bvh``: the same
-skeleton, channels, seed and 4-decimal values as the load benchmark), then for each size a fresh
-process does one warm-up round on a 1,000-frame file and ``--runs`` timed rounds on the file,
-each round through the public API, in this order on the motion it loaded:
+skeleton, channels, seed and 4-decimal values as the load benchmark). Each timed round is a
+fresh process, as a user's command is, that does one warm-up round on a 1,000-frame file and
+then one on the take; the sizes take their turns round after round (10k, 100k, 300k, 1M, 10k,
+...), so that a drift of the machine's own speed during the run, which on this virtual machine
+exceeds a run's spread, falls on every size alike instead of on whichever ran at the time. A
+round runs, through the public API, in this order on the motion it loaded:
 
 * ``motionscope.load(path)``;
 * ``feature_table(motion)`` (``motionscope.features.table``);
@@ -89,14 +92,11 @@ def one_round(path: Path) -> dict[str, dict[str, float]]:
     return seconds
 
 
-def measure(path: Path, warm_up: Path, runs: int) -> dict:
-    """In a fresh process: a warm-up round on a short take, then ``runs`` rounds on ``path``."""
+def measure(path: Path, warm_up: Path) -> dict[str, dict[str, float]]:
+    """In a fresh process: a warm-up round on a short take, then one round on ``path``."""
     one_round(warm_up)
-    rounds = []
-    for _ in range(runs):
-        gc.collect()
-        rounds.append(one_round(path))
-    return {step: {kind: [r[step][kind] for r in rounds] for kind in CLOCKS} for step in STEPS}
+    gc.collect()
+    return one_round(path)
 
 
 def peak(path: Path, warm_up: Path) -> dict:
@@ -171,8 +171,9 @@ def report(times: dict[int, dict], memory: dict, args, loads: tuple, info: dict)
         "",
         f"`python benchmarks/bench_scale.py {' '.join(sys.argv[1:])}`, {info['date']}, commit {commit()}. "
         f"Generated 31-joint CMU-style BVHs (as in `bench_load.py`) of {', '.join(f'{n:,}' for n in sizes)} frames; "
-        f"for each size a fresh process, one warm-up round on {WARM_UP_FRAMES:,} frames, then {args.runs} rounds, "
-        "each loading the take and running every step on that motion in the order of the table "
+        f"{args.runs} rounds of each size, each round a fresh process (one warm-up round on {WARM_UP_FRAMES:,} frames, "
+        "then one on the take), the sizes in turn round after round so that a drift of the machine's speed falls on "
+        "all of them alike; a round loads the take and runs every step on that motion in the order of the table "
         "(`motion.orientations` last, so no step before finds them computed). Microseconds per frame: "
         "the median over the rounds, the spread (min-max) in brackets; the last columns are the "
         f"median's ratio to its value at {base:,} frames (1.00: linear; the goal is at most 1.2).",
@@ -208,12 +209,12 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=5, help="timed rounds per size (at least 5 for RESULTS.md)")
     parser.add_argument("--bvh-dir", help="keep the generated takes here and reuse them (default: a temporary folder)")
     parser.add_argument("--write-results", action="store_true", help="write the section of benchmarks/RESULTS.md")
-    parser.add_argument("--measure", nargs=3, metavar=("BVH", "WARM_UP", "RUNS"), help=argparse.SUPPRESS)
+    parser.add_argument("--measure", nargs=2, metavar=("BVH", "WARM_UP"), help=argparse.SUPPRESS)
     parser.add_argument("--peak", nargs=2, metavar=("BVH", "WARM_UP"), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.measure:
-        path, warm_up, runs = args.measure
-        print(json.dumps(measure(Path(path), Path(warm_up), int(runs))))
+        path, warm_up = args.measure
+        print(json.dumps(measure(Path(path), Path(warm_up))))
         return
     if args.peak:
         print(json.dumps(peak(Path(args.peak[0]), Path(args.peak[1]))))
@@ -225,12 +226,16 @@ def main() -> None:
         folder = Path(args.bvh_dir or temporary)
         folder.mkdir(parents=True, exist_ok=True)
         warm_up = bvh_file(folder, WARM_UP_FRAMES)
-        times = {}
-        for size in sizes:
-            path = bvh_file(folder, size)
-            print(f"timing {size:,} frames ...", file=sys.stderr, flush=True)
-            times[size] = in_subprocess("--measure", str(path), str(warm_up), str(args.runs))
-            print(json.dumps({"frames": size, "seconds": times[size]}), file=sys.stderr, flush=True)  # kept if a later size fails
+        paths = {size: bvh_file(folder, size) for size in sizes}
+        times: dict[int, dict] = {size: {step: {clock: [] for clock in CLOCKS} for step in STEPS} for size in sizes}
+        for run in range(args.runs):  # the sizes in turn, round after round: a drift of the machine falls on all alike
+            for size in sizes:
+                print(f"round {run + 1} of {args.runs}, {size:,} frames ...", file=sys.stderr, flush=True)
+                seconds = in_subprocess("--measure", str(paths[size]), str(warm_up))
+                print(json.dumps({"frames": size, "seconds": seconds}), file=sys.stderr, flush=True)  # kept if a later one fails
+                for step in STEPS:
+                    for clock in CLOCKS:
+                        times[size][step][clock].append(seconds[step][clock])
         print(f"peak memory at {sizes[-1]:,} frames ...", file=sys.stderr, flush=True)
         memory = in_subprocess("--peak", str(bvh_file(folder, sizes[-1])), str(warm_up))
     text = report(times, memory, args, (start_load, os.getloadavg()), machine())
