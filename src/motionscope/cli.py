@@ -85,6 +85,7 @@ app = typer.Typer(
 def commands() -> None:
     """Motion-capture recordings turned into features, keyframes and pictures."""
 
+
 MotionPath = Annotated[
     Path,
     typer.Argument(metavar="FILE", help="A motion file: .bvh, .amc (with its .asf), or markers: .c3d, .trc, .tsv, .txt/.csv; any as .gz."),
