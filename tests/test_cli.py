@@ -43,24 +43,28 @@ def test_info_readable_summary(data_dir):
     assert "120.000 fps" in result.stdout and "left_wrist" in result.stdout and "LeftHand" in result.stdout
 
 
-INFO_THREADS = (
+READ_ONLY_THREADS = (
     "import os, sys\n"
     "from motionscope.cli import main\n"
-    "sys.argv = ['motionscope', 'info', sys.argv[1]]\n"
+    "sys.argv = ['motionscope', *sys.argv[1:]]\n"
     "try:\n    main()\nexcept SystemExit:\n    pass\n"
     "print(os.environ.get('OPENBLAS_NUM_THREADS'), len(os.listdir('/proc/self/task')), file=sys.stderr)\n"
 )
 
 
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="counts threads in /proc (Linux)")
-def test_info_runs_numpy_without_blas_helper_threads_unless_the_user_chose(data_dir):
+@pytest.mark.parametrize("command", [["info"], ["export", "-o", "OUT.csv"]], ids=["info", "export"])
+def test_info_and_export_run_numpy_without_blas_helper_threads_unless_the_user_chose(data_dir, tmp_path, command):
     take = str(data_dir / "bvh/bandai-1/dataset-1_bow_active_001.bvh")
+    args = [command[0], take, *(str(tmp_path / arg) if arg.startswith("OUT") else arg for arg in command[1:])]
     env = {name: value for name, value in os.environ.items() if name != "OPENBLAS_NUM_THREADS"}
-    ours = subprocess.run([sys.executable, "-c", INFO_THREADS, take], env=env, capture_output=True, text=True, check=True)
+    ours = subprocess.run([sys.executable, "-c", READ_ONLY_THREADS, *args], env=env, capture_output=True, text=True, check=True)
     assert ours.stderr.split()[-2:] == ["1", "1"], "one thread: numpy's OpenBLAS started no helper"
-    theirs = subprocess.run([sys.executable, "-c", INFO_THREADS, take], env=env | {"OPENBLAS_NUM_THREADS": "2"},
+    theirs = subprocess.run([sys.executable, "-c", READ_ONLY_THREADS, *args], env=env | {"OPENBLAS_NUM_THREADS": "2"},
                             capture_output=True, text=True, check=True)
     assert theirs.stderr.split()[-2] == "2", "the user's own setting is kept"
+    if command[0] == "export":
+        assert (tmp_path / "OUT.csv").stat().st_size > 0
 
 
 COMMANDS = ("info", "export", "features", "symmetry", "keyframes", "view", "plot", "compare", "demo", "batch", "match")

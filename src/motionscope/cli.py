@@ -147,7 +147,8 @@ def without_blas_threads(command):
     no helper thread, if numpy is still to be imported; the user's own ``OPENBLAS_NUM_THREADS``
     wins. At import OpenBLAS starts a thread per core that spins for about 0.1 s of CPU waiting
     for work; with the other core busy, ``info`` took 0.06 s longer beside it (docs/corpus.md,
-    "Start-up"). Not for the analyses: the thread count changes the last bits of OpenBLAS's
+    "Start-up"), and ``export`` of a small take spent 0.29 s of CPU with it against 0.18 s
+    without. Not for the analyses: the thread count changes the last bits of OpenBLAS's
     matrix-vector products, and so of ``simplify``'s keyframe search."""
 
     @functools.wraps(command)
@@ -306,6 +307,7 @@ def print_markers(markers: dict) -> None:
 
 @app.command()
 @user_errors
+@without_blas_threads
 @reads_motion
 def export(
     path: MotionPath,
