@@ -299,3 +299,30 @@ def test_refined_result(raise_take):
     for n_frames, count, expected in ((1, 1, [0]), (2, 2, [0, 1]), (3, 2, [0, 2]), (3, 3, [0, 1, 2])):
         short = window(raise_take, 0, n_frames)
         assert simplify_keyframes(short, count=count, refine=True).frames.tolist() == expected
+
+
+SPATIAL_IMPORTS = (
+    "import sys, motionscope\n"
+    "from motionscope.features.table import feature_table\n"
+    "from motionscope.keyframes import extract_keyframes\n"
+    "from motionscope.keyframes.simplify import simplify_keyframes\n"
+    "motion = motionscope.load(sys.argv[1])\n"
+    "feature_table(motion)\n"
+    "for method in ('paper', 'robust', 'simplify'):\n"
+    "    extract_keyframes(motion, method)\n"
+    "before = sorted(m for m in sys.modules if m.startswith('scipy.spatial'))\n"
+    "simplify_keyframes(motion.segment(0, 40), count=4, refine=True)\n"
+    "print(before, 'scipy.spatial.transform' in sys.modules)\n"
+)
+
+
+def test_a_bvh_takes_analysis_imports_scipy_spatial_only_to_refine(data_dir):
+    """scipy's ``Rotation`` (about 90 ms to import, with scipy.spatial and scipy.special) is for
+    the reconstruction error that ``refine=True`` searches by and for an ASF's axes: the features
+    and the three methods on a BVH take go without it."""
+    import subprocess
+    import sys
+
+    take = str(data_dir / "bvh/bandai-2/dataset-2_raise-up-left-hand_normal_001.bvh")
+    result = subprocess.run([sys.executable, "-c", SPATIAL_IMPORTS, take], capture_output=True, text=True, check=True)
+    assert result.stdout.strip() == "[] True"

@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from motionscope.channels import local_rotations, local_translations
 from motionscope.kinematics import forward_kinematics
@@ -41,6 +40,8 @@ class KeyPoses:
 
     def turns(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
         """``(S, R, 3)`` rotation vectors of ``R_a^-1 R_b`` from keys ``starts`` to ``ends``."""
+        from scipy.spatial.transform import Rotation  # only refining: the other keyframes need no scipy.spatial
+
         at, to = (Rotation.from_matrix(self.matrices[keys].reshape(-1, 3, 3)) for keys in (starts, ends))
         return (at.inv() * to).as_rotvec().reshape(len(starts), len(self.rotated), 3)
 
@@ -52,6 +53,8 @@ def rebuilt_from(
     keys ``(S,)`` ``starts`` and ``ends``, segment by segment, ``(n,)`` offsets in each, as
     ``evaluate.reconstruct`` does: local translations lerp, local rotations of the rotated
     joints slerp (as scipy's ``Slerp``: ``R_a exp(t log(R_a^-1 R_b))``), forward kinematics."""
+    from scipy.spatial.transform import Rotation
+
     skeleton = motion.skeleton
     fraction = (offsets / (ends - starts)[:, None]).ravel()  # (S * n,)
     at, to = (np.repeat(poses.translations[keys], len(offsets), axis=0) for keys in (starts, ends))
