@@ -156,11 +156,11 @@ def report(times: dict[int, dict], memory: dict, args, loads: tuple, info: dict)
     header = ["step", *(f"{n:,} frames, us/frame (min-max)" for n in sizes), *(f"{n:,} / {base:,}" for n in sizes[1:])]
     rows = scaling_rows(times, sizes, "wall")
     cpu_header = ["step", *(f"{n:,} frames, user (system) us/frame" for n in sizes), *(f"user {n:,} / {base:,}" for n in sizes[1:])]
-    cpu_rows = [
-        [step, *(f"{user} ({_median_us(times[n][step]['system'], n):.2f})" for n, user in zip(sizes, cells)), *ratios]
-        for (step, *cells_and_ratios) in scaling_rows(times, sizes, "user", spread=False)
-        for cells, ratios in [(cells_and_ratios[: len(sizes)], cells_and_ratios[len(sizes) :])]
-    ]
+    cpu_rows = []
+    for step, *cells in scaling_rows(times, sizes, "user", spread=False):
+        users, ratios = cells[: len(sizes)], cells[len(sizes) :]
+        systems = [f"{_median_us(times[n][step]['system'], n):.2f}" for n in sizes]
+        cpu_rows.append([step, *(f"{user} ({system})" for user, system in zip(users, systems)), *ratios])
     frames = memory["frames"]
     growth = (memory["after"] - memory["before"]) / frames
     whole = memory["after"] / frames
