@@ -316,13 +316,14 @@ SPATIAL_IMPORTS = (
 )
 
 
-def test_a_bvh_takes_analysis_imports_scipy_spatial_only_to_refine(data_dir):
+@pytest.mark.parametrize("take", ["bvh/bandai-2/dataset-2_raise-up-left-hand_normal_001.bvh",
+                                  "asf_amc/hdm05/HDM_bd_depositFloorR_001_120.amc"], ids=["bvh", "asf_amc"])
+def test_a_takes_analysis_imports_scipy_spatial_only_to_refine(data_dir, take):
     """scipy's ``Rotation`` (about 90 ms to import, with scipy.spatial and scipy.special) is for
-    the reconstruction error that ``refine=True`` searches by and for an ASF's axes: the features
-    and the three methods on a BVH take go without it."""
+    the reconstruction error that ``refine=True`` searches by: reading a BVH or an ASF/AMC take
+    (whose bones' axes numpy turns), the features and the three methods go without it."""
     import subprocess
     import sys
 
-    take = str(data_dir / "bvh/bandai-2/dataset-2_raise-up-left-hand_normal_001.bvh")
-    result = subprocess.run([sys.executable, "-c", SPATIAL_IMPORTS, take], capture_output=True, text=True, check=True)
+    result = subprocess.run([sys.executable, "-c", SPATIAL_IMPORTS, str(data_dir / take)], capture_output=True, text=True, check=True)
     assert result.stdout.strip() == "[] True"

@@ -86,14 +86,27 @@ class _Bone:
     dofs: tuple[str, ...] = ()
 
     def frame(self, degrees: bool) -> np.ndarray:
-        """``C``, ``(3, 3)``: the axis angles as fixed-axis rotations in ``axis_order``."""
+        """``C``, ``(3, 3)``: the axis angles as fixed-axis rotations in ``axis_order``, each
+        turn applied after (left of) the ones before it (``XYZ``: ``Rz @ Ry @ Rx``)."""
+        frame = np.eye(3)
         if self.axis_angles is None:
-            return np.eye(3)
-        from scipy.spatial.transform import Rotation  # only an ASF's axes: a BVH is read without scipy
+            return frame
+        by_axis = dict(zip("XYZ", np.radians(self.axis_angles) if degrees else self.axis_angles))
+        for axis in self.axis_order:
+            frame = _turn_about(axis, float(by_axis[axis])) @ frame
+        return frame
 
-        by_axis = dict(zip("XYZ", self.axis_angles))
-        angles = [by_axis[a] for a in self.axis_order]
-        return Rotation.from_euler(self.axis_order.lower(), angles, degrees=degrees).as_matrix()
+
+def _turn_about(axis: str, angle: float) -> np.ndarray:
+    """``(3, 3)``: a turn of ``angle`` radians about the ``X``, ``Y`` or ``Z`` axis (a bone's
+    axis is three of them, so numpy does it: scipy's ``Rotation`` would add 0.09 s of import
+    to reading an ASF)."""
+    a = "XYZ".index(axis)
+    b, c = (a + 1) % 3, (a + 2) % 3
+    cos, sin = math.cos(angle), math.sin(angle)
+    turn = np.eye(3)
+    turn[b, b], turn[c, b], turn[b, c], turn[c, c] = cos, sin, -sin, cos
+    return turn
 
 
 def _lines(path: Path, what: str) -> list[str]:
