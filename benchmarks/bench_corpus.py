@@ -93,6 +93,9 @@ LOOP = (
 )
 """The plain loop, as a script would run it: what each worker does per take."""
 BATCH = "from motionscope.cli import main; main()"
+ENDS_AS_THE_CLI = "import os; os._exit(0)\n"
+"""The end of a process as ``motionscope`` ends it once its exit handlers have run: without
+the interpreter's teardown (``cli.Ending``)."""
 DASK_ALONE = (
     "import logging, sys\n"
     "import dask, distributed\n"
@@ -100,13 +103,15 @@ DASK_ALONE = (
     "with dask.config.set(LOCAL_WORKERS), distributed.LocalCluster(n_workers=int(sys.argv[1]), threads_per_worker=1,\n"
     "        processes=True, dashboard_address=None, silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as client:\n"
     "    client.submit(sum, [1, 2]).result()\n"
-)
+) + ENDS_AS_THE_CLI
 """What Dask alone costs, with none of motionscope's analysis: its import, a ``LocalCluster`` of
 N workers started as a batch starts it (``engine.LOCAL_WORKERS``), one task, the cluster closed,
-the process ended. Less ``NUMPY_ALONE`` (which the plain loop pays too), a floor under what a
-batch pays beyond the plain loop."""
-NUMPY_ALONE = "import numpy"
-"""Python started, numpy imported, the process ended: the part of ``DASK_ALONE`` a plain loop pays too."""
+the process ended as a batch ends. Less ``NUMPY_ALONE`` (which the plain loop pays too), a floor
+under what a batch pays beyond the plain loop, to within the interpreter's teardown of the
+analysis's modules, which the loop pays and a batch leaves out (0.03-0.04 s)."""
+NUMPY_ALONE = "import numpy\n" + ENDS_AS_THE_CLI
+"""Python started, numpy imported, the process ended as ``DASK_ALONE`` ends: the part of it a
+plain loop pays too."""
 
 
 def process_seconds(code: str, arguments: list[str]) -> float:

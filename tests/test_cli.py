@@ -43,6 +43,34 @@ def test_info_readable_summary(data_dir):
     assert "120.000 fps" in result.stdout and "left_wrist" in result.stdout and "LeftHand" in result.stdout
 
 
+ENDS_AT_ONCE = (
+    "import atexit, sys\n"
+    "class Teardown:\n"
+    "    def __del__(self):\n"
+    "        print('torn down', file=sys.stderr)\n"
+    "kept = Teardown()\n"
+    "from motionscope.cli import main\n"
+    "sys.argv = ['motionscope', *sys.argv[1:]]\n"
+    "try:\n    main()\n"
+    "finally:\n    atexit.register(print, 'exit handler ran', file=sys.stderr)\n"
+)
+
+
+@pytest.mark.parametrize(("args", "status"), [(["info", "TAKE", "--json"], 0), (["info", "MISSING.bvh"], 2), (["infoo"], 2)],
+                         ids=["done", "bad-file", "bad-command"])
+def test_the_process_ends_with_the_commands_status_after_its_exit_handlers_without_teardown(data_dir, tmp_path, args, status):
+    """The exit handlers run, stdout (a pipe, so buffered) is flushed whole and the status is the
+    command's; the teardown, which would delete ``kept`` and print ``torn down``, is left out."""
+    take = data_dir / "bvh/bandai-1/dataset-1_bow_active_001.bvh"
+    named = {"TAKE": str(take), "MISSING.bvh": str(tmp_path / "missing.bvh")}
+    result = subprocess.run([sys.executable, "-c", ENDS_AT_ONCE, *(named.get(arg, arg) for arg in args)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == status, result.stderr
+    assert result.stderr.splitlines()[-1] == "exit handler ran" and "torn down" not in result.stderr
+    if status == 0:
+        assert json.loads(result.stdout)["frames"] == motionscope.load(take).n_frames
+
+
 READ_ONLY_THREADS = (
     "import os, sys\n"
     "from motionscope.cli import main\n"

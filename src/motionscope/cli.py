@@ -10,8 +10,10 @@ with ``MOTIONSCOPE_DEBUG=1``.
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import copy
+import dataclasses
 import functools
 import importlib
 import inspect
@@ -877,5 +879,45 @@ def named_app(args: list[str]) -> typer.Typer:
     return app
 
 
+@dataclasses.dataclass
+class Ending:
+    """How the process ends once its command has: as soon as the exit handlers have run.
+
+    Registered as the first exit handler, ``now`` runs last: after every later-registered
+    handler (Dask's, multiprocessing's, logging's) and after Python has joined its threads.
+    It then flushes stdout and stderr and ends the process with the command's status, leaving
+    out the interpreter's teardown, the freeing of every module and object one by one: 0.02 s
+    of ``info``, 0.13 s of a batch with Dask loaded (docs/corpus.md), for nothing a command
+    leaves behind, since every file it writes is closed (and moved into place) before it
+    returns. A command that did not end by ``SystemExit`` (a crash) ends as Python ends.
+
+    Attributes:
+        status: the command's exit status; None until it ends by ``SystemExit``.
+    """
+
+    status: int | None = None
+
+    def ended(self, code: object) -> None:
+        """The command ended with ``SystemExit(code)``: None is 0, a message (printed) is 1."""
+        self.status = code if isinstance(code, int) else 0 if code is None else 1
+
+    def now(self) -> None:
+        if self.status is None:
+            return
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        except (OSError, ValueError):  # a closed pipe or stream: Python's own end reports it
+            return
+        os._exit(self.status)
+
+
 def main() -> None:
-    named_app(sys.argv[1:2])()
+    """The ``motionscope`` command: the command ``sys.argv`` names, then the process's end (``Ending``)."""
+    ending = Ending()
+    atexit.register(ending.now)
+    try:
+        named_app(sys.argv[1:2])()
+    except SystemExit as end:
+        ending.ended(end.code)
+        raise
