@@ -16,6 +16,7 @@ from motionscope.corpus.progress import progress_bar
 from motionscope.corpus.tables import (
     check_output,
     errors_schema,
+    load_writer,
     read_previous,
     segments_schema,
     table_of,
@@ -107,6 +108,7 @@ def batch(
         with dask_client(workers, scheduler, ANALYSIS) as client, progress_bar(len(todo), progress) as advance:
 
             def collect(outcome: Outcome) -> None:
+                load_writer()
                 if outcome.row is None:
                     errors.append({"path": outcome.path, "kind": outcome.kind, "error": outcome.error})
                 else:

@@ -84,6 +84,13 @@ def check_output(output: Path) -> None:
         raise OptionError(f"-o {output}: the folder {folder} is not writable")
 
 
+def load_writer() -> None:
+    """Import pyarrow and its Parquet writer (about 0.045 s), if not yet: ``batch`` calls it
+    as each take's outcome comes in, so that the import is done while the workers run and not
+    after the last take."""
+    import pyarrow.parquet  # noqa: F401
+
+
 def write_tables(output: Path, takes: pa.Table, segments: pa.Table, errors: pa.Table) -> list[Path]:
     """Write the three tables, each atomically: the segments and errors first, the takes last
     (a rerun reuses what the takes file holds). Returns the paths written."""
