@@ -93,23 +93,23 @@ LOOP = (
 )
 """The plain loop, as a script would run it: what each worker does per take."""
 BATCH = "from motionscope.cli import main; main()"
-ENDS_AS_THE_CLI = "import os; os._exit(0)\n"
-"""The end of a process as ``motionscope`` ends it once its exit handlers have run: without
-the interpreter's teardown (``cli.Ending``)."""
-DASK_ALONE = (
-    "import logging, sys\n"
+ENDS_AS_THE_CLI = "import atexit, os; atexit.register(os._exit, 0)\n"
+"""The start of a process that ends as ``motionscope`` ends: once the exit handlers registered
+after it have run, without the interpreter's teardown (``cli.Ending``)."""
+DASK_ALONE = ENDS_AS_THE_CLI + (
+    "import sys\n"
     "import dask, distributed\n"
-    "from motionscope.corpus.engine import LOCAL_WORKERS\n"
-    "with dask.config.set(LOCAL_WORKERS), distributed.LocalCluster(n_workers=int(sys.argv[1]), threads_per_worker=1,\n"
-    "        processes=True, dashboard_address=None, silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as client:\n"
+    "from motionscope.corpus.engine import LOCAL_CLUSTER, LOCAL_WORKERS\n"
+    "with dask.config.set(LOCAL_WORKERS), distributed.LocalCluster(n_workers=int(sys.argv[1]), **LOCAL_CLUSTER) as cluster, \\\n"
+    "        distributed.Client(cluster) as client:\n"
     "    client.submit(sum, [1, 2]).result()\n"
-) + ENDS_AS_THE_CLI
+)
 """What Dask alone costs, with none of motionscope's analysis: its import, a ``LocalCluster`` of
-N workers started as a batch starts it (``engine.LOCAL_WORKERS``), one task, the cluster closed,
-the process ended as a batch ends. Less ``NUMPY_ALONE`` (which the plain loop pays too), a floor
-under what a batch pays beyond the plain loop, to within the interpreter's teardown of the
-analysis's modules, which the loop pays and a batch leaves out (0.03-0.04 s)."""
-NUMPY_ALONE = "import numpy\n" + ENDS_AS_THE_CLI
+N workers started as a batch starts it (``engine.LOCAL_WORKERS``, ``engine.LOCAL_CLUSTER``), one
+task, the cluster closed, the process ended as a batch ends. Less ``NUMPY_ALONE`` (which the plain
+loop pays too), a floor under what a batch pays beyond the plain loop, to within the interpreter's
+teardown of the analysis's modules, which the loop pays and a batch leaves out (0.03-0.04 s)."""
+NUMPY_ALONE = ENDS_AS_THE_CLI + "import numpy\n"
 """Python started, numpy imported, the process ended as ``DASK_ALONE`` ends: the part of it a
 plain loop pays too."""
 
@@ -266,11 +266,11 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
 
 def worker_peak_mib(takes: list[Path], folder: Path) -> float:
     """A new one-worker cluster's worker's peak RSS (MiB) after a batch of ``takes`` on it."""
-    import logging
-
     import distributed
 
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=None, silence_logs=logging.ERROR) as cluster:
+    from motionscope.corpus.engine import LOCAL_CLUSTER
+
+    with distributed.LocalCluster(n_workers=1, **LOCAL_CLUSTER) as cluster:
         motionscope.batch(takes, folder / f"memory-{len(takes)}.parquet", scheduler=cluster.scheduler_address)
         with distributed.Client(cluster) as client:
             (peak_kib,) = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss).values()

@@ -58,6 +58,14 @@ variable behind in the caller's environment); and without what only a dashboard 
 worker's CPU beside the take, 2 % without them."""
 
 
+LOCAL_CLUSTER = {"threads_per_worker": 1, "processes": True, "dashboard_address": None, "silence_logs": logging.CRITICAL}
+"""How a batch's ``LocalCluster`` is made, beside its ``n_workers``: one thread per worker
+process, no dashboard, and Dask's own log quiet up to its critical messages: a take that fails
+or a worker that dies is reported in the errors table, and what Dask logs of it (as when a
+worker's heartbeat meets the scheduler closing at a batch's end, a traceback on stderr) tells a
+user nothing more."""
+
+
 @dataclass
 class Running:
     """A chunk of takes handed out: their paths, when (``time.monotonic()``), and how many
@@ -102,9 +110,7 @@ def dask_client(workers: int | None, scheduler: str | None, analysis: Iterable[s
             for module in analysis:
                 importlib.import_module(module)
             with dask.config.set(LOCAL_WORKERS):
-                cluster = distributed.LocalCluster(
-                    n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
-                )
+                cluster = distributed.LocalCluster(n_workers=workers, **LOCAL_CLUSTER)
                 with cluster, distributed.Client(cluster) as client:
                     yield client
             return
