@@ -80,7 +80,13 @@ READ_ONLY_THREADS = (
 )
 
 
+def numpy_blas() -> str:
+    """The BLAS numpy was built with, as numpy names it (``scipy-openblas`` for the wheels)."""
+    return str(np.show_config(mode="dicts")["Build Dependencies"]["blas"]["name"])
+
+
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="counts threads in /proc (Linux)")
+@pytest.mark.skipif("openblas" not in numpy_blas(), reason="OPENBLAS_NUM_THREADS is OpenBLAS's: numpy here uses another BLAS")
 @pytest.mark.parametrize("command", [["info"], ["export", "-o", "OUT.csv"]], ids=["info", "export"])
 def test_info_and_export_run_numpy_without_blas_helper_threads_unless_the_user_chose(data_dir, tmp_path, command):
     take = str(data_dir / "bvh/bandai-1/dataset-1_bow_active_001.bvh")
