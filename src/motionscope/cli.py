@@ -902,6 +902,7 @@ class Ending:
         self.status = code if isinstance(code, int) else 0 if code is None else 1
 
     def now(self) -> None:
+        """End the process with ``status``, unless the command did not end by ``SystemExit``."""
         if self.status is None:
             return
         try:
