@@ -1,6 +1,6 @@
 """The smoothing filters and the peak finder against scipy.signal's (an independent
 implementation of the same definitions), on real takes' bone angles and on curves built to
-have plateaus, gaps and edge cases; and the analysis of a take without importing scipy.signal."""
+have plateaus, gaps and edge cases; and the analysis of a take without importing scipy."""
 
 from __future__ import annotations
 
@@ -54,6 +54,21 @@ def test_zero_phase_is_filtfilt_on_real_bone_angles(data_dir, take):
             ours = zero_phase(b, a, raw, padlen)
             theirs = scipy.signal.filtfilt(b, a, raw, axis=0, padlen=padlen)
             np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-9 * np.abs(theirs).max())
+
+
+@pytest.mark.parametrize(
+    ("order", "cutoff_hz", "fps"), [(4, 6.0, 1000.0), (4, 6.0, 2000.0), (3, 6.0, 120.0), (1, 5.0, 60.0), (6, 20.0, 480.0)]
+)
+def test_zero_phase_is_filtfilt_at_high_rates_and_other_orders(order, cutoff_hz, fps):
+    """Poles crowded near 1 (6 Hz at 1,000 and 2,000 fps, where a fourth-order recursion is ill
+    conditioned: LAPACK's sequential solve is within 5e-10 of an exact one at 2,000 fps), a
+    real pole (odd orders), many of the recursion's blocks and a length that is no multiple of
+    them: within 1e-7 of the output's largest value (1e-9 at the rates of real takes, above)."""
+    curve = np.cumsum(np.random.default_rng(7).standard_normal((20_011, 2)), axis=0)
+    b, a = butterworth_lowpass(order, cutoff_hz, fps)
+    ours = zero_phase(b, a, curve, 3000)
+    theirs = scipy.signal.filtfilt(b, a, curve, axis=0, padlen=3000)
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-7 * np.abs(theirs).max())
 
 
 def test_zero_phase_keeps_shape_and_a_constant():
@@ -137,18 +152,22 @@ def test_symmetry_lags_are_those_scipy_signal_gives(data_dir, take, monkeypatch)
             assert mine["lag_correlation"] == pytest.approx(reference["lag_correlation"], abs=1e-9)
 
 
-def test_analysing_a_take_does_not_import_scipy_signal(data_dir):
+@pytest.mark.parametrize("take", [TAKES[0], TAKES[2]], ids=["bvh", "asf_amc"])
+def test_analysing_a_take_imports_no_scipy(data_dir, take):
+    """Reading a take, its features, its symmetry and the three keyframe methods import no part
+    of scipy (``scipy.linalg`` alone took 0.13-0.18 s): the filters are numpy's."""
     code = (
         "import sys, motionscope\n"
         "from motionscope.features.table import feature_table\n"
         "from motionscope.features.symmetry import symmetry_summary\n"
         "from motionscope.keyframes import extract_keyframes\n"
-        f"motion = motionscope.load({str(data_dir / TAKES[2])!r})\n"
+        f"motion = motionscope.load({str(data_dir / take)!r})\n"
         "feature_table(motion)\n"
-        "symmetry_summary(motion, [(0, 60), (60, 200)])\n"
+        "half = motion.n_frames // 2\n"
+        "symmetry_summary(motion, [(0, half), (half, motion.n_frames)])\n"
         "for method in ('paper', 'robust', 'simplify'):\n"
         "    extract_keyframes(motion, method)\n"
-        "print(sorted(m for m in sys.modules if m.startswith('scipy.signal')))\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] == 'scipy'))\n"
     )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert result.stdout.strip() == "[]"

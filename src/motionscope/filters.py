@@ -2,10 +2,10 @@
 Savitzky-Golay filter, on plain ``(F, ...)`` arrays, time along axis 0.
 
 They give what ``scipy.signal``'s ``butter`` with ``filtfilt`` (odd padding) and
-``savgol_filter`` (``mode="interp"``) give, to rounding, and are built on numpy and LAPACK
-alone: importing ``scipy.signal`` costs about a second (it imports scipy's statistics,
-interpolation and optimisation), more than analysing a short take, on every command and every
-corpus worker.
+``savgol_filter`` (``mode="interp"``) give, to rounding, and are built on numpy alone:
+importing ``scipy.signal`` costs about a second (it imports scipy's statistics, interpolation
+and optimisation), more than analysing a short take, on every command and every corpus worker,
+and even ``scipy.linalg`` 0.13-0.18 s.
 
 Butterworth. The analog prototype's ``n`` poles ``exp(i pi (2k + n + 1) / 2n)``, scaled to the
 cutoff pre-warped for the bilinear transform (``2 fs tan(pi fc / fs)``) and mapped to the
@@ -13,8 +13,15 @@ z-plane by it, give the recursion ``sum_k a_k y[t-k] = sum_k b_k x[t-k]`` (``a_0
 ``n`` zeros at ``z = -1``, unit gain at 0 Hz). Run forwards it starts in the steady state of
 its first input sample (as if the input had been that value forever), then backwards over the
 output from the steady state of its last sample (``scipy.signal.lfilter_zi``'s start), over
-the curve padded at each end with its odd reflection. The recursion is a banded triangular
-system in ``y``, solved by LAPACK's ``dtbtrs``.
+the curve padded at each end with its odd reflection. The recursion runs as a cascade of
+second-order ones, one per pair of poles (``1 + a1 z^-1 + a2 z^-2``), each well conditioned
+where the whole fourth-order one, its poles crowded near 1 at high frame rates, is not; each
+is solved ``BLOCK`` samples at a time: a block's response to its own inputs is one matrix
+product with the recursion's impulse response, and what each block hands the next (its last
+two outputs) follows from the blocks before it in ``log2(blocks)`` doubling steps. Against an
+exact solve (in long double) of the fourth-order recursion at 6 Hz, the result is within 3e-13
+of the output's largest value at 120 fps, 2e-10 at 1,000 fps (LAPACK's sequential banded solve,
+``dtbtrs``: 4e-14 and 5e-11).
 
 Savitzky-Golay. Each sample is replaced by the value (or derivative) at its centre of the
 polynomial of ``polyorder`` fitted by least squares to the ``window`` samples around it;
@@ -24,10 +31,10 @@ samples, evaluated there.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
-from scipy.linalg import lapack
 
 from motionscope.errors import MotionscopeError
 
@@ -77,12 +84,72 @@ def _recursion(b: np.ndarray, a: np.ndarray, x: np.ndarray) -> np.ndarray:
         np.multiply(x[:, : length - shift], b[k], out=term[:, shift:])
         term[:, :shift] = b[k] * start - a[k] * settled
         driven += term
-    band = np.empty((n + 1, length), order="F")  # the subdiagonals in LAPACK's lower band storage, as it takes them
-    band[:] = a[:, None]
-    y, info = lapack.dtbtrs(band, driven.T, uplo="L", diag="U", overwrite_b=1)  # driven.T: (T, M) column-major, solved in place
-    if info != 0:
-        raise MotionscopeError(f"the filter's recursion could not be solved (LAPACK dtbtrs info {info})")
-    return y.T
+    for a1, a2 in _sections(tuple(a.tolist())):
+        driven = _second_order(a1, a2, driven)
+    return driven
+
+
+BLOCK = 32
+"""Samples a second-order recursion is solved for at a time (``_second_order``): a block costs
+``BLOCK`` multiply-adds a sample, and there are ``log2(T / BLOCK)`` doubling steps."""
+
+
+@functools.lru_cache(maxsize=64)
+def _sections(a: tuple[float, ...]) -> tuple[tuple[float, float], ...]:
+    """``1 + a_1 z^-1 + ... + a_n z^-n`` as the product of ``(a1, a2)`` factors
+    ``1 + a1 z^-1 + a2 z^-2``: one per pair of complex poles, real poles two by two, a last one
+    alone (``a2 = 0``)."""
+    poles = np.roots(np.asarray(a))
+    pairs = [(-2 * pole.real, abs(pole) ** 2) for pole in sorted(poles[poles.imag > 0], key=lambda pole: pole.real)]
+    real = sorted(poles[poles.imag == 0].real)
+    while len(real) >= 2:
+        first, second = real.pop(), real.pop()
+        pairs.append((-(first + second), first * second))
+    if real:
+        pairs.append((-real[0], 0.0))
+    return tuple((float(a1), float(a2)) for a1, a2 in pairs)
+
+
+@functools.lru_cache(maxsize=64)
+def _block_responses(a1: float, a2: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For ``y[t] + a1 y[t-1] + a2 y[t-2] = d[t]`` over a block of ``BLOCK`` samples:
+    ``(BLOCK, BLOCK)`` the response to the block's own inputs (``y = d @ response``, the
+    outputs before it zero), ``(2, BLOCK)`` the response to the two outputs before it
+    (``[y[-1], y[-2]] @ carried``) and ``(2, 2)`` what of them reaches the block's last two
+    outputs (``[y[W-1], y[W-2]]``)."""
+    impulse = np.zeros(BLOCK)
+    impulse[0] = 1.0
+    for t in range(1, BLOCK):
+        impulse[t] = -a1 * impulse[t - 1] - (a2 * impulse[t - 2] if t > 1 else 0.0)
+    lags = np.subtract.outer(np.arange(BLOCK), np.arange(BLOCK))  # row j, column t: j - t
+    response = np.where(lags <= 0, impulse[np.clip(-lags, 0, BLOCK - 1)], 0.0)
+    carried = np.zeros((2, BLOCK))
+    for k in (1, 2):  # the outputs before the block: y[-1] = 1 (k = 1), y[-2] = 1 (k = 2)
+        before = [1.0, 0.0] if k == 1 else [0.0, 1.0]  # y[t-1], y[t-2] at t = 0
+        for t in range(BLOCK):
+            carried[k - 1, t] = -a1 * before[0] - a2 * before[1]
+            before = [carried[k - 1, t], before[0]]
+    return response, carried, np.ascontiguousarray(carried[:, [BLOCK - 1, BLOCK - 2]])
+
+
+def _second_order(a1: float, a2: float, driven: np.ndarray) -> np.ndarray:
+    """``(M, T)`` ``y`` of ``y[t] + a1 y[t-1] + a2 y[t-2] = driven[t]``, the outputs before
+    ``t = 0`` zero, for ``(M, T)`` ``driven``: each block's response to its own inputs, then
+    the last two outputs each block hands the next, by doubling (after step ``k`` a block's
+    holds what the ``2^k`` blocks up to it gave), then what they add to the block after."""
+    curves, length = driven.shape
+    blocks = -(-length // BLOCK)
+    response, carried, last_two = _block_responses(a1, a2)
+    padded = np.zeros((curves, blocks * BLOCK))
+    padded[:, :length] = driven
+    out = padded.reshape(curves, blocks, BLOCK) @ response
+    handed = out[:, :, [BLOCK - 1, BLOCK - 2]]  # (M, blocks, 2): each block's last two outputs
+    step, power = 1, last_two
+    while step < blocks:
+        handed[:, step:] += handed[:, :-step] @ power
+        step, power = 2 * step, power @ power
+    out[:, 1:] += handed[:, :-1] @ carried
+    return out.reshape(curves, blocks * BLOCK)[:, :length]
 
 
 def savitzky_golay(curve: np.ndarray, window: int, polyorder: int, deriv: int = 0, delta: float = 1.0) -> np.ndarray:

@@ -330,21 +330,29 @@ def smoothed_rates(
         for values, deriv in zip(out, (0, 1, 2)):
             values[...] = savitzky_golay(measured, window, smoothing.polyorder, deriv=deriv, delta=1 / fps)
     else:
-        # Bone by bone: each column is filtered and differenced along the frames on its own
-        # (as zero_phase and gradient over axis 0 do), so the temporaries are (F,), not (F, K).
+        # A few bones at a time: each column is filtered and differenced along the frames on
+        # its own (as zero_phase and gradient over axis 0 do), so the temporaries are at most
+        # (F, GROUP_VALUES // F), never (F, K) for a long take, and a short take's columns are
+        # filtered in one call.
         if smoothing.method == "butterworth":
             b, a = butterworth_lowpass(smoothing.order, smoothing.cutoff_hz, fps)
             padding = _padding(smoothing, fps, len(raw))
-        for bone in range(raw.shape[1]):
-            column = fill_gaps(raw[:, bone])
+        group = max(1, GROUP_VALUES // max(1, len(raw)))
+        for first in range(0, raw.shape[1], group):
+            bones = slice(first, first + group)
+            columns = fill_gaps(raw[:, bones])
             if smoothing.method == "butterworth":
-                column = zero_phase(b, a, column, padding)
-            smoothed[:, bone] = column
-            velocity[:, bone], acceleration[:, bone] = _differences(column, fps)
+                columns = zero_phase(b, a, columns, padding)
+            smoothed[:, bones] = columns
+            velocity[:, bones], acceleration[:, bones] = _differences(columns, fps)
     for values in out:
         values[lost] = np.nan
     return smoothing
 
+
+GROUP_VALUES = 2**16
+"""Bone angles smoothed together at most (frames x bones): a take of up to 65,536 frames has
+``GROUP_VALUES // F`` columns filtered in one call, a longer one a column at a time."""
 
 POSE_SMOOTHING = Smoothing("butterworth", cutoff_hz=3.0)
 """The smoothing of the bone angles before the pose speed is taken: lower than the rates'
