@@ -123,12 +123,12 @@ def _block_responses(a1: float, a2: float) -> tuple[np.ndarray, np.ndarray, np.n
         impulse[t] = -a1 * impulse[t - 1] - (a2 * impulse[t - 2] if t > 1 else 0.0)
     lags = np.subtract.outer(np.arange(BLOCK), np.arange(BLOCK))  # row j, column t: j - t
     response = np.where(lags <= 0, impulse[np.clip(-lags, 0, BLOCK - 1)], 0.0)
-    carried = np.zeros((2, BLOCK))
-    for k in (1, 2):  # the outputs before the block: y[-1] = 1 (k = 1), y[-2] = 1 (k = 2)
-        before = [1.0, 0.0] if k == 1 else [0.0, 1.0]  # y[t-1], y[t-2] at t = 0
-        for t in range(BLOCK):
-            carried[k - 1, t] = -a1 * before[0] - a2 * before[1]
-            before = [carried[k - 1, t], before[0]]
+    # The outputs before the block act as inputs at its start: y[-1] = 1 as d[0] = -a1,
+    # d[1] = -a2; y[-2] = 1 as d[0] = -a2.
+    kicks = np.zeros((2, BLOCK))
+    kicks[0, :2] = -a1, -a2
+    kicks[1, 0] = -a2
+    carried = kicks @ response
     return response, carried, np.ascontiguousarray(carried[:, [BLOCK - 1, BLOCK - 2]])
 
 

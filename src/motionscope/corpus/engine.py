@@ -46,7 +46,7 @@ LOCAL_WORKERS = {
     "distributed.admin.tick.interval": "1s",
 }
 """How a ``LocalCluster``'s workers start: forked from this process once it has imported the
-analysis, so that each worker starts in a tenth of a second with numpy, scipy and motionscope
+analysis, so that each worker starts in a tenth of a second with numpy and motionscope
 already imported (spawned, each took about 2.5 s to start and import them: more than the
 whole work of a hundred short takes); without Dask's ``MALLOC_TRIM_THRESHOLD_``, which its
 nanny writes into this process's own ``os.environ`` before starting a worker (a forked worker
