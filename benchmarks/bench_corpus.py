@@ -3,8 +3,9 @@
 * **batch**: the 174 ``bvh/bandai-1`` takes, the 188 ``asf_amc/hdm05`` clips, and both with the
   112 ``bvh/bandai-2`` takes (three times the work), with 1 and 2 workers, against a plain loop
   over the Python API in one process (goals: 2 workers at least 1.7x faster than 1; 1 worker
-  within 1.2x of the plain loop), over ``--runs`` rounds; beside them, in the same rounds, what
-  Dask alone costs (``DASK_ALONE``) and so the best any batch on Dask could do. Each run is a new process, as a
+  within 1.2x of the plain loop), over ``--runs`` rounds; beside them, in the same rounds, the
+  batches without their head start (``SERIAL_BATCH``), what Dask alone costs (``DASK_ALONE``) and
+  so the best a batch whose takes wait for Dask to start could do. Each run is a new process, as a
   user runs it: the plain loop a script doing what each worker does per take
   (``motionscope.corpus.take.analyse_take``: hash, read, keyframes, symmetry whole and per
   segment), the batches ``motionscope batch`` (starting and closing the ``LocalCluster``,
@@ -93,6 +94,9 @@ LOOP = (
 )
 """The plain loop, as a script would run it: what each worker does per take."""
 BATCH = "from motionscope.cli import main; main()"
+SERIAL_BATCH = "import motionscope.corpus.engine as engine\nengine.may_head_start = lambda: False\n" + BATCH
+"""``motionscope batch`` without its head start (``motionscope.corpus.head``): every take waits
+for Dask's import and the cluster's start, as before the head start."""
 ENDS_AS_THE_CLI = "import atexit, os; atexit.register(os._exit, 0)\n"
 """The start of a process that ends as ``motionscope`` ends: once the exit handlers registered
 after it have run, without the interpreter's teardown (``cli.Ending``)."""
@@ -141,6 +145,8 @@ class Round:
     loop: float
     one: float
     two: float
+    one_serial: float
+    two_serial: float
     loop_fixed: float
     fixed: float
     dask_one: float
@@ -150,8 +156,8 @@ class Round:
 
     @property
     def best_overhead(self) -> float:
-        """The least a 1-worker batch can take over the loop: the loop's work and imports, plus
-        what Dask alone costs beyond Python and numpy."""
+        """The least a 1-worker batch whose takes wait for Dask to start can take over the loop:
+        the loop's work and imports, plus what Dask alone costs beyond Python and numpy."""
         return (self.loop + self.dask_one - self.numpy) / self.loop
 
     @property
@@ -161,10 +167,11 @@ class Round:
 
     @property
     def best_gain(self) -> float:
-        """The most 2 workers could gain over the 1-worker batch beside them: the 2-worker batch
-        pays at least Dask alone beyond Python and numpy, and what two plain loops side by side
-        take (each importing the analysis and doing half the takes)."""
-        return self.one / (self.dask_two - self.numpy + self.pair)
+        """The most 2 workers whose takes wait for Dask to start could gain over the 1-worker
+        batch beside them (both without their head start): the 2-worker batch pays at least
+        Dask alone beyond Python and numpy, and what two plain loops side by side take (each
+        importing the analysis and doing half the takes)."""
+        return self.one_serial / (self.dask_two - self.numpy + self.pair)
 
 
 def batch_round(collection: str, takes: list[str], folder: Path) -> Round:
@@ -174,14 +181,16 @@ def batch_round(collection: str, takes: list[str], folder: Path) -> Round:
     fresh = Path(tempfile.mkdtemp(dir=folder))
     smallest = min(takes, key=lambda take: Path(take).stat().st_size)
 
-    def batch_seconds(inputs: list[str], workers: int, name: str) -> float:
-        return process_seconds(BATCH, ["batch", *inputs, "-o", str(fresh / f"{name}.parquet"), "--workers", str(workers), "--quiet"])
+    def batch_seconds(inputs: list[str], workers: int, name: str, code: str = BATCH) -> float:
+        return process_seconds(code, ["batch", *inputs, "-o", str(fresh / f"{name}.parquet"), "--workers", str(workers), "--quiet"])
 
     one, two = (batch_seconds(takes, workers, f"{collection}-{workers}") for workers in (1, 2))
+    one_serial, two_serial = (batch_seconds(takes, workers, f"{collection}-{workers}-serial", SERIAL_BATCH) for workers in (1, 2))
     fixed = batch_seconds([smallest], 1, f"{collection}-fixed")
     dask_one, dask_two = (process_seconds(DASK_ALONE, [str(workers)]) for workers in (1, 2))
     pair = processes_seconds(LOOP, [takes[0::2], takes[1::2]])
-    return Round(loop, one, two, process_seconds(LOOP, [smallest]), fixed, dask_one, dask_two, process_seconds(NUMPY_ALONE, []), pair)
+    return Round(loop, one, two, one_serial, two_serial, process_seconds(LOOP, [smallest]), fixed, dask_one, dask_two,
+                 process_seconds(NUMPY_ALONE, []), pair)
 
 
 def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
@@ -190,17 +199,22 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
     Every run is a new process, as a user runs them: the plain loop a script over the Python API,
     the batches ``motionscope batch``; each pays for its own imports and its workers. In each round
     the three take turns, so that the ratios are of runs side by side."""
-    rows, floors, costs = [], [], {}
+    rows, serial_rows, floors, costs = [], [], [], {}
     for collection in COLLECTIONS:
         takes = [str(path) for path in takes_of(collection)]
         process_seconds(LOOP, takes)
         rounds = [batch_round(collection, takes, folder) for _ in range(runs)]
-        loop, one, two, loop_fixed, fixed, dask_one, dask_two, numpy, pair = (
+        loop, one, two, one_serial, two_serial, loop_fixed, fixed, dask_one, dask_two, numpy, pair = (
             Spread.of(getattr(each, name) for each in rounds)
-            for name in ("loop", "one", "two", "loop_fixed", "fixed", "dask_one", "dask_two", "numpy", "pair"))  # fmt: skip
+            for name in ("loop", "one", "two", "one_serial", "two_serial", "loop_fixed", "fixed", "dask_one", "dask_two", "numpy",
+                         "pair"))  # fmt: skip
         pair_gain = Spread.of(each.pair_gain for each in rounds)
         overhead = Spread.of(each.one / each.loop for each in rounds)
         gain = Spread.of(each.one / each.two for each in rounds)
+        serial_overhead = Spread.of(each.one_serial / each.loop for each in rounds)
+        serial_gain = Spread.of(each.one_serial / each.two_serial for each in rounds)
+        saved_one = Spread.of(each.one_serial - each.one for each in rounds)
+        saved_two = Spread.of(each.two_serial - each.two for each in rounds)
         best_overhead = Spread.of(each.best_overhead for each in rounds)
         best_gain = Spread.of(each.best_gain for each in rounds)
         corpus = motionscope.batch(takes, None, workers=2)
@@ -213,6 +227,8 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
             f"{overhead:.2f}x (goal at most 1.2x: {goal(overhead, 1.2)})",
             f"{gain:.2f}x (goal at least 1.7x: {goal(gain, 1.7, at_most=False)})", f"{fixed:.2f}",
         ])  # fmt: skip
+        serial_rows.append([collection, f"{one_serial:.1f}", f"{two_serial:.1f}", f"{serial_overhead:.2f}x", f"{serial_gain:.2f}x",
+                            f"{saved_one:.2f}", f"{saved_two:.2f}"])  # fmt: skip
         floors.append([collection, f"{loop_fixed:.2f}", f"{numpy:.2f}", f"{dask_one:.2f}", f"{dask_two:.2f}",
                        f"{pair:.1f} ({pair_gain:.2f}x)",
                        f"{best_overhead:.2f}x (goal at most 1.2x: {goal(best_overhead, 1.2)})",
@@ -234,22 +250,31 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         "",
         "The fixed cost is a 1-worker batch of the collection's smallest take alone: Python, numpy, scipy and the analysis "
         "imported, Dask's distributed imported, the `LocalCluster` started and closed, the tables written, the process "
-        "ended: what a batch pays however few its takes, against which both goals are measured on corpora of 4-7 s of work.",
+        "ended: what a batch pays however few its takes, against which both goals are measured on corpora of 3-9 s of work.",
         "",
-        "What Dask alone allows, in the same rounds: the plain loop over the smallest take alone (its fixed cost: Python, "
+        "The head start (`motionscope.corpus.head`): in the same rounds, the batches with every take waiting for Dask's "
+        "import and the cluster's start, as before it, and the seconds the head start saved (serial less head start, "
+        "round by round).",
+        "",
+        *markdown_table(["collection", "1 worker, serial start", "2 workers, serial start", "1 worker / loop, serial start",
+                         "2 workers' gain, serial start", "saved, 1 worker", "saved, 2 workers"], serial_rows),
+        "",
+        "What Dask alone allows a serial start, in the same rounds: the plain loop over the smallest take alone (its fixed cost: Python, "
         "numpy and the analysis imported), Python importing numpy alone, and Dask alone, with none of motionscope's "
         "analysis (a process importing `distributed`, starting a `LocalCluster` of 1 or 2 workers as a batch starts it, "
         "running one task, closing it, ending as the CLI ends, without the interpreter's teardown, which the loop pays and a "
         "batch leaves out: 0.03-0.04 s). A batch pays at least the loop's work and imports plus what Dask alone costs "
-        "beyond Python and numpy, so the best 1 worker can do is (loop + Dask alone, 1 worker - numpy alone) / loop: a "
-        "goal NOT met there cannot be met by any batch on Dask on this machine for that collection. Two plain loops side "
+        "beyond Python and numpy, so the best 1 worker with a serial start can do is (loop + Dask alone, 1 worker - numpy "
+        "alone) / loop: a goal NOT met there cannot be met by a batch whose takes wait for Dask to start (the head start "
+        "analyses takes in that time). Two plain loops side "
         "by side, each a new process over every other take, show what this machine's 2 cores give 2 processes with no "
         "engine at all (in brackets: the loop's time over theirs). A 2-worker batch pays at least that and Dask alone "
-        "beyond numpy, so the most it could gain over the 1-worker batch beside it is that batch's time over their sum. "
+        "beyond numpy, so the most it could gain over the serial 1-worker batch beside it is that batch's time over their sum. "
         "docs/corpus.md, \"Batch speed on small corpora\", reads the table.",
         "",
         *markdown_table(["collection", "plain loop, smallest take", "numpy alone", "Dask alone, 1 worker", "Dask alone, 2 workers",
-                         "two plain loops side by side", "best possible 1 worker / loop", "most 2 workers could gain"], floors),
+                         "two plain loops side by side", "least 1 worker / loop, serial start",
+                         "most 2 workers could gain, serial start"], floors),
         "",
         f"Where a take's time goes (a plain loop in this process, each stage timed alone, {runs} rounds; writing: the three tables "
         f"of the whole batch, {runs} runs after a warm-up; the share of the medians in brackets):",

@@ -9,10 +9,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from motionscope.corpus.engine import dask_client, run_takes
+from motionscope.corpus.engine import run_on_dask
 from motionscope.corpus.identity import identify, options_key, stat_of
 from motionscope.corpus.inputs import find_inputs
-from motionscope.corpus.progress import progress_bar
 from motionscope.corpus.tables import (
     check_output,
     errors_schema,
@@ -105,19 +104,17 @@ def batch(
                for path in found.unsupported]
 
     if todo:
-        with dask_client(workers, scheduler, ANALYSIS) as client, progress_bar(len(todo), progress) as advance:
 
-            def collect(outcome: Outcome) -> None:
-                load_writer()
-                if outcome.row is None:
-                    errors.append({"path": outcome.path, "kind": outcome.kind, "error": outcome.error})
-                else:
-                    rows.append(outcome.row)
-                    segments.extend(outcome.segments)
-                advance(outcome.row is None)
+        def collect(outcome: Outcome) -> None:
+            load_writer()
+            if outcome.row is None:
+                errors.append({"path": outcome.path, "kind": outcome.kind, "error": outcome.error})
+            else:
+                rows.append(outcome.row)
+                segments.extend(outcome.segments)
 
-            jobs = {path: functools.partial(analyse_take, path, method, dict(load_options)) for path in todo}
-            run_takes(client, jobs, time_limit_s, collect)
+        jobs = {path: functools.partial(analyse_take, path, method, dict(load_options)) for path in todo}
+        run_on_dask(jobs, collect, workers=workers, scheduler=scheduler, analysis=ANALYSIS, time_limit_s=time_limit_s, progress=progress)
     corpus = Corpus(table_of(rows, takes_schema()), table_of(segments, segments_schema()), table_of(errors, errors_schema()),
                     reused=len(reused), passed_over=found.passed_over)
     if target is None:

@@ -7,12 +7,16 @@ each take starts when it is handed out and its limit is counted from then; a tak
 is reported as ``timeout`` and its worker restarted (the cluster's nanny starts a new one). The
 takes of a chunk whose worker dies are handed out again one by one; a single take whose worker
 dies is handed out once more, then reported as ``worker``.
+
+On this machine's own cluster, without a time limit, the last takes begin in a head start
+(``head.HeadStart``) while Dask is imported and the cluster starts.
 """
 
 from __future__ import annotations
 
 import contextlib
 import importlib
+import importlib.util
 import logging
 import time
 import uuid
@@ -20,6 +24,8 @@ from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from motionscope.corpus.head import HeadStart, may_head_start
+from motionscope.corpus.progress import progress_bar
 from motionscope.corpus.take import Outcome, one_line
 from motionscope.errors import OptionError
 
@@ -76,6 +82,46 @@ class Running:
     retried: int
 
 
+def run_on_dask(
+    jobs: Mapping[str, Callable[[], Outcome]],
+    on_outcome: Callable[[Outcome], None],
+    *,
+    workers: int | None,
+    scheduler: str | None,
+    analysis: Iterable[str] = (),
+    time_limit_s: float | None = None,
+    progress: bool = False,
+) -> None:
+    """Run each take's job (``run_takes``) on the cluster of ``dask_client(workers, scheduler,
+    analysis)``, with a progress bar on stderr if ``progress``. On a new ``LocalCluster``
+    without a time limit, the last jobs begin in a head start (``head.HeadStart``) while Dask is
+    imported and the cluster starts, where this process may fork one (``head.may_head_start``).
+
+    Raises:
+        OptionError: as ``dask_client``, before any job has begun.
+    """
+    _check_cluster(workers, scheduler)
+    if importlib.util.find_spec("distributed") is None:
+        raise OptionError(INSTALL)
+    for module in analysis:
+        importlib.import_module(module)
+    head = HeadStart(jobs) if scheduler is None and time_limit_s is None and len(jobs) > 1 and may_head_start() else None
+    with head or contextlib.nullcontext(), progress_bar(len(jobs), progress) as advance:
+
+        def ended(outcome: Outcome) -> None:
+            on_outcome(outcome)
+            advance(outcome.row is None)
+
+        with dask_client(workers, scheduler) as client:
+            if head is None:
+                run_takes(client, jobs, time_limit_s, ended)
+                return
+            run_takes(client, {path: jobs[path] for path in head.take_over()}, None, ended, head)
+            lost = head.finish(ended)
+            if lost:
+                run_takes(client, {path: jobs[path] for path in lost}, None, ended)
+
+
 def distributed_module():
     """``dask.distributed``, or an ``OptionError`` saying how to install it."""
     try:
@@ -99,10 +145,7 @@ def dask_client(workers: int | None, scheduler: str | None, analysis: Iterable[s
     distributed = distributed_module()
     import dask
 
-    if workers is not None and workers < 1:
-        raise OptionError(f"--workers {workers}: expected 1 or more")
-    if scheduler is not None and workers is not None:
-        raise OptionError("--workers starts workers on this machine; with --scheduler the cluster has its own: give one of them")
+    _check_cluster(workers, scheduler)
     # A take whose worker dies is failed at once by the scheduler (KilledWorker) and retried
     # here, once: the scheduler's default would kill three more workers with it first.
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
@@ -126,15 +169,24 @@ def dask_client(workers: int | None, scheduler: str | None, analysis: Iterable[s
             yield client
 
 
+def _check_cluster(workers: int | None, scheduler: str | None) -> None:
+    if workers is not None and workers < 1:
+        raise OptionError(f"--workers {workers}: expected 1 or more")
+    if scheduler is not None and workers is not None:
+        raise OptionError("--workers starts workers on this machine; with --scheduler the cluster has its own: give one of them")
+
+
 def run_takes(
     client: Client,
     jobs: Mapping[str, Callable[[], Outcome]],
     time_limit_s: float | None,
     on_outcome: Callable[[Outcome], None],
+    head: HeadStart | None = None,
 ) -> None:
     """Run each take's job (path -> a call that must pickle: a ``functools.partial`` of a
     module's function) on ``client``'s cluster, in the order given, calling ``on_outcome`` with
-    each take's ``Outcome`` as it ends (in no set order)."""
+    each take's ``Outcome`` as it ends (in no set order), and with each that ``head`` (taken
+    over) has sent meanwhile."""
     distributed = distributed_module()
     slots = _threads(client)
     size = 1 if time_limit_s is not None else max(1, min(MAX_CHUNK, len(jobs) // (slots * CHUNKS_PER_THREAD)))
@@ -167,6 +219,8 @@ def run_takes(
             done = distributed.wait(list(running), timeout=timeout, return_when="FIRST_COMPLETED").done
         except TimeoutError:
             done = set()
+        if head is not None:
+            head.deliver(on_outcome)
         for future in done:
             job = running.pop(future)
             outcomes = _outcomes(future, job)

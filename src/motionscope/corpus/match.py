@@ -16,9 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from motionscope.corpus.engine import dask_client, run_takes
+from motionscope.corpus.engine import run_on_dask
 from motionscope.corpus.inputs import find_inputs
-from motionscope.corpus.progress import progress_bar
 from motionscope.corpus.tables import check_output
 from motionscope.corpus.take import Outcome, one_line
 from motionscope.errors import MotionscopeError, OptionError
@@ -175,13 +174,7 @@ def _run(takes, references_of, options, workers, scheduler, progress) -> list[Ou
     outcomes: list[Outcome] = []
     most_first = sorted(takes, key=lambda take: len(references_of(take)), reverse=True)
     jobs = {take: functools.partial(distances_to, take, references_of(take), options) for take in most_first}
-    with dask_client(workers, scheduler, COMPARISON) as client, progress_bar(len(takes), progress) as advance:
-
-        def collect(outcome: Outcome) -> None:
-            outcomes.append(outcome)
-            advance(outcome.row is None)
-
-        run_takes(client, jobs, None, collect)
+    run_on_dask(jobs, outcomes.append, workers=workers, scheduler=scheduler, analysis=COMPARISON, progress=progress)
     return sorted(outcomes, key=lambda outcome: outcome.path)
 
 
