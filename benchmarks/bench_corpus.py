@@ -166,12 +166,24 @@ class Round:
         return self.loop / self.pair
 
     @property
-    def best_gain(self) -> float:
+    def serial_best_gain(self) -> float:
         """The most 2 workers whose takes wait for Dask to start could gain over the 1-worker
         batch beside them (both without their head start): the 2-worker batch pays at least
         Dask alone beyond Python and numpy, and what two plain loops side by side take (each
         importing the analysis and doing half the takes)."""
         return self.one_serial / (self.dask_two - self.numpy + self.pair)
+
+    @property
+    def best_gain(self) -> float:
+        """The most 2 workers with a head start could gain over the 1-worker batch beside them.
+        The 2-worker batch starts as the plain loop over the smallest take does (Python, numpy,
+        the analysis), then pays Dask alone beyond Python and numpy, in which the other core
+        can analyse takes (the head start) but no worker has begun; the rest of the loop's work
+        goes at best as fast as two plain loops side by side do it (the loop's time over
+        theirs)."""
+        dask = self.dask_two - self.numpy
+        rest = self.loop - self.loop_fixed - dask
+        return self.one / (self.loop_fixed + dask + rest / self.pair_gain)
 
 
 def batch_round(collection: str, takes: list[str], folder: Path) -> Round:
@@ -217,6 +229,7 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         saved_two = Spread.of(each.two_serial - each.two for each in rounds)
         best_overhead = Spread.of(each.best_overhead for each in rounds)
         best_gain = Spread.of(each.best_gain for each in rounds)
+        serial_best_gain = Spread.of(each.serial_best_gain for each in rounds)
         corpus = motionscope.batch(takes, None, workers=2)
         writing = spread_time(lambda _: write_tables(folder / f"{collection}-w.parquet", corpus.takes, corpus.segments, corpus.errors),  # noqa: B023
                               runs)  # fmt: skip
@@ -232,6 +245,7 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         floors.append([collection, f"{loop_fixed:.2f}", f"{numpy:.2f}", f"{dask_one:.2f}", f"{dask_two:.2f}",
                        f"{pair:.1f} ({pair_gain:.2f}x)",
                        f"{best_overhead:.2f}x (goal at most 1.2x: {goal(best_overhead, 1.2)})",
+                       f"{serial_best_gain:.2f}x (goal at least 1.7x: {goal(serial_best_gain, 1.7, at_most=False)})",
                        f"{best_gain:.2f}x (goal at least 1.7x: {goal(best_gain, 1.7, at_most=False)})"])  # fmt: skip
         costs[collection] = {"takes": len(takes), "loop": loop.median, "one": one.median, "writing": writing.median,
                              "stages": {stage: spread.median for stage, spread in stages.items()}, "stage spreads": stages}
@@ -270,11 +284,17 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         "by side, each a new process over every other take, show what this machine's 2 cores give 2 processes with no "
         "engine at all (in brackets: the loop's time over theirs). A 2-worker batch pays at least that and Dask alone "
         "beyond numpy, so the most it could gain over the serial 1-worker batch beside it is that batch's time over their sum. "
+        "With a head start, a 2-worker batch still starts as the plain loop over the smallest take does (Python, numpy and the "
+        "analysis imported: no worker can fork before), then pays Dask alone beyond numpy, in which only the other core "
+        "analyses takes; the rest of the loop's work goes at best at the two side-by-side loops' pace (the loop's time over "
+        "theirs), so the most it could gain over the 1-worker batch beside it is that batch's time over "
+        "(smallest take's loop + Dask alone, 2 workers - numpy alone + (loop - smallest take's loop - (Dask alone, 2 workers "
+        "- numpy alone)) / that pace). "
         "docs/corpus.md, \"Batch speed on small corpora\", reads the table.",
         "",
         *markdown_table(["collection", "plain loop, smallest take", "numpy alone", "Dask alone, 1 worker", "Dask alone, 2 workers",
                          "two plain loops side by side", "least 1 worker / loop, serial start",
-                         "most 2 workers could gain, serial start"], floors),
+                         "most 2 workers could gain, serial start", "most 2 workers could gain, head start"], floors),
         "",
         f"Where a take's time goes (a plain loop in this process, each stage timed alone, {runs} rounds; writing: the three tables "
         f"of the whole batch, {runs} runs after a warm-up; the share of the medians in brackets):",

@@ -75,7 +75,8 @@ def batch(
             (``NAME.segments.parquet``, ``NAME.errors.parquet``), and a former batch's rows
             there are reused for takes whose file (size, modification time, content hash) and
             options are unchanged. None: nothing written, nothing reused.
-        workers: processes of the ``LocalCluster`` started for the batch (default: one per core).
+        workers: processes of the ``LocalCluster`` started for the batch (default: one per core);
+            while it starts, its last takes begin in a head start (``motionscope.corpus.head``).
         scheduler: the address of an existing Dask scheduler (``tcp://HOST:8786``) instead.
         method: the keyframe method (``paper``, ``robust``, ``simplify``).
         time_limit_s: a take analysed for longer is reported as ``timeout`` (None: no limit).

@@ -11,6 +11,7 @@ handed to the cluster with the takes not begun, where a worker's death is handle
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import sys
 import threading
@@ -19,6 +20,11 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from motionscope.corpus.take import Outcome
+
+PIPE_BYTES = 1 << 20
+"""The size asked for the pipe the outcomes come back through (Linux's largest by default):
+room for those of some 600 short takes, so that the head start never waits for this process,
+busy importing Dask, to read them (the default 64 KiB held about 40 Bandai takes')."""
 
 
 def may_head_start() -> bool:
@@ -40,6 +46,7 @@ class HeadStart:
         self._taken_over: int | None = None
         self._delivered: set[int] = set()
         self._outcomes, sender = context.Pipe(duplex=False)
+        _enlarge(sender)
         self._process = context.Process(target=_begin_each, args=(list(jobs.values()), self._begun, sender), daemon=True)
         self._process.start()
         sender.close()
@@ -85,6 +92,14 @@ class HeadStart:
             return
         self._delivered.add(index)
         on_outcome(outcome)
+
+
+def _enlarge(pipe: Connection) -> None:
+    """Ask for ``PIPE_BYTES`` of room in ``pipe`` where the system lets a pipe grow (Linux)."""
+    import fcntl
+
+    with contextlib.suppress(AttributeError, OSError):  # elsewhere, or above the system's limit
+        fcntl.fcntl(pipe.fileno(), fcntl.F_SETPIPE_SZ, PIPE_BYTES)
 
 
 def _begin_each(calls: Sequence[Callable[[], Outcome]], begun: Any, outcomes: Connection) -> None:
