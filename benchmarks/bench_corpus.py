@@ -262,7 +262,7 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         *markdown_table(["collection", "plain loop", "batch, 1 worker", "batch, 2 workers", "1 worker / loop", "2 workers' gain",
                          "fixed cost"], rows),
         "",
-        "The fixed cost is a 1-worker batch of the collection's smallest take alone: Python, numpy, scipy and the analysis "
+        "The fixed cost is a 1-worker batch of the collection's smallest take alone: Python, numpy and the analysis "
         "imported, Dask's distributed imported, the `LocalCluster` started and closed, the tables written, the process "
         "ended: what a batch pays however few its takes, against which both goals are measured on corpora of 3-9 s of work.",
         "",
