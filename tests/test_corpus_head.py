@@ -81,6 +81,13 @@ def test_a_take_that_ends_the_head_starts_process_is_handed_back_with_those_not_
     assert delivered == [] and lost == ["ends its process"] and rest == takes[:3]
 
 
+def test_a_head_start_never_taken_over_runs_every_job(takes):
+    delivered: list[Outcome] = []
+    with HeadStart(jobs_of(takes[:3])) as head:
+        lost = head.finish(delivered.append)
+    assert lost == [] and [outcome.path for outcome in delivered] == takes[:3][::-1]  # the last first
+
+
 def test_leaving_before_the_cluster_takes_over_stops_the_head_start(tmp_path):
     marker = tmp_path / "pid"
     with HeadStart({"sleeps": functools.partial(slept, marker)}):

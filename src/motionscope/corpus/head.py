@@ -73,15 +73,14 @@ class HeadStart:
             self._receive(on_outcome)
 
     def finish(self, on_outcome: Callable[[Outcome], None]) -> list[str]:
-        """Once the cluster has taken over: wait for the head start's end, calling ``on_outcome``
-        with each ``Outcome`` still to come; the paths of the jobs it began and gave no outcome
-        for (its process died), in order."""
-        if self._taken_over is None:
-            raise RuntimeError("finish() before take_over()")
+        """Wait for the head start's end (after the take it is on, once taken over; else after
+        every job), calling ``on_outcome`` with each ``Outcome`` still to come; the paths of the
+        jobs it began and gave no outcome for (its process died), in order."""
         while not self._outcomes.closed:
             self._receive(on_outcome)
         self._process.join()
-        first = len(self._paths) - self._taken_over
+        begun = self._begun.value if self._taken_over is None else self._taken_over
+        first = len(self._paths) - begun
         return [path for index, path in enumerate(self._paths) if index >= first and index not in self._delivered]
 
     def _receive(self, on_outcome: Callable[[Outcome], None]) -> None:
