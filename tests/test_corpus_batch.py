@@ -146,6 +146,42 @@ def test_a_take_over_the_time_limit_is_reported_and_the_batch_goes_on(corpus_fol
     assert all("time limit of 1e-06 s" in error for error in corpus.errors.column("error").to_pylist())
 
 
+def test_compressed_takes_are_found_in_folders_and_named_and_read_as_load_reads_them(corpus_folder, one_worker, tmp_path):
+    """A gzipped copy of a take (``take.bvh.gz``), in a folder and named on its own, is a take
+    like the plain one: the same row but for its path and file."""
+    import gzip
+
+    folder = tmp_path / "compressed"
+    (folder / "deeper").mkdir(parents=True)
+    plain = corpus_folder / GOOD_BVH[0]
+    packed = folder / "deeper" / f"{plain.name}.gz"
+    packed.write_bytes(gzip.compress(plain.read_bytes()))
+    in_folder, named = motionscope.batch([folder], workers=1), motionscope.batch([packed], workers=1)
+    _, first = one_worker
+    expected = {k: v for k, v in by_name(first)[plain.name].items() if k not in ("path", "size_bytes", "mtime_ns", "sha256")}
+    for corpus in (in_folder, named):
+        assert corpus.errors.num_rows == 0 and corpus.takes.column("path").to_pylist() == [str(packed)]
+        row = corpus.takes.to_pylist()[0]
+        assert {k: v for k, v in row.items() if k in expected} == expected
+
+
+@pytest.mark.parametrize("name", [AMC, f"{AMC}.gz"])
+def test_an_amcs_identity_covers_the_skeleton_beside_it_compressed_or_not(data_dir, tmp_path, name):
+    """A rerun must analyse an AMC again when only its skeleton changed: the take's hash covers
+    the ``.asf`` that ``load`` finds beside it, for ``take.amc.gz`` as for ``take.amc``."""
+    import gzip
+
+    from motionscope.corpus.identity import identify
+
+    clip = (data_dir / "asf_amc" / "hdm05" / AMC).read_bytes()
+    (tmp_path / name).write_bytes(gzip.compress(clip) if name.endswith(".gz") else clip)
+    skeleton = tmp_path / ASF
+    skeleton.write_bytes((data_dir / "asf_amc" / "hdm05" / ASF).read_bytes())
+    before = identify(tmp_path / name, {})
+    skeleton.write_bytes(skeleton.read_bytes() + b"\n")
+    assert identify(tmp_path / name, {}).sha256 != before.sha256
+
+
 def test_the_command_writes_the_tables_and_says_what_it_did(corpus_folder, tmp_path):
     output = tmp_path / "out.parquet"
     result = run_cli("batch", corpus_folder / GOOD_BVH[0], corpus_folder / "take.fbx", "-o", output, "--workers", "1", "--quiet")

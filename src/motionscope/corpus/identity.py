@@ -14,6 +14,7 @@ from typing import Any
 
 from motionscope.errors import MotionscopeError
 from motionscope.io.asf_amc import default_asf
+from motionscope.io.compressed import format_suffix
 
 CHUNK = 1 << 20
 """Bytes hashed at a time."""
@@ -61,7 +62,7 @@ def _take_files(path: Path, load_options: Mapping[str, Any]) -> list[Path]:
     files = [path]
     if load_options.get("skeleton"):
         files.append(Path(load_options["skeleton"]))
-    elif path.suffix.lower() == ".amc":
+    elif format_suffix(path) == ".amc":  # also take.amc.gz
         with contextlib.suppress(MotionscopeError):  # no skeleton: the take's analysis says so
             files.append(default_asf(path))
     return files

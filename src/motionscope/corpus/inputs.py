@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from motionscope.errors import MotionFileNotFoundError, OptionError
+from motionscope.io.compressed import format_suffix
 from motionscope.io.formats import FORMATS
 
 GLOB_CHARACTERS = frozenset("*?[")
@@ -36,8 +37,8 @@ class Inputs:
 
 
 def is_motion_file(path: Path) -> bool:
-    """Whether ``load`` reads ``path`` by its suffix."""
-    return path.suffix.lower() in FORMATS
+    """Whether ``load`` reads ``path`` by its suffix, under any ``.gz`` (``take.bvh.gz``)."""
+    return format_suffix(path) in FORMATS
 
 
 def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> Inputs:
