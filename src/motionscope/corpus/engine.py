@@ -92,10 +92,11 @@ def run_on_dask(
     time_limit_s: float | None = None,
     progress: bool = False,
 ) -> None:
-    """Run each take's job (``run_takes``) on the cluster of ``dask_client(workers, scheduler,
-    analysis)``, with a progress bar on stderr if ``progress``. On a new ``LocalCluster``
-    without a time limit, the last jobs begin in a head start (``head.HeadStart``) while Dask is
-    imported and the cluster starts, where this process may fork one (``head.may_head_start``).
+    """Run each take's job (``run_takes``) on the cluster of ``dask_client(workers, scheduler)``,
+    with a progress bar on stderr if ``progress``. The modules named in ``analysis`` are imported
+    first, so that a new ``LocalCluster``'s workers fork with them. On such a cluster, without a
+    time limit, the last jobs begin in a head start (``head.HeadStart``) while Dask is imported
+    and the cluster starts, where this process may fork one (``head.may_head_start``).
 
     Raises:
         OptionError: as ``dask_client``, before any job has begun.
@@ -132,11 +133,10 @@ def distributed_module():
 
 
 @contextlib.contextmanager
-def dask_client(workers: int | None, scheduler: str | None, analysis: Iterable[str] = ()) -> Iterator[Client]:
+def dask_client(workers: int | None, scheduler: str | None) -> Iterator[Client]:
     """A client of the cluster at ``scheduler`` (``tcp://HOST:8786``), else of a new
     ``LocalCluster`` of ``workers`` processes (default: one per core) with one thread each,
-    forked from this process after it has imported the modules named in ``analysis``
-    (``LOCAL_WORKERS``), closed on leaving.
+    forked from this process with what it has imported (``LOCAL_WORKERS``), closed on leaving.
 
     Raises:
         OptionError: Dask is not installed, the scheduler does not answer or has no worker,
@@ -150,8 +150,6 @@ def dask_client(workers: int | None, scheduler: str | None, analysis: Iterable[s
     # here, once: the scheduler's default would kill three more workers with it first.
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
         if scheduler is None:
-            for module in analysis:
-                importlib.import_module(module)
             with dask.config.set(LOCAL_WORKERS):
                 cluster = distributed.LocalCluster(n_workers=workers, **LOCAL_CLUSTER)
                 with cluster, distributed.Client(cluster) as client:

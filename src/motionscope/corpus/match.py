@@ -56,7 +56,7 @@ class Matches:
 
 
 COMPARISON = ("motionscope.comparison.run", "motionscope.io", "dtaidistance.dtw")
-"""The modules ``distances_to`` imports when it first runs (``engine.dask_client``'s ``analysis``)."""
+"""The modules ``distances_to`` imports when it first runs (``engine.run_on_dask``'s ``analysis``)."""
 
 
 @functools.lru_cache(maxsize=CACHED)

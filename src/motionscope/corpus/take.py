@@ -48,7 +48,7 @@ ANALYSIS = (
     "motionscope.keyframes.robust",
     "motionscope.keyframes.simplify",
 )
-"""The modules ``analyse_take`` imports when it first runs, whatever its method (``engine.dask_client``'s ``analysis``)."""
+"""The modules ``analyse_take`` imports when it first runs, whatever its method (``engine.run_on_dask``'s ``analysis``)."""
 
 
 def analyse_take(path: str, method: str, load_options: Mapping[str, Any]) -> Outcome:
