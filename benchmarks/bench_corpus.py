@@ -247,7 +247,9 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
                        f"{best_overhead:.2f}x (goal at most 1.2x: {goal(best_overhead, 1.2)})",
                        f"{serial_best_gain:.2f}x (goal at least 1.7x: {goal(serial_best_gain, 1.7, at_most=False)})",
                        f"{best_gain:.2f}x (goal at least 1.7x: {goal(best_gain, 1.7, at_most=False)})"])  # fmt: skip
-        costs[collection] = {"takes": len(takes), "loop": loop.median, "one": one.median, "writing": writing.median,
+        # the estimate's engine cost is the serial start's: a 16-worker cluster has no head start
+        # (--scheduler) or one of half a second in minutes of work
+        costs[collection] = {"takes": len(takes), "loop": loop.median, "one": one_serial.median, "writing": writing.median,
                              "stages": {stage: spread.median for stage, spread in stages.items()}, "stage spreads": stages}
     share = lambda c, stage: 100 * c["stages"][stage] / sum(c["stages"].values())  # noqa: E731
     lines = [
@@ -395,8 +397,9 @@ def estimate_part(costs: dict) -> list[str]:
         "",
         f"From the batch figures above (their medians): {ARCHIVE:,} takes like each collection's, spread evenly over {CLUSTER} "
         "one-thread workers "
-        "(the plain loop's cost per take plus the engine's: the 1-worker batch's time over the loop's, per take, which "
-        "also spreads the cluster's start over the takes), and the tables written once at the end (the client's work, "
+        "(the plain loop's cost per take plus the engine's: the 1-worker batch's time over the loop's, per take, with "
+        "a serial start, since a cluster of 16 has no head start (`--scheduler`) or one of half a second in minutes of "
+        "work; it also spreads the cluster's start over the takes), and the tables written once at the end (the client's work, "
         "scaled by rows). Per take and in all, the archive's time is reading first.",
         "",
         *markdown_table(["takes like", "ms per take", "engine ms per take", "wall time", "where a take's time goes", "writing"], rows),

@@ -152,3 +152,16 @@ def test_a_head_start_changes_no_table(takes, monkeypatch):
     with_head = motionscope.batch(takes, workers=1)
     assert len(begun) == 1 and begun[0] >= 1  # it began at least the last take while the cluster started
     assert with_head.takes.equals(without.takes) and with_head.segments.equals(without.segments)
+
+
+def test_a_head_start_that_cannot_fork_leaves_the_takes_to_the_workers(takes, monkeypatch):
+    import motionscope.corpus.engine as engine
+
+    class Unforked(HeadStart):
+        def __init__(self, jobs) -> None:
+            raise BlockingIOError(11, "Resource temporarily unavailable")  # as fork fails with no process to spare
+
+    monkeypatch.setattr(engine, "may_head_start", lambda: True)
+    monkeypatch.setattr(engine, "HeadStart", Unforked)
+    corpus = motionscope.batch(takes[:3], workers=1)
+    assert corpus.errors.num_rows == 0 and corpus.takes.column("path").to_pylist() == sorted(takes[:3])

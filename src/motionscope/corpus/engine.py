@@ -106,7 +106,10 @@ def run_on_dask(
         raise OptionError(INSTALL)
     for module in analysis:
         importlib.import_module(module)
-    head = HeadStart(jobs) if scheduler is None and time_limit_s is None and len(jobs) > 1 and may_head_start() else None
+    head = None
+    if scheduler is None and time_limit_s is None and len(jobs) > 1 and may_head_start():
+        with contextlib.suppress(OSError):  # no process to spare (EAGAIN, ENOMEM): the takes wait for the workers
+            head = HeadStart(jobs)
     with head or contextlib.nullcontext(), progress_bar(len(jobs), progress) as advance:
 
         def ended(outcome: Outcome) -> None:
