@@ -166,6 +166,13 @@ class Round:
         return self.loop / self.pair
 
     @property
+    def work_pace(self) -> float:
+        """What two processes gain over one on this machine once started: the loop's work after
+        its start (``loop - loop_fixed``) over the pair's, each of the two having paid that start
+        (Python, numpy and the analysis imported) at the same time."""
+        return (self.loop - self.loop_fixed) / (self.pair - self.loop_fixed)
+
+    @property
     def serial_best_gain(self) -> float:
         """The most 2 workers whose takes wait for Dask to start could gain over the 1-worker
         batch beside them (both without their head start): the 2-worker batch pays at least
@@ -179,11 +186,11 @@ class Round:
         The 2-worker batch starts as the plain loop over the smallest take does (Python, numpy,
         the analysis), then pays Dask alone beyond Python and numpy, in which the other core
         can analyse takes (the head start) but no worker has begun; the rest of the loop's work
-        goes at best as fast as two plain loops side by side do it (the loop's time over
-        theirs)."""
+        goes at best as fast as two plain loops side by side do theirs once started
+        (``work_pace``)."""
         dask = self.dask_two - self.numpy
         rest = self.loop - self.loop_fixed - dask
-        return self.one / (self.loop_fixed + dask + rest / self.pair_gain)
+        return self.one / (self.loop_fixed + dask + rest / self.work_pace)
 
 
 def batch_round(collection: str, takes: list[str], folder: Path) -> Round:
@@ -221,6 +228,7 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
             for name in ("loop", "one", "two", "one_serial", "two_serial", "loop_fixed", "fixed", "dask_one", "dask_two", "numpy",
                          "pair"))  # fmt: skip
         pair_gain = Spread.of(each.pair_gain for each in rounds)
+        work_pace = Spread.of(each.work_pace for each in rounds)
         overhead = Spread.of(each.one / each.loop for each in rounds)
         gain = Spread.of(each.one / each.two for each in rounds)
         serial_overhead = Spread.of(each.one_serial / each.loop for each in rounds)
@@ -243,7 +251,7 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         serial_rows.append([collection, f"{one_serial:.1f}", f"{two_serial:.1f}", f"{serial_overhead:.2f}x", f"{serial_gain:.2f}x",
                             f"{saved_one:.2f}", f"{saved_two:.2f}"])  # fmt: skip
         floors.append([collection, f"{loop_fixed:.2f}", f"{numpy:.2f}", f"{dask_one:.2f}", f"{dask_two:.2f}",
-                       f"{pair:.1f} ({pair_gain:.2f}x)",
+                       f"{pair:.1f} ({pair_gain:.2f}x; once started {work_pace:.2f}x)",
                        f"{best_overhead:.2f}x (goal at most 1.2x: {goal(best_overhead, 1.2)})",
                        f"{serial_best_gain:.2f}x (goal at least 1.7x: {goal(serial_best_gain, 1.7, at_most=False)})",
                        f"{best_gain:.2f}x (goal at least 1.7x: {goal(best_gain, 1.7, at_most=False)})"])  # fmt: skip
@@ -284,12 +292,14 @@ def batch_part(folder: Path, runs: int) -> tuple[list[str], dict]:
         "alone) / loop: a goal NOT met there cannot be met by a batch whose takes wait for Dask to start (the head start "
         "analyses takes in that time). Two plain loops side "
         "by side, each a new process over every other take, show what this machine's 2 cores give 2 processes with no "
-        "engine at all (in brackets: the loop's time over theirs). A 2-worker batch pays at least that and Dask alone "
+        "engine at all (in brackets: the loop's time over theirs, and once started: the loop's time less the smallest take's "
+        "loop, over theirs less the same, as each of the two pays that start at the same time). "
+        "A 2-worker batch pays at least that and Dask alone "
         "beyond numpy, so the most it could gain over the serial 1-worker batch beside it is that batch's time over their sum. "
         "With a head start, a 2-worker batch still starts as the plain loop over the smallest take does (Python, numpy and the "
         "analysis imported: no worker can fork before), then pays Dask alone beyond numpy, in which only the other core "
-        "analyses takes; the rest of the loop's work goes at best at the two side-by-side loops' pace (the loop's time over "
-        "theirs), so the most it could gain over the 1-worker batch beside it is that batch's time over "
+        "analyses takes; the rest of the loop's work goes at best at the two side-by-side loops' pace once started, so the "
+        "most it could gain over the 1-worker batch beside it is that batch's time over "
         "(smallest take's loop + Dask alone, 2 workers - numpy alone + (loop - smallest take's loop - (Dask alone, 2 workers "
         "- numpy alone)) / that pace). "
         "docs/corpus.md, \"Batch speed on small corpora\", reads the table.",
