@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import functools
 import os
+import sys
 import threading
 import time
 from pathlib import Path
@@ -86,6 +87,25 @@ def test_a_head_start_never_taken_over_runs_every_job(takes):
     with HeadStart(jobs_of(takes[:3])) as head:
         lost = head.finish(delivered.append)
     assert lost == [] and [outcome.path for outcome in delivered] == takes[:3][::-1]  # the last first
+
+
+def marked_outcome(marker: Path, size: int) -> Outcome:
+    """A job that writes ``marker`` when it begins, and gives an outcome of about ``size`` bytes."""
+    marker.write_text("begun")
+    return Outcome(str(marker), kind="unreadable", error="x" * size)
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="only Linux lets a pipe grow (F_SETPIPE_SZ)")
+def test_the_head_start_never_waits_for_its_outcomes_to_be_read(tmp_path):
+    """Outcomes of 320 KiB in all, five times what a pipe holds by default (64 KiB): unread (as
+    while this process imports Dask) they all fit, so the first job, begun last, begins."""
+    markers = [tmp_path / f"job-{index}" for index in range(40)]
+    jobs = {str(marker): functools.partial(marked_outcome, marker, 8192) for marker in markers}
+    delivered: list[Outcome] = []
+    with HeadStart(jobs) as head:
+        wait_for(markers[0].exists)
+        assert head.finish(delivered.append) == []
+    assert [outcome.path for outcome in delivered] == list(jobs)[::-1]
 
 
 def test_leaving_before_the_cluster_takes_over_stops_the_head_start(tmp_path):
