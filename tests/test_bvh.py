@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 
 import numpy as np
@@ -296,6 +297,17 @@ def test_a_folder_is_named_as_a_folder_with_what_to_pass(data_dir):
         motionscope.load(folder)
     assert str(caught.value) == (f"{folder}: is a folder: expected a motion file in it (.bvh (BVH), .amc (ASF/AMC), "
                                  ".c3d (C3D), .trc (TRC), .tsv (Qualisys TSV), .txt (marker table), .csv (marker table))")
+    assert not isinstance(caught.value, FileNotFoundError)
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no named pipes here")
+def test_a_named_pipe_is_named_as_one_and_never_waited_for(tmp_path):
+    """Opened, a pipe with no writer would wait for ever: it is told before any read."""
+    pipe = tmp_path / "take.bvh"
+    os.mkfifo(pipe)
+    with pytest.raises(MotionFormatError) as caught:
+        motionscope.load(pipe)
+    assert str(caught.value).startswith(f"{pipe}: is not a file but a named pipe: expected a motion file (.bvh (BVH), ")
     assert not isinstance(caught.value, FileNotFoundError)
 
 

@@ -195,6 +195,29 @@ def test_the_command_writes_the_tables_and_says_what_it_did(corpus_folder, tmp_p
                                           "not a motion file motionscope reads"]
 
 
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no named pipes here")
+def test_what_is_not_a_file_is_reported_and_never_waited_for(corpus_folder, tmp_path):
+    """A named pipe with a take's name, in a folder or named on its own, would wait for ever for a
+    writer to hash it (the command's own timeout, 120 s, ends the test then); a link to nothing
+    is told as a missing file is."""
+    folder = tmp_path / "odd"
+    folder.mkdir()
+    shutil.copy(corpus_folder / GOOD_BVH[0], folder / GOOD_BVH[0])
+    os.mkfifo(folder / "pipe.bvh")
+    os.mkfifo(tmp_path / "alone.amc")
+    (folder / "gone.bvh").symlink_to(tmp_path / "nowhere.bvh")
+    output = tmp_path / "out.parquet"
+    result = run_cli("batch", folder, tmp_path / "alone.amc", "-o", output, "--workers", "1", "--quiet")
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert [Path(row["path"]).name for row in pq.read_table(output).to_pylist()] == [GOOD_BVH[0]]
+    not_a_file = "not a file but a named pipe (a corpus's takes are files)"
+    assert pq.read_table(companions(output)[1]).to_pylist() == [
+        {"path": str(tmp_path / "alone.amc"), "kind": "unreadable", "error": f"alone.amc: {not_a_file}"},
+        {"path": str(folder / "gone.bvh"), "kind": "unreadable", "error": f"{folder / 'gone.bvh'}: no such file or directory"},
+        {"path": str(folder / "pipe.bvh"), "kind": "unreadable", "error": f"pipe.bvh: {not_a_file}"},
+    ]
+
+
 @pytest.mark.parametrize(
     "case", ["empty folder", "glob matching nothing", "output in no folder", "output under a file", "not parquet", "missing input"]
 )

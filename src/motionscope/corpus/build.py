@@ -101,8 +101,7 @@ def batch(
     todo = [str(path) for path in found.takes if str(path) not in reused]
     rows, segments = list(reused.values()), list(reused_segments)
     errors: list[dict[str, Any]] = []
-    errors += [{"path": str(path), "kind": "unsupported", "error": f"{path.name}: not a motion file motionscope reads"}
-               for path in found.unsupported]
+    errors += found.errors()
 
     if todo:
 

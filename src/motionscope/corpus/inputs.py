@@ -3,7 +3,10 @@
 A folder gives every file in it, at any depth, of a format ``motionscope.load`` reads; its
 other files (an AMC's ``.asf``, labels, notes) are passed over and counted. A file or glob
 match named on its own that is of no such format is *unsupported*: it is reported with the
-failures, not dropped in silence.
+failures, not dropped in silence. So is what is not a file at all (a named pipe, a socket, a
+device) but has a motion file's name in a folder, or is named or matched on its own: a take is
+read twice, for its content hash and for its motion, and a pipe would wait for ever for a
+writer, or give its data to one read only.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from pathlib import Path
 
 from motionscope.errors import MotionFileNotFoundError, OptionError
 from motionscope.io.compressed import format_suffix
-from motionscope.io.formats import FORMATS
+from motionscope.io.formats import FORMATS, not_a_file
 
 GLOB_CHARACTERS = frozenset("*?[")
 
@@ -29,11 +32,21 @@ class Inputs:
         takes: the motion files to analyse.
         unsupported: files named (or matched by a glob) of a format motionscope does not read.
         passed_over: how many other files the folders held.
+        not_files: what is neither a file nor a folder (``io.formats.NOT_FILES``), named or matched on its
+            own, or with a motion file's name in a folder.
     """
 
     takes: tuple[Path, ...]
     unsupported: tuple[Path, ...]
     passed_over: int
+    not_files: tuple[Path, ...] = ()
+
+    def errors(self) -> list[dict[str, str | None]]:
+        """The errors-table rows (``path``, ``kind``, ``error``) of what the inputs name but no
+        take can be read from: ``unsupported`` files, and ``unreadable`` ``not_files``."""
+        unsupported = [(path, "unsupported", "not a motion file motionscope reads") for path in self.unsupported]
+        not_files = [(path, "unreadable", f"not a file but {not_a_file(path)} (a corpus's takes are files)") for path in self.not_files]
+        return [{"path": str(path), "kind": kind, "error": f"{path.name}: {why}"} for path, kind, why in unsupported + not_files]
 
 
 def is_motion_file(path: Path) -> bool:
@@ -53,41 +66,54 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> Inputs:
         raise OptionError("no input: give motion files, folders or globs")
     takes: set[Path] = set()
     unsupported: set[Path] = set()
+    not_files: set[Path] = set()
     passed_over = 0
+
+    def add(path: Path) -> None:
+        if not_a_file(path) is not None:
+            not_files.add(_absolute(path))
+        else:
+            (takes if is_motion_file(path) else unsupported).add(_absolute(path))
+
     for given in map(str, inputs):
         if os.path.isdir(given):
-            found, others = _walk(Path(given))
-            if not found:
+            found, unfit, others = _walk(Path(given))
+            if not found and not unfit:
                 raise OptionError(f"{given}: no motion file in this folder ({', '.join(FORMATS)}), {others} other files")
             takes.update(found)
+            not_files.update(unfit)
             passed_over += others
-        elif os.path.isfile(given):
-            (takes if is_motion_file(Path(given)) else unsupported).add(_absolute(Path(given)))
+        elif os.path.exists(given):
+            add(Path(given))
         elif GLOB_CHARACTERS & set(given):
-            matched = [Path(m) for m in glob.glob(given, recursive=True) if os.path.isfile(m)]
+            matched = [Path(m) for m in glob.glob(given, recursive=True) if os.path.exists(m) and not os.path.isdir(m)]
             if not matched:
                 raise OptionError(f"{given}: the pattern matches no file")
             for path in matched:
-                (takes if is_motion_file(path) else unsupported).add(_absolute(path))
+                add(path)
         else:
             raise MotionFileNotFoundError(given, "no such file or folder")
-    return Inputs(tuple(sorted(takes)), tuple(sorted(unsupported - takes)), passed_over)
+    return Inputs(tuple(sorted(takes)), tuple(sorted(unsupported - takes)), passed_over, tuple(sorted(not_files)))
 
 
-def _walk(folder: Path) -> tuple[list[Path], int]:
-    """The motion files under ``folder`` and the number of its other files."""
-    found, others = [], 0
+def _walk(folder: Path) -> tuple[list[Path], list[Path], int]:
+    """The motion files under ``folder``, what has a motion file's name there but is not a
+    file (``io.formats.NOT_FILES``), and the number of its other files."""
+    found, unfit, others = [], [], 0
     for root, folders, files in os.walk(folder):
         folders[:] = [name for name in folders if not name.startswith(".")]
         for name in files:
             if name.startswith("."):
                 continue
             path = Path(root, name)
-            if is_motion_file(path):
-                found.append(_absolute(path))
-            else:
+            if not is_motion_file(path):
                 others += 1
-    return found, others
+            elif not_a_file(path) is not None:
+                unfit.append(_absolute(path))
+            else:
+                found.append(_absolute(path))
+    return found, unfit, others
+
 
 
 def _absolute(path: Path) -> Path:

@@ -121,8 +121,7 @@ def match(
                 distances.append((distance, outcome.path))
             else:
                 errors.append({"path": outcome.path, "kind": "unreadable", "error": error})
-    errors += [{"path": str(path), "kind": "unsupported", "error": f"{path.name}: not a motion file motionscope reads"}
-               for path in found.unsupported]
+    errors += found.errors()
     nearest = tuple(Match(rank, path, distance) for rank, (distance, path) in enumerate(sorted(distances)[:k], start=1))
     return Matches(query_path, nearest, tuple(sorted(errors, key=lambda error: str(error["path"]))))
 

@@ -62,8 +62,10 @@ def analyse_take(path: str, method: str, load_options: Mapping[str, Any]) -> Out
             row, segments = _analysed(Path(path), method, load_options)
         row["warnings"] = list(dict.fromkeys(str(w.message) for w in caught))
         return Outcome(path, row, segments)
-    except (MotionscopeError, OSError) as error:
+    except MotionscopeError as error:
         return Outcome(path, kind="unreadable", error=one_line(str(error)))
+    except OSError as error:  # as hashing it met it: gone, a broken link, no permission
+        return Outcome(path, kind="unreadable", error=one_line(f"{error.filename or path}: {(error.strerror or str(error)).lower()}"))
     except Exception as error:  # a fault of ours: reported with the take, the batch goes on
         return Outcome(path, kind="internal", error=one_line(f"{type(error).__name__}: {error}"))
 

@@ -9,7 +9,7 @@ from pathlib import Path
 from motionscope.assemble import assemble
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
 from motionscope.io.compressed import format_suffix
-from motionscope.io.formats import FORMATS, MARKER_FORMATS
+from motionscope.io.formats import FORMATS, MARKER_FORMATS, not_a_file
 from motionscope.motion import Motion
 from motionscope.raw import shown
 
@@ -50,6 +50,8 @@ def load(
     path = Path(path)
     if path.is_dir():
         raise MotionFormatError(path, f"is a folder: expected a motion file in it ({_known()})")
+    if (what := not_a_file(path)) is not None:
+        raise MotionFormatError(path, f"is not a file but {what}: expected a motion file ({_known()})")
     if not path.is_file():
         raise MotionFileNotFoundError(path, "no such file")
     suffix = format_suffix(path)
