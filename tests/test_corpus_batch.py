@@ -195,6 +195,25 @@ def test_the_command_writes_the_tables_and_says_what_it_did(corpus_folder, tmp_p
                                           "not a motion file motionscope reads"]
 
 
+def test_an_amc_without_its_skeleton_is_told_how_to_give_one_and_read_with_skeleton(corpus_folder, data_dir, tmp_path):
+    """A batch's errors table is read from Python and from the command line: it names both
+    ways to pass the skeleton, and the usual one in a corpus, an .asf beside the AMC."""
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    shutil.copy(corpus_folder / "deeper" / AMC, alone / AMC)
+    result = run_cli("batch", alone, "-o", tmp_path / "without.parquet", "--workers", "1", "--quiet")
+    assert result.returncode == 0, result.stderr[-2000:]
+    [error] = pq.read_table(tmp_path / "without.errors.parquet").to_pylist()
+    assert error["kind"] == "unreadable" and "there is no .asf beside it" in error["error"]
+    assert error["error"].endswith("Pass the skeleton with --skeleton SKELETON.asf (skeleton='SKELETON.asf' in Python), or put it beside the AMC")
+    output = tmp_path / "with.parquet"
+    result = run_cli("batch", alone, "-o", output, "--workers", "1", "--quiet", "--skeleton", corpus_folder / "deeper" / ASF)
+    assert result.returncode == 0, result.stderr[-2000:]
+    [row] = pq.read_table(output).to_pylist()
+    assert row["frames"] == motionscope.load(alone / AMC, skeleton=corpus_folder / "deeper" / ASF).n_frames
+    assert pq.read_table(companions(output)[1]).num_rows == 0
+
+
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no named pipes here")
 def test_what_is_not_a_file_is_reported_and_never_waited_for(corpus_folder, tmp_path):
     """A named pipe with a take's name, in a folder or named on its own, would wait for ever for a

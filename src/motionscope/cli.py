@@ -784,6 +784,7 @@ def batch(
         float | None, typer.Option("--time-limit", help="Seconds a take may take; longer is reported as a timeout.")
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar, only the summary line.")] = False,
+    skeleton: SkeletonOption = None,
     roles: RolesOption = None,
     up: UpOption = None,
     units: UnitsOption = None,
@@ -796,7 +797,7 @@ def batch(
     from motionscope.corpus import batch as run
 
     corpus = run(inputs, output, workers=workers, scheduler=scheduler, method=method, time_limit_s=time_limit,
-                 progress=not quiet, roles=roles, up=up, units=units, fps=fps)
+                 progress=not quiet, skeleton=skeleton, roles=roles, up=up, units=units, fps=fps)
     for error in corpus.errors.to_pylist()[:SHOWN_ERRORS]:
         typer.echo(f"motionscope: failed: {error['path']}: {error['kind']}: {error['error']}", err=True)
     if corpus.errors.num_rows > SHOWN_ERRORS:
@@ -827,6 +828,7 @@ def match(
         str | None, typer.Option("--scheduler", help="An existing Dask scheduler to run on, e.g. tcp://HOST:8786.")
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar.")] = False,
+    skeleton: SkeletonOption = None,
     roles: RolesOption = None,
     up: UpOption = None,
     units: UnitsOption = None,
@@ -836,7 +838,7 @@ def match(
     from motionscope.corpus.match import match as nearest
     from motionscope.corpus.match import match_all
 
-    options = {"roles": roles, "up": up, "units": units, "fps": fps}
+    options = {"skeleton": skeleton, "roles": roles, "up": up, "units": units, "fps": fps}
     if every_pair:
         if output is None:
             raise OptionError("--all writes every pair's distance: give -o OUT.parquet")

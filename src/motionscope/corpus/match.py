@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 from motionscope.corpus.engine import run_on_dask
 from motionscope.corpus.inputs import find_inputs
 from motionscope.corpus.tables import check_output
-from motionscope.corpus.take import Outcome, one_line
+from motionscope.corpus.take import Outcome, unreadable
 from motionscope.errors import MotionscopeError, OptionError
 from motionscope.io.atomic import atomic_output
 
@@ -75,13 +75,13 @@ def distances_to(take: str, references: tuple[str, ...], load_options: tuple[tup
     try:
         motion = _motion(take, load_options)
     except (MotionscopeError, OSError) as error:
-        return Outcome(take, kind="unreadable", error=one_line(str(error)))
+        return Outcome(take, kind="unreadable", error=unreadable(take, error))
     row: dict[str, Any] = {}
     for reference in references:
         try:
             row[reference] = (compare(_motion(reference, load_options), motion).distance, None)
         except (MotionscopeError, OSError) as error:
-            row[reference] = (None, one_line(str(error)))
+            row[reference] = (None, unreadable(reference, error))
     return Outcome(take, row)
 
 

@@ -62,12 +62,23 @@ def analyse_take(path: str, method: str, load_options: Mapping[str, Any]) -> Out
             row, segments = _analysed(Path(path), method, load_options)
         row["warnings"] = list(dict.fromkeys(str(w.message) for w in caught))
         return Outcome(path, row, segments)
-    except MotionscopeError as error:
-        return Outcome(path, kind="unreadable", error=one_line(str(error)))
-    except OSError as error:  # as hashing it met it: gone, a broken link, no permission
-        return Outcome(path, kind="unreadable", error=one_line(f"{error.filename or path}: {(error.strerror or str(error)).lower()}"))
+    except (MotionscopeError, OSError) as error:
+        return Outcome(path, kind="unreadable", error=unreadable(path, error))
     except Exception as error:  # a fault of ours: reported with the take, the batch goes on
         return Outcome(path, kind="internal", error=one_line(f"{type(error).__name__}: {error}"))
+
+
+def unreadable(path: str, error: MotionscopeError | OSError) -> str:
+    """Why the take at ``path`` cannot be read, on one line, as a corpus's errors table says it:
+    an AMC with no skeleton told how to give one there (``SkeletonNeeded.in_a_corpus``), an
+    ``OSError`` met outside ``load`` (hashing a file gone, a broken link) as ``PATH: what``."""
+    from motionscope.io.asf_amc import SkeletonNeeded
+
+    if isinstance(error, SkeletonNeeded):
+        return one_line(str(error.in_a_corpus()))
+    if isinstance(error, MotionscopeError):
+        return one_line(str(error))
+    return one_line(f"{error.filename or path}: {(error.strerror or str(error)).lower()}")
 
 
 def one_line(text: str) -> str:

@@ -317,14 +317,22 @@ def _skeleton(
 class SkeletonNeeded(MotionFormatError):
     """An AMC motion needs its ASF skeleton passed: none was found beside it, or the ASF was
     given as the motion. The message spells the way to pass it for Python (``skeleton=``);
-    ``on_command_line()`` gives the same error spelled for the CLI (``--skeleton``)."""
+    ``on_command_line()`` gives the same error spelled for the CLI (``--skeleton``), and
+    ``in_a_corpus()`` for a take of ``batch`` or ``match``, whose table serves both."""
 
     def __init__(
-        self, path: str | os.PathLike[str], template: str, asf: str = "SKELETON.asf", *, cli: str | None = None
+        self, path: str | os.PathLike[str], template: str, asf: str = "SKELETON.asf", *, cli: str | None = None, way: str | None = None
     ) -> None:
         self.given, self.template, self.asf, self.flag = path, template, asf, cli
-        option = f"{cli} {asf}" if cli else f"skeleton='{asf}'"
+        option = way or (f"{cli} {asf}" if cli else f"skeleton='{asf}'")
         super().__init__(path, template.format(option=option))
+
+    def in_a_corpus(self) -> SkeletonNeeded:
+        """The error as a corpus's errors table tells it, read from Python and from the command
+        line alike: both spellings, and the skeleton put beside the AMC, as a corpus of
+        several actors' takes has it."""
+        way = f"--skeleton {self.asf} (skeleton='{self.asf}' in Python), or put it beside the AMC"
+        return type(self)(self.given, self.template, self.asf, way=way)
 
     def on_command_line(self, flag: str | None = None) -> SkeletonNeeded:
         """The error naming the command line's option: ``flag`` (``--take-skeleton``), the one
