@@ -81,7 +81,7 @@ def batch(
         method: the keyframe method (``paper``, ``robust``, ``simplify``).
         time_limit_s: a take analysed for longer is reported as ``timeout`` (None: no limit).
         progress: draw a progress bar on stderr.
-        load_options: passed to ``motionscope.load`` for every take (``roles``, ``up``, ``units``, ``fps``).
+        load_options: passed to ``motionscope.load`` for every take (``skeleton``, ``roles``, ``up``, ``units``, ``fps``).
 
     Raises:
         OptionError: nothing to read (an empty folder, a glob matching nothing), an output that
