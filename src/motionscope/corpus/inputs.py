@@ -32,20 +32,20 @@ class Inputs:
         takes: the motion files to analyse.
         unsupported: files named (or matched by a glob) of a format motionscope does not read.
         passed_over: how many other files the folders held.
-        not_files: what is neither a file nor a folder (``io.formats.NOT_FILES``), named or matched on its
-            own, or with a motion file's name in a folder.
+        not_files: what is neither a file nor a folder, named or matched on its own, or with a
+            motion file's name in a folder, each with what it is (``io.formats.NOT_FILES``).
     """
 
     takes: tuple[Path, ...]
     unsupported: tuple[Path, ...]
     passed_over: int
-    not_files: tuple[Path, ...] = ()
+    not_files: tuple[tuple[Path, str], ...] = ()
 
     def errors(self) -> list[dict[str, str | None]]:
         """The errors-table rows (``path``, ``kind``, ``error``) of what the inputs name but no
         take can be read from: ``unsupported`` files, and ``unreadable`` ``not_files``."""
         unsupported = [(path, "unsupported", "not a motion file motionscope reads") for path in self.unsupported]
-        not_files = [(path, "unreadable", f"not a file but {not_a_file(path)} (a corpus's takes are files)") for path in self.not_files]
+        not_files = [(path, "unreadable", f"not a file but {what} (a corpus's takes are files)") for path, what in self.not_files]
         return [{"path": str(path), "kind": kind, "error": f"{path.name}: {why}"} for path, kind, why in unsupported + not_files]
 
 
@@ -66,12 +66,12 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> Inputs:
         raise OptionError("no input: give motion files, folders or globs")
     takes: set[Path] = set()
     unsupported: set[Path] = set()
-    not_files: set[Path] = set()
+    not_files: set[tuple[Path, str]] = set()
     passed_over = 0
 
     def add(path: Path) -> None:
-        if not_a_file(path) is not None:
-            not_files.add(_absolute(path))
+        if (what := not_a_file(path)) is not None:
+            not_files.add((_absolute(path), what))
         else:
             (takes if is_motion_file(path) else unsupported).add(_absolute(path))
 
@@ -96,9 +96,9 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> Inputs:
     return Inputs(tuple(sorted(takes)), tuple(sorted(unsupported - takes)), passed_over, tuple(sorted(not_files)))
 
 
-def _walk(folder: Path) -> tuple[list[Path], list[Path], int]:
+def _walk(folder: Path) -> tuple[list[Path], list[tuple[Path, str]], int]:
     """The motion files under ``folder``, what has a motion file's name there but is not a
-    file (``io.formats.NOT_FILES``), and the number of its other files."""
+    file, with what it is (``io.formats.NOT_FILES``), and the number of its other files."""
     found, unfit, others = [], [], 0
     for root, folders, files in os.walk(folder):
         folders[:] = [name for name in folders if not name.startswith(".")]
@@ -108,12 +108,11 @@ def _walk(folder: Path) -> tuple[list[Path], list[Path], int]:
             path = Path(root, name)
             if not is_motion_file(path):
                 others += 1
-            elif not_a_file(path) is not None:
-                unfit.append(_absolute(path))
+            elif (what := not_a_file(path)) is not None:
+                unfit.append((_absolute(path), what))
             else:
                 found.append(_absolute(path))
     return found, unfit, others
-
 
 
 def _absolute(path: Path) -> Path:
