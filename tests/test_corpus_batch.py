@@ -225,13 +225,15 @@ def test_what_is_not_a_file_is_reported_and_never_waited_for(corpus_folder, tmp_
     os.mkfifo(folder / "pipe.bvh")
     os.mkfifo(tmp_path / "alone.amc")
     (folder / "gone.bvh").symlink_to(tmp_path / "nowhere.bvh")
+    (tmp_path / "matched.bvh").symlink_to(tmp_path / "nowhere.bvh")  # by the glob
     output = tmp_path / "out.parquet"
-    result = run_cli("batch", folder, tmp_path / "alone.amc", "-o", output, "--workers", "1", "--quiet")
+    result = run_cli("batch", folder, tmp_path / "alone.amc", str(tmp_path / "*.bvh"), "-o", output, "--workers", "1", "--quiet")
     assert result.returncode == 0, result.stderr[-2000:]
     assert [Path(row["path"]).name for row in pq.read_table(output).to_pylist()] == [GOOD_BVH[0]]
     not_a_file = "not a file but a named pipe (a corpus's takes are files)"
     assert pq.read_table(companions(output)[1]).to_pylist() == [
         {"path": str(tmp_path / "alone.amc"), "kind": "unreadable", "error": f"alone.amc: {not_a_file}"},
+        {"path": str(tmp_path / "matched.bvh"), "kind": "unreadable", "error": f"{tmp_path / 'matched.bvh'}: no such file or directory"},
         {"path": str(folder / "gone.bvh"), "kind": "unreadable", "error": f"{folder / 'gone.bvh'}: no such file or directory"},
         {"path": str(folder / "pipe.bvh"), "kind": "unreadable", "error": f"pipe.bvh: {not_a_file}"},
     ]

@@ -163,6 +163,7 @@ def test_a_head_start_changes_no_table(takes, monkeypatch):
 
     class Counted(HeadStart):
         def take_over(self) -> list[str]:
+            wait_for(lambda: self._begun.value >= 1)  # however slow the machine, it has begun one
             rest = super().take_over()
             begun.append(len(takes) - len(rest))
             return rest
@@ -170,7 +171,7 @@ def test_a_head_start_changes_no_table(takes, monkeypatch):
     monkeypatch.setattr(engine, "may_head_start", lambda: True)
     monkeypatch.setattr(engine, "HeadStart", Counted)
     with_head = motionscope.batch(takes, workers=1)
-    assert len(begun) == 1 and begun[0] >= 1  # it began at least the last take while the cluster started
+    assert len(begun) == 1 and begun[0] >= 1
     assert with_head.takes.equals(without.takes) and with_head.segments.equals(without.segments)
 
 

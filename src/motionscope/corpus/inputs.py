@@ -86,7 +86,8 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> Inputs:
         elif os.path.exists(given):
             add(Path(given))
         elif GLOB_CHARACTERS & set(given):
-            matched = [Path(m) for m in glob.glob(given, recursive=True) if os.path.exists(m) and not os.path.isdir(m)]
+            # a link to nothing is kept, as in a folder: its analysis tells it missing
+            matched = [Path(m) for m in glob.glob(given, recursive=True) if os.path.lexists(m) and not os.path.isdir(m)]
             if not matched:
                 raise OptionError(f"{given}: the pattern matches no file")
             for path in matched:
