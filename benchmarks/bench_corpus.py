@@ -372,7 +372,7 @@ def match_part(folder: Path, count: int, workers: list[int]) -> list[str]:
     rows, table = [], None
     for n in workers:
         started = time.perf_counter()
-        table = match_all(takes, folder / f"distances-{n}.parquet", workers=n)
+        table = match_all(takes, folder / f"distances-{n}.parquet", workers=n).pairs
         rows.append([str(n), f"{time.perf_counter() - started:.0f}", f"{1000 * (time.perf_counter() - started) / pairs:.1f}"])
     lines = [
         f"## match --all: {len(takes)} HDM05 clips",

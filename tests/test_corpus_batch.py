@@ -322,14 +322,43 @@ def test_match_all_gives_every_pair_once(match_folder, tmp_path):
     from motionscope.corpus.match import match_all
 
     output = tmp_path / "distances.parquet"
-    table = match_all([match_folder], output, workers=2)
-    rows = table.to_pylist()
+    distances = match_all([match_folder], output, workers=2)
+    rows = distances.pairs.to_pylist()
     names = sorted(str(path) for path in match_folder.iterdir())
     assert [(r["reference"], r["take"]) for r in rows] == [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]
     assert all(r["error"] is None and r["distance"] >= 0 for r in rows)
     pair = {frozenset((Path(r["reference"]).name, Path(r["take"]).name)): r["distance"] for r in rows}
     assert pair[frozenset((QUERY, "slower.bvh"))] < min(pair[frozenset((QUERY, other))] for other in OTHERS)
-    assert pq.read_table(output).equals(table)
+    assert distances.written == (output, companions(output)[1]) and distances.errors.num_rows == 0
+    assert pq.read_table(output).equals(distances.pairs) and pq.read_table(companions(output)[1]).equals(distances.errors)
+
+
+def test_match_all_reports_every_input_it_cannot_compare(corpus_folder, tmp_path):
+    """A truncated take is an error row and makes its pairs' errors; an unsupported file and a
+    named pipe, named, have no pairs but are error rows too (they were left out in silence)."""
+    folder = tmp_path / "mixed"
+    folder.mkdir()
+    for name in (*GOOD_BVH, "truncated.bvh"):
+        shutil.copy(corpus_folder / name, folder / name)
+    os.mkfifo(folder / "pipe.bvh")
+    output = tmp_path / "distances.parquet"
+    result = run_cli("match", "--all", folder, corpus_folder / "take.fbx", "-o", output, "--workers", "1", "--quiet")
+    assert result.returncode == 0, result.stderr[-2000:]
+    errors = {Path(row["path"]).name: row for row in pq.read_table(companions(output)[1]).to_pylist()}
+    assert {name: row["kind"] for name, row in errors.items()} == {
+        "truncated.bvh": "unreadable", "pipe.bvh": "unreadable", "take.fbx": "unsupported"}
+    assert errors["pipe.bvh"]["error"] == "pipe.bvh: not a file but a named pipe (a corpus's takes are files)"
+    assert errors["truncated.bvh"]["error"].startswith(f"{folder / 'truncated.bvh'} line ")
+    assert "but only 18 rows of values" in errors["truncated.bvh"]["error"]
+    pairs = {(Path(r["reference"]).name, Path(r["take"]).name): r for r in pq.read_table(output).to_pylist()}
+    good = tuple(sorted(GOOD_BVH))
+    assert sorted(pairs) == sorted([good, *((name, "truncated.bvh") for name in good)])
+    assert pairs[good]["distance"] == pytest.approx(motionscope.compare(folder / good[0], folder / good[1]).distance)
+    for name in good:
+        assert pairs[name, "truncated.bvh"]["distance"] is None
+        assert pairs[name, "truncated.bvh"]["error"] == errors["truncated.bvh"]["error"]
+    assert result.stderr.count("motionscope: failed: ") == 3
+    assert result.stdout.strip() == f"wrote {output} (3 pairs), {companions(output)[1]} (3 failures)"
 
 
 def test_a_take_that_kills_its_worker_is_retried_once_then_reported_and_the_others_are_kept(corpus_folder):

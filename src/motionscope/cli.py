@@ -798,10 +798,7 @@ def batch(
 
     corpus = run(inputs, output, workers=workers, scheduler=scheduler, method=method, time_limit_s=time_limit,
                  progress=not quiet, skeleton=skeleton, roles=roles, up=up, units=units, fps=fps)
-    for error in corpus.errors.to_pylist()[:SHOWN_ERRORS]:
-        typer.echo(f"motionscope: failed: {error['path']}: {error['kind']}: {error['error']}", err=True)
-    if corpus.errors.num_rows > SHOWN_ERRORS:
-        typer.echo(f"motionscope: ... and {corpus.errors.num_rows - SHOWN_ERRORS} more failures", err=True)
+    _tell_failures(corpus.errors.to_pylist())
     takes, segments, errors = corpus.written
     passed = f"; {_counted(corpus.passed_over, 'other file')} in the folders passed over" if corpus.passed_over else ""
     typer.echo(f"wrote {takes} ({_counted(corpus.takes.num_rows, 'take')}, {corpus.reused} reused unchanged), "
@@ -810,7 +807,15 @@ def batch(
 
 
 SHOWN_ERRORS = 5
-"""How many failures ``batch`` prints; all are in the errors table."""
+"""How many failures ``batch`` and ``match`` print; all are in the errors table."""
+
+
+def _tell_failures(errors: list[dict[str, Any]]) -> None:
+    """The first ``SHOWN_ERRORS`` failures (``path``, ``kind``, ``error``) on stderr, and how many more."""
+    for error in errors[:SHOWN_ERRORS]:
+        typer.echo(f"motionscope: failed: {error['path']}: {error['kind']}: {error['error']}", err=True)
+    if len(errors) > SHOWN_ERRORS:
+        typer.echo(f"motionscope: ... and {len(errors) - SHOWN_ERRORS} more failures", err=True)
 
 
 @app.command()
@@ -822,7 +827,9 @@ def match(
     every_pair: Annotated[
         bool, typer.Option("--all", help="No query: the distance of every pair of the corpus, written to -o OUT.parquet.")
     ] = False,
-    output: Annotated[Path | None, typer.Option("-o", "--output", help="With --all: the pairs' table, OUT.parquet.")] = None,
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", help="With --all: the pairs, OUT.parquet, and the failures, OUT.errors.parquet.")
+    ] = None,
     workers: Annotated[int | None, typer.Option("--workers", help="Worker processes started here (default: one per core).")] = None,
     scheduler: Annotated[
         str | None, typer.Option("--scheduler", help="An existing Dask scheduler to run on, e.g. tcp://HOST:8786.")
@@ -842,16 +849,18 @@ def match(
     if every_pair:
         if output is None:
             raise OptionError("--all writes every pair's distance: give -o OUT.parquet")
-        table = match_all(inputs, output, workers=workers, scheduler=scheduler, progress=not quiet, **options)
-        typer.echo(f"wrote {output} ({_counted(table.num_rows, 'pair')})")
+        distances = match_all(inputs, output, workers=workers, scheduler=scheduler, progress=not quiet, **options)
+        _tell_failures(distances.errors.to_pylist())
+        pairs, errors = distances.written
+        typer.echo(f"wrote {pairs} ({_counted(distances.pairs.num_rows, 'pair')}), "
+                   f"{errors} ({_counted(distances.errors.num_rows, 'failure')})")
         return
     if output is not None:
         raise OptionError("-o writes the --all table: without --all the matches are printed (--json for JSON)")
     if len(inputs) < 2:
         raise OptionError("match QUERY CORPUS...: give the query take, then the corpus")
     found = nearest(inputs[0], inputs[1:], k, workers=workers, scheduler=scheduler, progress=not quiet and not as_json, **options)
-    for error in found.errors[:SHOWN_ERRORS]:
-        typer.echo(f"motionscope: failed: {error['path']}: {error['kind']}: {error['error']}", err=True)
+    _tell_failures(list(found.errors))
     if as_json:
         typer.echo(json_text(found.as_dict(), indent=2))
         return

@@ -18,10 +18,9 @@ from typing import TYPE_CHECKING, Any
 
 from motionscope.corpus.engine import run_on_dask
 from motionscope.corpus.inputs import find_inputs
-from motionscope.corpus.tables import check_output
+from motionscope.corpus.tables import check_output, companions, errors_schema, table_of, write_in_turn
 from motionscope.corpus.take import Outcome, unreadable
 from motionscope.errors import MotionscopeError, OptionError
-from motionscope.io.atomic import atomic_output
 
 if TYPE_CHECKING:
     import pyarrow as pa
@@ -126,6 +125,29 @@ def match(
     return Matches(query_path, nearest, tuple(sorted(errors, key=lambda error: str(error["path"]))))
 
 
+@dataclass(frozen=True)
+class Distances:
+    """``match --all``'s answer: two pyarrow tables, and the files written (none without an output).
+
+    Attributes:
+        pairs: every pair of takes, ``reference`` before ``take`` in path order: ``reference``,
+            ``take``, ``distance`` (null where the pair cannot be compared) and ``error`` (null
+            where it could), sorted.
+        errors: one row per input that could not be compared at all, as ``batch``'s errors
+            table: ``path``, ``kind``, ``error`` (a take that cannot be read, an unsupported
+            file or one that is not a file named, a link to nothing), sorted by path.
+        written: the pairs' file, then the errors' file beside it.
+    """
+
+    pairs: pa.Table
+    errors: pa.Table
+    written: tuple[Path, ...] = ()
+
+    def to_pandas(self) -> tuple[Any, Any]:
+        """The two tables as pandas DataFrames (pandas must be installed)."""
+        return self.pairs.to_pandas(), self.errors.to_pandas()
+
+
 def match_all(
     corpus: Sequence[str | os.PathLike[str]],
     output: str | os.PathLike[str] | None = None,
@@ -134,18 +156,17 @@ def match_all(
     scheduler: str | None = None,
     progress: bool = False,
     **load_options: Any,
-) -> pa.Table:
+) -> Distances:
     """``compare(a, b).distance`` for every pair of takes of ``corpus``, ``a`` before ``b`` in
-    path order: a table of ``reference``, ``take``, ``distance`` (null where the pair cannot
-    be compared) and ``error`` (null where it could), sorted; written to ``output``
-    (``.parquet``, atomically) if given."""
+    path order, written if ``output`` (``NAME.parquet``) is given: the pairs there and the
+    errors beside it (``NAME.errors.parquet``), each atomically, the errors first."""
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
     target = None if output is None else Path(output)
     if target is not None:
         check_output(target)
-    takes = [str(path) for path in find_inputs(corpus).takes]
+    found = find_inputs(corpus)
+    takes = [str(path) for path in found.takes]
     before = {take: tuple(takes[:n]) for n, take in enumerate(takes)}
     options = tuple(sorted((name, value) for name, value in load_options.items() if value is not None))
     outcomes = _run(takes, before.__getitem__, options, workers, scheduler, progress)
@@ -159,11 +180,13 @@ def match_all(
                 rows.append((reference, outcome.path, *outcome.row[reference]))
     rows.sort(key=lambda row: (row[0], row[1]))
     schema = pa.schema([("reference", pa.string()), ("take", pa.string()), ("distance", pa.float64()), ("error", pa.string())])
-    table = pa.Table.from_pylist([dict(zip(schema.names, row)) for row in rows], schema=schema)
-    if target is not None:
-        with atomic_output(target, "wb") as stream:
-            pq.write_table(table, stream)
-    return table
+    pairs = pa.Table.from_pylist([dict(zip(schema.names, row)) for row in rows], schema=schema)
+    errors = table_of([_error(o) for o in outcomes if o.row is None] + found.errors(), errors_schema())
+    if target is None:
+        return Distances(pairs, errors)
+    _, errors_path = companions(target)
+    write_in_turn([(errors_path, errors), (target, pairs)])
+    return Distances(pairs, errors, (target, errors_path))
 
 
 def _run(takes, references_of, options, workers, scheduler, progress) -> list[Outcome]:

@@ -9,7 +9,7 @@ so the files are the same whatever the number of workers. Columns: docs/corpus.m
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -94,13 +94,18 @@ def load_writer() -> None:
 def write_tables(output: Path, takes: pa.Table, segments: pa.Table, errors: pa.Table) -> list[Path]:
     """Write the three tables, each atomically: the segments and errors first, the takes last
     (a rerun reuses what the takes file holds). Returns the paths written."""
+    segments_path, errors_path = companions(output)
+    write_in_turn([(segments_path, segments), (errors_path, errors), (output, takes)])
+    return [output, segments_path, errors_path]
+
+
+def write_in_turn(files: Sequence[tuple[Path, pa.Table]]) -> None:
+    """Write each ``(path, table)`` as Parquet, atomically, in the order given."""
     import pyarrow.parquet as pq
 
-    segments_path, errors_path = companions(output)
-    for path, table in ((segments_path, segments), (errors_path, errors), (output, takes)):
+    for path, table in files:
         with atomic_output(path, "wb") as stream:
             pq.write_table(table, stream)
-    return [output, segments_path, errors_path]
 
 
 def read_previous(output: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
