@@ -105,6 +105,18 @@ def test_a_rerun_reuses_the_unchanged_takes_and_analyses_a_changed_one(corpus_fo
     assert other_method.reused == 0 and set(other_method.takes.column("method").to_pylist()) == {"paper"}
 
 
+def test_a_rerun_with_nothing_to_analyse_still_refuses_a_bad_worker_option(one_worker, tmp_path):
+    """Every take reused, no cluster is started: --workers 0 was accepted without a word."""
+    takes = one_worker[1].takes.column("path").to_pylist()
+    output = tmp_path / "c.parquet"
+    motionscope.batch(takes, output, workers=1)
+    written = {path: path.read_bytes() for path in tmp_path.iterdir()}
+    for options, expected in ((["--workers", "0"], "--workers 0: expected 1 or more"),
+                              (["--workers", "1", "--scheduler", "tcp://127.0.0.1:1"], "give one of them")):
+        assert expected in one_line_error(run_cli("batch", *takes, "-o", output, *options, "--quiet"))
+    assert {path: path.read_bytes() for path in tmp_path.iterdir()} == written
+
+
 def by_name(corpus) -> dict[str, dict]:
     return {Path(row["path"]).name: row for row in corpus.takes.to_pylist()}
 

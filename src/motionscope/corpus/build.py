@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from motionscope.corpus.engine import run_on_dask
+from motionscope.corpus.engine import check_cluster, run_on_dask
 from motionscope.corpus.identity import identify, options_key, stat_of
 from motionscope.corpus.inputs import find_inputs
 from motionscope.corpus.tables import (
@@ -92,6 +92,7 @@ def batch(
         raise OptionError(f"--method {method}: expected one of {', '.join(METHODS)}")
     if time_limit_s is not None and not time_limit_s > 0:
         raise OptionError(f"--time-limit {time_limit_s}: expected seconds above 0")
+    check_cluster(workers, scheduler)  # here too for a rerun that reuses every take and starts no cluster
     target = None if output is None else Path(output)
     if target is not None:
         check_output(target)

@@ -101,7 +101,7 @@ def run_on_dask(
     Raises:
         OptionError: as ``dask_client``, before any job has begun.
     """
-    _check_cluster(workers, scheduler)
+    check_cluster(workers, scheduler)
     if importlib.util.find_spec("distributed") is None:
         raise OptionError(INSTALL)
     for module in analysis:
@@ -148,7 +148,7 @@ def dask_client(workers: int | None, scheduler: str | None) -> Iterator[Client]:
     distributed = distributed_module()
     import dask
 
-    _check_cluster(workers, scheduler)
+    check_cluster(workers, scheduler)
     # A take whose worker dies is failed at once by the scheduler (KilledWorker) and retried
     # here, once: the scheduler's default would kill three more workers with it first.
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
@@ -170,7 +170,12 @@ def dask_client(workers: int | None, scheduler: str | None) -> Iterator[Client]:
             yield client
 
 
-def _check_cluster(workers: int | None, scheduler: str | None) -> None:
+def check_cluster(workers: int | None, scheduler: str | None) -> None:
+    """Refuse ``--workers`` below 1, or given with ``--scheduler``.
+
+    Raises:
+        OptionError: saying which.
+    """
     if workers is not None and workers < 1:
         raise OptionError(f"--workers {workers}: expected 1 or more")
     if scheduler is not None and workers is not None:
