@@ -373,6 +373,21 @@ def test_match_all_reports_every_input_it_cannot_compare(corpus_folder, tmp_path
     assert result.stdout.strip() == f"wrote {output} (3 pairs), {companions(output)[1]} (3 failures)"
 
 
+@pytest.mark.parametrize("options, expected", [
+    (["--all"], "--all writes every pair's distance: give -o OUT.parquet"),
+    (["--all", "-o", "OUT", "--json"], "--json is for the nearest takes to a query; --all writes every pair to -o OUT.parquet"),
+    (["--all", "-o", "OUT", "-k", "3"], "-k is for the nearest takes to a query; --all writes every pair to -o OUT.parquet"),
+    (["-o", "OUT"], "-o writes the --all table: without --all the matches are printed (--json for JSON)"),
+    (["-k", "0"], "-k 0: expected 1 or more"),
+])
+def test_match_refuses_options_that_would_do_nothing(options, expected, match_folder, tmp_path):
+    """--json and -k with --all were ignored without a word; each misuse is one line, and nothing is written."""
+    output = tmp_path / "d.parquet"
+    result = run_cli("match", match_folder / QUERY, match_folder, *(output if option == "OUT" else option for option in options))
+    assert one_line_error(result) == f"motionscope: error: {expected}"
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_a_take_that_kills_its_worker_is_retried_once_then_reported_and_the_others_are_kept(corpus_folder):
     """Nine real takes and a job that ends its worker's process, in chunks of two: the killer's
     chunk partner is handed out again alone and analysed; the killer, twice fatal, is reported."""

@@ -822,7 +822,7 @@ def _tell_failures(errors: list[dict[str, Any]]) -> None:
 @user_errors
 def match(
     inputs: Annotated[list[str], typer.Argument(metavar="QUERY CORPUS...", help="The query take, then the corpus: files, folders, globs.")],
-    k: Annotated[int, typer.Option("-k", help="How many of the nearest takes to list.")] = 5,
+    k: Annotated[int | None, typer.Option("-k", help="How many of the nearest takes to list (default: 5).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the matches as JSON.")] = False,
     every_pair: Annotated[
         bool, typer.Option("--all", help="No query: the distance of every pair of the corpus, written to -o OUT.parquet.")
@@ -849,6 +849,9 @@ def match(
     if every_pair:
         if output is None:
             raise OptionError("--all writes every pair's distance: give -o OUT.parquet")
+        if as_json or k is not None:
+            given = "--json" if as_json else "-k"
+            raise OptionError(f"{given} is for the nearest takes to a query; --all writes every pair to -o OUT.parquet")
         distances = match_all(inputs, output, workers=workers, scheduler=scheduler, progress=not quiet, **options)
         _tell_failures(distances.errors.to_pylist())
         pairs, errors = distances.written
@@ -859,7 +862,8 @@ def match(
         raise OptionError("-o writes the --all table: without --all the matches are printed (--json for JSON)")
     if len(inputs) < 2:
         raise OptionError("match QUERY CORPUS...: give the query take, then the corpus")
-    found = nearest(inputs[0], inputs[1:], k, workers=workers, scheduler=scheduler, progress=not quiet and not as_json, **options)
+    found = nearest(inputs[0], inputs[1:], 5 if k is None else k,
+                    workers=workers, scheduler=scheduler, progress=not quiet and not as_json, **options)
     _tell_failures(list(found.errors))
     if as_json:
         typer.echo(json_text(found.as_dict(), indent=2))
