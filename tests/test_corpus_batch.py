@@ -269,6 +269,14 @@ def test_bad_input_is_one_line_and_nothing_is_written(case, tmp_path, corpus_fol
     assert not output.exists()
 
 
+@pytest.mark.parametrize("limit", ["0", "-1", "nan", "inf"])
+def test_a_time_limit_must_be_seconds_above_0(limit, tmp_path, corpus_folder):
+    """``inf`` reached Dask's own parser and came out as an internal error."""
+    line = one_line_error(run_cli("batch", corpus_folder / GOOD_BVH[0], "-o", tmp_path / "c.parquet", "--time-limit", limit))
+    assert line == f"motionscope: error: --time-limit {float(limit)}: expected seconds above 0 (no limit: leave it out)"
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_without_dask_batch_says_how_to_install_it(tmp_path, corpus_folder):
     blocked = "import sys; sys.modules['dask'] = sys.modules['distributed'] = None; from motionscope.cli import main; main()"
     env = dict(os.environ, PYTHONPATH=str(SRC))

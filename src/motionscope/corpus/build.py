@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -90,8 +91,8 @@ def batch(
     """
     if method not in METHODS:
         raise OptionError(f"--method {method}: expected one of {', '.join(METHODS)}")
-    if time_limit_s is not None and not time_limit_s > 0:
-        raise OptionError(f"--time-limit {time_limit_s}: expected seconds above 0")
+    if time_limit_s is not None and not 0 < time_limit_s < math.inf:
+        raise OptionError(f"--time-limit {time_limit_s}: expected seconds above 0 (no limit: leave it out)")
     check_cluster(workers, scheduler)  # here too for a rerun that reuses every take and starts no cluster
     target = None if output is None else Path(output)
     if target is not None:
