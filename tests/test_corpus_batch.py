@@ -105,6 +105,36 @@ def test_a_rerun_reuses_the_unchanged_takes_and_analyses_a_changed_one(corpus_fo
     assert other_method.reused == 0 and set(other_method.takes.column("method").to_pylist()) == {"paper"}
 
 
+def test_a_write_that_failed_after_the_segments_leaves_no_mismatched_tables_to_reuse(corpus_folder, tmp_path, monkeypatch):
+    """A paper batch whose takes file could not be written (the disk full after its segments)
+    left the robust takes beside the paper segments; a robust rerun reused those takes with the
+    paper segments, a wrong table with no word said."""
+    from motionscope.corpus import tables
+
+    folder = tmp_path / "takes"
+    folder.mkdir()
+    for name in GOOD_BVH:
+        shutil.copy(corpus_folder / name, folder / name)
+    output = tmp_path / "c.parquet"
+    robust = motionscope.batch([folder], output, workers=1)
+    writable = tables.atomic_output
+
+    def full_at_the_takes(path, mode="w", **options):
+        if Path(path) == output:
+            raise OSError(28, "No space left on device", str(output))
+        return writable(path, mode, **options)
+
+    monkeypatch.setattr(tables, "atomic_output", full_at_the_takes)
+    with pytest.raises(OSError, match="No space left"):
+        motionscope.batch([folder], output, workers=1, method="paper")
+    monkeypatch.undo()
+    assert pq.read_table(output).equals(robust.takes)
+    assert not pq.read_table(companions(output)[0]).equals(robust.segments)  # the paper batch's
+    again = motionscope.batch([folder], output, workers=1)
+    assert again.reused == 0 and again.segments.equals(robust.segments) and again.takes.equals(robust.takes)
+    assert motionscope.batch([folder], output, workers=1).reused == len(GOOD_BVH)  # one write's tables are reused
+
+
 def test_a_rerun_with_nothing_to_analyse_still_refuses_a_bad_worker_option(one_worker, tmp_path):
     """Every take reused, no cluster is started: --workers 0 was accepted without a word."""
     takes = one_worker[1].takes.column("path").to_pylist()

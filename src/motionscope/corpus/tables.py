@@ -9,6 +9,7 @@ so the files are the same whatever the number of workers. Columns: docs/corpus.m
 from __future__ import annotations
 
 import os
+import uuid
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -91,11 +92,20 @@ def load_writer() -> None:
     import pyarrow.parquet  # noqa: F401
 
 
+BATCH_KEY = b"motionscope.batch"
+"""The Parquet metadata key that ties a batch's takes and segments files together: the same
+random id in both, new at each write, so that a rerun reuses the two only as one batch wrote them."""
+
+
 def write_tables(output: Path, takes: pa.Table, segments: pa.Table, errors: pa.Table) -> list[Path]:
     """Write the three tables, each atomically: the segments and errors first, the takes last
-    (a rerun reuses what the takes file holds). Returns the paths written."""
+    (a rerun reuses what the takes file holds, with the segments of the same write: a write
+    that failed after the segments leaves the former takes beside newer segments, which a
+    rerun then does not reuse). Returns the paths written."""
+    batch = {BATCH_KEY: uuid.uuid4().hex.encode()}
     segments_path, errors_path = companions(output)
-    write_in_turn([(segments_path, segments), (errors_path, errors), (output, takes)])
+    write_in_turn([(segments_path, segments.replace_schema_metadata(batch)), (errors_path, errors),
+                   (output, takes.replace_schema_metadata(batch))])
     return [output, segments_path, errors_path]
 
 
@@ -110,7 +120,8 @@ def write_in_turn(files: Sequence[tuple[Path, pa.Table]]) -> None:
 
 def read_previous(output: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     """The takes and segments rows a former batch wrote to ``output`` ([] where there are
-    none, or they are unreadable or of another layout: the takes are then analysed anew)."""
+    none, they are unreadable or of another layout, or not of the same write (``BATCH_KEY``):
+    the takes are then analysed anew)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -121,5 +132,8 @@ def read_previous(output: Path) -> tuple[list[dict[str, Any]], list[dict[str, An
     except (OSError, pa.ArrowException):
         return [], []
     if not (takes.schema.equals(takes_schema()) and segments.schema.equals(segments_schema())):
+        return [], []
+    written_by = (takes.schema.metadata or {}).get(BATCH_KEY)
+    if written_by is None or written_by != (segments.schema.metadata or {}).get(BATCH_KEY):
         return [], []
     return takes.to_pylist(), segments.to_pylist()
