@@ -299,6 +299,18 @@ def test_bad_input_is_one_line_and_nothing_is_written(case, tmp_path, corpus_fol
     assert not output.exists()
 
 
+def test_a_failure_is_told_on_one_line_even_when_its_file_name_has_a_line_break(corpus_folder, tmp_path):
+    folder = tmp_path / "odd"
+    folder.mkdir()
+    shutil.copy(corpus_folder / "truncated.bvh", folder / "cut\nshort.bvh")
+    output = tmp_path / "c.parquet"
+    result = run_cli("batch", folder, "-o", output, "--quiet")
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert result.stderr.splitlines() == [line for line in result.stderr.splitlines() if line.startswith("motionscope: failed: ")]
+    assert result.stderr.startswith(f"motionscope: failed: {folder}/cut short.bvh: unreadable: ")
+    assert pq.read_table(companions(output)[1]).column("path").to_pylist() == [str(folder / "cut\nshort.bvh")]
+
+
 @pytest.mark.parametrize("limit", ["0", "-1", "nan", "inf"])
 def test_a_time_limit_must_be_seconds_above_0(limit, tmp_path, corpus_folder):
     """``inf`` reached Dask's own parser and came out as an internal error."""

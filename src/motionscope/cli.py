@@ -811,9 +811,12 @@ SHOWN_ERRORS = 5
 
 
 def _tell_failures(errors: list[dict[str, Any]]) -> None:
-    """The first ``SHOWN_ERRORS`` failures (``path``, ``kind``, ``error``) on stderr, and how many more."""
+    """The first ``SHOWN_ERRORS`` failures (``path``, ``kind``, ``error``) on stderr, a line
+    each (a newline in a file's name too), and how many more."""
+    from motionscope.corpus.take import one_line
+
     for error in errors[:SHOWN_ERRORS]:
-        typer.echo(f"motionscope: failed: {error['path']}: {error['kind']}: {error['error']}", err=True)
+        typer.echo(f"motionscope: failed: {one_line(str(error['path']))}: {error['kind']}: {error['error']}", err=True)
     if len(errors) > SHOWN_ERRORS:
         typer.echo(f"motionscope: ... and {len(errors) - SHOWN_ERRORS} more failures", err=True)
 
