@@ -147,7 +147,7 @@ def test_roles_file_override(data_dir, tmp_path):
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(data_dir, tmp_path, args, message):
-    bad = tmp_path / "bad.bvh"
+    bad = tmp_path / "bad\nname.bvh"  # a line break in a file's name still makes one line
     bad.write_text("HIERARCHY\nROOT Hips\n{\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\n")
     roles = tmp_path / "roles.json"
     roles.write_text('{"left_hnd": "LeftHand"}')
@@ -156,7 +156,7 @@ def test_bad_input_is_one_line_and_exit_2(data_dir, tmp_path, args, message):
     result = run(*[substitute.get(a, a) for a in args])
     assert result.exit_code == 2
     lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and message.replace("BAD", str(bad)) in lines[0], result.stderr
+    assert len(lines) == 1 and message.replace("BAD", str(bad).replace("\n", " ")) in lines[0], result.stderr
     assert "Traceback" not in result.output
 
 

@@ -29,7 +29,7 @@ from typing import Annotated, Any, Literal, cast
 import typer
 
 from motionscope.errors import MotionscopeError, OptionError, ranges_text
-from motionscope.text import text_table
+from motionscope.text import one_line, text_table
 
 if typing.TYPE_CHECKING:
     from rich.console import Console
@@ -129,13 +129,13 @@ def user_errors(command):
 
                 if isinstance(error, SkeletonNeeded):  # name the option, not the Python argument
                     error = error.on_command_line()
-                typer.echo(f"motionscope: error: {error}", err=True)
+                typer.echo(f"motionscope: error: {one_line(str(error))}", err=True)
                 raise typer.Exit(2) from None
             except Exception as error:  # a fault of ours: one line, not a traceback
                 if os.environ.get("MOTIONSCOPE_DEBUG"):
                     raise
                 typer.echo(
-                    f"motionscope: internal error: {type(error).__name__}: {error} "
+                    f"motionscope: internal error: {type(error).__name__}: {one_line(str(error))} "
                     "(please report it; MOTIONSCOPE_DEBUG=1 shows the traceback)",
                     err=True,
                 )
@@ -813,8 +813,6 @@ SHOWN_ERRORS = 5
 def _tell_failures(errors: list[dict[str, Any]]) -> None:
     """The first ``SHOWN_ERRORS`` failures (``path``, ``kind``, ``error``) on stderr, a line
     each (a newline in a file's name too), and how many more."""
-    from motionscope.corpus.take import one_line
-
     for error in errors[:SHOWN_ERRORS]:
         typer.echo(f"motionscope: failed: {one_line(str(error['path']))}: {error['kind']}: {error['error']}", err=True)
     if len(errors) > SHOWN_ERRORS:

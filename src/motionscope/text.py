@@ -1,6 +1,6 @@
-"""Plain-text tables for the terminal, for the commands that must start fast: ``info`` prints
-its facts with these rather than with rich, whose import and console cost a tenth to a fifth of
-a second, as much as reading a small take."""
+"""Plain text for the terminal: messages on one line, and tables for the commands that must
+start fast (``info`` prints its facts with these rather than with rich, whose import and
+console cost a tenth to a fifth of a second, as much as reading a small take)."""
 
 from __future__ import annotations
 
@@ -24,3 +24,8 @@ def text_table(rows: Sequence[Sequence[str]], title: str | None = None, header: 
         return ("  " + "  ".join(padded)).rstrip()
 
     return "\n".join(([title] if title else []) + [laid_out(cells) for cells in lines])
+
+
+def one_line(text: str) -> str:
+    """``text`` on one line: its line breaks (and runs of spaces) as one space each."""
+    return " ".join(text.split())

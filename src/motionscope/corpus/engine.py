@@ -26,8 +26,9 @@ from typing import TYPE_CHECKING
 
 from motionscope.corpus.head import HeadStart, may_head_start
 from motionscope.corpus.progress import progress_bar
-from motionscope.corpus.take import Outcome, one_line
+from motionscope.corpus.take import Outcome
 from motionscope.errors import OptionError
+from motionscope.text import one_line
 
 if TYPE_CHECKING:
     from distributed import Client, Future

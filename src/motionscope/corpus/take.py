@@ -14,6 +14,7 @@ from typing import Any
 
 from motionscope.corpus.identity import identify, options_key
 from motionscope.errors import MotionscopeError
+from motionscope.text import one_line
 
 SYMMETRY_COLUMNS = ("symmetry_index", "mean_abs_height_diff_m", "mean_mirror_distance_m", "mean_mirror_distance_rel", "lag_s")
 """The symmetry summary's numbers a take's row and each segment's row keep
@@ -79,11 +80,6 @@ def unreadable(path: str, error: MotionscopeError | OSError) -> str:
     if isinstance(error, MotionscopeError):
         return one_line(str(error))
     return one_line(f"{error.filename or path}: {(error.strerror or str(error)).lower()}")
-
-
-def one_line(text: str) -> str:
-    """``text`` on one line: its line breaks as spaces."""
-    return " ".join(text.split())
 
 
 def _analysed(path: Path, method: str, load_options: Mapping[str, Any]) -> tuple[dict[str, Any], list[dict[str, Any]]]:
