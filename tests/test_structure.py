@@ -85,9 +85,9 @@ def test_the_layers_are_one_way():
 
 
 LAYERS = [
-    "errors", "kinematics", "filters", "peaks", "quantiles", "skeleton", "channels", "roles", "motion", "canonical", "raw", "assemble",
+    "errors", "text", "kinematics", "filters", "peaks", "quantiles", "skeleton", "channels", "roles", "motion", "canonical", "raw", "assemble",
     "transform", "stick", "markers", "io", "features", "keyframes", "comparison", "figures", "viewer", "view", "summary",
-    "corpus", "demo", "synthetic", "injected", "text", "cli", "",
+    "corpus", "demo", "synthetic", "injected", "cli", "",
 ]
 """The README's Layout line, bottom first ("" is the package itself)."""
 
