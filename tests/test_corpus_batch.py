@@ -311,6 +311,34 @@ def test_a_failure_is_told_on_one_line_even_when_its_file_name_has_a_line_break(
     assert pq.read_table(companions(output)[1]).column("path").to_pylist() == [str(folder / "cut\nshort.bvh")]
 
 
+@pytest.mark.parametrize("command", ["batch", "match --all"])
+@pytest.mark.parametrize("option, value, expected", [
+    ("--roles", "ROLES", "unknown role 'left_hnd' (did you mean left_hand_tip, left_hip, left_knee?)"),
+    ("--roles", "nowhere.json", "nowhere.json: no such roles file"),
+    ("--skeleton", "nowhere.asf", "nowhere.asf: no such ASF skeleton file"),
+    ("--units", "furlong", "units 'furlong' is neither one of"),
+    ("--up", "W", "up axis 'W' is not one of +X, -X, +Y, -Y, +Z, -Z"),
+    ("--fps", "0", "expected a finite frame rate from 0.01 to 10000 fps"),
+])
+def test_a_load_option_no_take_can_be_read_with_is_one_error_before_any_take(command, option, value, expected, corpus_folder, tmp_path):
+    """Each was every take's failure, in a batch that said it succeeded after reading them all."""
+    roles = tmp_path / "roles.json"
+    roles.write_text('{"left_hnd": "LeftHand"}')
+    value = {"ROLES": roles, "nowhere.json": tmp_path / "nowhere.json", "nowhere.asf": tmp_path / "nowhere.asf"}.get(value, value)
+    output = tmp_path / "out" / "c.parquet"
+    output.parent.mkdir()
+    line = one_line_error(run_cli(*command.split(), corpus_folder, "-o", output, option, value, "--quiet"))
+    assert expected in line
+    assert list(output.parent.iterdir()) == []
+
+
+def test_load_options_any_take_could_be_read_with_pass_the_check(corpus_folder):
+    from motionscope.io.load import check_load_options
+
+    check_load_options(skeleton=corpus_folder / "deeper" / ASF, roles={"left_wrist": "NoSuchJoint"}, up="y", units="2.54",
+                       fps=120, markers="no such set")  # a joint's name and the markers are each take's to judge
+
+
 @pytest.mark.parametrize("limit", ["0", "-1", "nan", "inf"])
 def test_a_time_limit_must_be_seconds_above_0(limit, tmp_path, corpus_folder):
     """``inf`` reached Dask's own parser and came out as an internal error."""

@@ -17,9 +17,9 @@ from motionscope.canonical import (
     warn_if_implausible,
 )
 from motionscope.channels import BLOCK_FRAMES, global_poses
-from motionscope.errors import MotionFormatError, OptionError
+from motionscope.errors import MotionFormatError
 from motionscope.motion import Decided, Motion, SourceInfo
-from motionscope.raw import RawMotion, implausible_fps, shown
+from motionscope.raw import RawMotion, check_fps, implausible_fps, shown
 from motionscope.roles import resolve_roles
 
 MAX_POSITION_M = 1e5  # 100 km from the origin: no capture volume is larger
@@ -41,8 +41,7 @@ def assemble(
     """
     skeleton = raw.skeleton
     if fps is not None:
-        if implausible_fps(fps):
-            raise OptionError(f"fps {implausible_fps(fps)}")
+        check_fps(fps)
         rate = Decided(float(fps), "given")
     else:
         rate = raw.fps

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motionscope.errors import OptionError
 from motionscope.motion import Decided, MarkerInfo
 from motionscope.skeleton import Skeleton
 
@@ -59,3 +60,13 @@ def implausible_fps(fps: float) -> str | None:
     if not low <= fps <= high:  # NaN compares false, so it is refused too
         return f"{fps:g} fps: expected a finite frame rate from {low:g} to {high:g} fps"
     return None
+
+
+def check_fps(fps: float) -> None:
+    """Refuse a frame rate given as an option (``--fps``, ``fps=``) that cannot be one.
+
+    Raises:
+        OptionError: ``fps`` not finite or outside ``FPS_RANGE``.
+    """
+    if (why := implausible_fps(fps)) is not None:
+        raise OptionError(f"fps {why}")

@@ -153,17 +153,28 @@ def _lowest_common_ancestor(skeleton: Skeleton, a: int, b: int) -> int:
     return next(j for j in above_a if j in above_b)
 
 
+def check_role_names(overrides: Mapping[str, str]) -> None:
+    """Refuse an override (role -> joint name) whose role is none of ``ROLE_NAMES``, whatever
+    the skeleton.
+
+    Raises:
+        RoleError: naming the role, the closest role names and every role.
+    """
+    for role in overrides:
+        if role not in ROLE_NAMES:
+            close = difflib.get_close_matches(role, ROLE_NAMES, n=3)
+            hint = f" (did you mean {', '.join(close)}?)" if close else ""
+            raise RoleError(role, f"unknown role '{role}'{hint}; the roles are: {', '.join(ROLE_NAMES)}")
+
+
 def resolve_roles(
     skeleton: Skeleton, overrides: Mapping[str, str] | None = None, source: str | None = None
 ) -> Roles:
     """Resolve every role that the skeleton allows; ``overrides`` (role -> joint name) win."""
     overrides = dict(overrides or {})
+    check_role_names(overrides)
     assigned: dict[str, int] = {}
     for role, joint_name in overrides.items():
-        if role not in ROLE_NAMES:
-            close = difflib.get_close_matches(role, ROLE_NAMES, n=3)
-            hint = f" (did you mean {', '.join(close)}?)" if close else ""
-            raise RoleError(role, f"unknown role '{role}'{hint}; the roles are: {', '.join(ROLE_NAMES)}")
         if joint_name not in skeleton.names:
             close = difflib.get_close_matches(joint_name, skeleton.names, n=3)
             hint = f"; similar: {', '.join(close)}" if close else ""

@@ -25,6 +25,7 @@ from motionscope.corpus.tables import (
 )
 from motionscope.corpus.take import ANALYSIS, Outcome, analyse_take
 from motionscope.errors import OptionError
+from motionscope.io.load import check_load_options
 
 if TYPE_CHECKING:
     import pyarrow as pa
@@ -88,12 +89,16 @@ def batch(
         OptionError: nothing to read (an empty folder, a glob matching nothing), an output that
             cannot be written, a bad option, Dask missing or its scheduler unreachable.
         MotionFileNotFoundError: an input that does not exist.
+        MotionscopeError: a load option that no take could be read with, told once before any
+            take is read (``motionscope.io.load.check_load_options``): a missing skeleton or
+            roles file, an unknown role, an up axis, unit or frame rate that is none.
     """
     if method not in METHODS:
         raise OptionError(f"--method {method}: expected one of {', '.join(METHODS)}")
     if time_limit_s is not None and not 0 < time_limit_s < math.inf:
         raise OptionError(f"--time-limit {time_limit_s}: expected seconds above 0 (no limit: leave it out)")
     check_cluster(workers, scheduler)  # here too for a rerun that reuses every take and starts no cluster
+    check_load_options(**load_options)
     target = None if output is None else Path(output)
     if target is not None:
         check_output(target)

@@ -21,6 +21,7 @@ from motionscope.corpus.inputs import find_inputs
 from motionscope.corpus.tables import check_output, companions, errors_schema, table_of, write_in_turn
 from motionscope.corpus.take import Outcome, unreadable
 from motionscope.errors import MotionscopeError, OptionError
+from motionscope.io.load import check_load_options
 
 if TYPE_CHECKING:
     import pyarrow as pa
@@ -103,6 +104,7 @@ def match(
     """
     if k < 1:
         raise OptionError(f"-k {k}: expected 1 or more")
+    check_load_options(**load_options)
     query_path = str(Path(os.path.abspath(query)))
     options = tuple(sorted((name, value) for name, value in load_options.items() if value is not None))
     _motion(query_path, options)  # an unreadable query is told before any work
@@ -162,6 +164,7 @@ def match_all(
     errors beside it (``NAME.errors.parquet``), each atomically, the errors first."""
     import pyarrow as pa
 
+    check_load_options(**load_options)
     target = None if output is None else Path(output)
     if target is not None:
         check_output(target)

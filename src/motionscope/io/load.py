@@ -7,11 +7,13 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from motionscope.assemble import assemble
+from motionscope.canonical import parse_units, parse_up_axis
 from motionscope.errors import MotionFileNotFoundError, MotionFormatError
 from motionscope.io.compressed import format_suffix
 from motionscope.io.formats import FORMATS, MARKER_FORMATS, not_a_file
 from motionscope.motion import Motion
-from motionscope.raw import shown
+from motionscope.raw import check_fps, shown
+from motionscope.roles import check_role_names
 
 
 def load(
@@ -84,6 +86,38 @@ def load(
     else:
         raise MotionFormatError(path, f"unknown file type '{shown(suffix)}': expected one of {_known()}")
     return assemble(raw, up=up, units=units, roles=_roles(roles), fps=fps)
+
+
+def check_load_options(
+    *,
+    skeleton: str | os.PathLike[str] | None = None,
+    roles: Mapping[str, str] | str | os.PathLike[str] | None = None,
+    up: str | None = None,
+    units: str | float | None = None,
+    fps: float | None = None,
+    markers: str | os.PathLike[str] | None = None,
+) -> None:
+    """Refuse the options of ``load`` that no take could be read with, before any is: a
+    skeleton or roles file missing or malformed, a role that is none, an up axis, unit or frame
+    rate that cannot be one. ``batch`` and ``match`` call it once, so that a mistyped option is
+    one error at the start, not the same failure for every take of a corpus. ``markers`` is
+    left to each take: it is a marker set for a marker file and a layout for a plain table.
+
+    Raises:
+        MotionFileNotFoundError, MotionFormatError, RoleError, OptionError: as ``load`` would.
+    """
+    if skeleton is not None:
+        from motionscope.io.asf_amc import read_asf
+
+        read_asf(skeleton)
+    if roles is not None:
+        check_role_names(_roles(roles) or {})
+    if up is not None:
+        parse_up_axis(up)
+    if units is not None:
+        parse_units(units)
+    if fps is not None:
+        check_fps(fps)
 
 
 def _roles(roles: Mapping[str, str] | str | os.PathLike[str] | None) -> Mapping[str, str] | None:

@@ -38,7 +38,7 @@ from motionscope.io.marker_file import with_gaps
 from motionscope.io.text_table import numbered_lines, numeric_rows, split_cells
 from motionscope.markers.recording import MarkerRecording
 from motionscope.motion import Decided
-from motionscope.raw import implausible_fps, shown
+from motionscope.raw import check_fps, implausible_fps, shown
 
 PLUG_IN_GAIT = (
     "LFHD", "RFHD", "LBHD", "RBHD", "C7", "T10", "CLAV", "STRN", "RBAK",
@@ -270,8 +270,7 @@ def _is_number_or_blank(cell: str) -> bool:
 
 def _rate(path: Path, layout: MarkerLayout, times: np.ndarray | None) -> Decided[float]:
     if layout.fps is not None:
-        if implausible_fps(layout.fps):
-            raise OptionError(f"fps {implausible_fps(layout.fps)}")
+        check_fps(layout.fps)
         return Decided(float(layout.fps), "given", layout.source)
     if times is not None and len(times) > 1:
         step = float(np.nanmedian(np.diff(times)))

@@ -19,7 +19,6 @@ import numpy as np
 
 from motionscope.assemble import assemble
 from motionscope.canonical import METRES_PER_UNIT, parse_units
-from motionscope.errors import OptionError
 from motionscope.markers.centres import joint_centres
 from motionscope.markers.derived import derived_skeleton
 from motionscope.markers.gaps import MAX_GAP_S, fill_gaps
@@ -34,7 +33,7 @@ from motionscope.markers.sets import (
     unknown_set,
 )
 from motionscope.motion import Decided, MarkerInfo, Motion
-from motionscope.raw import RawMotion, implausible_fps
+from motionscope.raw import RawMotion, check_fps
 from motionscope.skeleton import Skeleton
 
 TYPICAL_PELVIS_WIDTH_M = 0.25
@@ -65,8 +64,8 @@ def motion_from_markers(
         OptionError: an unknown marker set name, a bad marker set file, units or fps.
         MotionFormatError: no frame in which every joint centre can be built.
     """
-    if fps is not None and implausible_fps(fps):
-        raise OptionError(f"fps {implausible_fps(fps)}")
+    if fps is not None:
+        check_fps(fps)
     chosen, decided = _chosen_set(recording, markers)
     rate = float(fps) if fps is not None else recording.fps.value
     column: dict[str, int] = {}
