@@ -339,6 +339,20 @@ def test_load_options_any_take_could_be_read_with_pass_the_check(corpus_folder):
                        fps=120, markers="no such set")  # a joint's name and the markers are each take's to judge
 
 
+@pytest.mark.parametrize("command", ["batch", "match --all"])
+@pytest.mark.parametrize("written", ["c.parquet", "c.errors.parquet"])
+def test_an_output_that_links_to_a_take_is_refused_and_the_take_kept(command, written, corpus_folder, tmp_path):
+    """The tables are written through links: a batch wrote its Parquet over the take it had read."""
+    take = tmp_path / GOOD_BVH[0]
+    shutil.copy(corpus_folder / GOOD_BVH[0], take)
+    (tmp_path / written).symlink_to(take.name)
+    line = one_line_error(run_cli(*command.split(), tmp_path, "-o", tmp_path / "c.parquet", "--quiet"))
+    assert line == (f"motionscope: error: {tmp_path / written}: is an input of this command (the same file as {take}); "
+                    "refusing to write over it, choose another output")
+    assert take.read_bytes() == (corpus_folder / GOOD_BVH[0]).read_bytes()
+    assert sorted(path.name for path in tmp_path.iterdir()) == sorted([take.name, written])
+
+
 @pytest.mark.parametrize("limit", ["0", "-1", "nan", "inf"])
 def test_a_time_limit_must_be_seconds_above_0(limit, tmp_path, corpus_folder):
     """``inf`` reached Dask's own parser and came out as an internal error."""

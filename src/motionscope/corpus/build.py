@@ -14,7 +14,9 @@ from motionscope.corpus.engine import check_cluster, run_on_dask
 from motionscope.corpus.identity import identify, options_key, stat_of
 from motionscope.corpus.inputs import find_inputs
 from motionscope.corpus.tables import (
+    check_not_takes,
     check_output,
+    companions,
     errors_schema,
     load_writer,
     read_previous,
@@ -103,6 +105,8 @@ def batch(
     if target is not None:
         check_output(target)
     found = find_inputs(inputs)
+    if target is not None:
+        check_not_takes([target, *companions(target)], found.takes)
     key = options_key(method, load_options)
     reused, reused_segments = _reusable(target, found.takes, key, load_options) if target is not None else ({}, [])
     todo = [str(path) for path in found.takes if str(path) not in reused]

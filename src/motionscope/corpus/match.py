@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 from motionscope.corpus.engine import run_on_dask
 from motionscope.corpus.inputs import find_inputs
-from motionscope.corpus.tables import check_output, companions, errors_schema, table_of, write_in_turn
+from motionscope.corpus.tables import check_not_takes, check_output, companions, errors_schema, table_of, write_in_turn
 from motionscope.corpus.take import Outcome, unreadable
 from motionscope.errors import MotionscopeError, OptionError
 from motionscope.io.load import check_load_options
@@ -169,6 +169,8 @@ def match_all(
     if target is not None:
         check_output(target)
     found = find_inputs(corpus)
+    if target is not None:
+        check_not_takes([target, companions(target)[1]], found.takes)
     takes = [str(path) for path in found.takes]
     before = {take: tuple(takes[:n]) for n, take in enumerate(takes)}
     options = tuple(sorted((name, value) for name, value in load_options.items() if value is not None))

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from motionscope.errors import OptionError
-from motionscope.io.atomic import atomic_output
+from motionscope.io.atomic import atomic_output, refuse_inputs
 
 if TYPE_CHECKING:
     import pyarrow as pa
@@ -83,6 +83,17 @@ def check_output(output: Path) -> None:
         raise OptionError(f"-o {output}: is a folder")
     if not os.access(folder, os.W_OK | os.X_OK):
         raise OptionError(f"-o {output}: the folder {folder} is not writable")
+
+
+def check_not_takes(outputs: Sequence[Path], takes: Sequence[Path]) -> None:
+    """Refuse, before any take is read, an output file that is one of the takes (a link to
+    one, say): the writes go through links, so it would be overwritten.
+
+    Raises:
+        OptionError: naming the output and the take.
+    """
+    for output in outputs:
+        refuse_inputs(output, takes)
 
 
 def load_writer() -> None:

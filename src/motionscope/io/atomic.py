@@ -55,7 +55,7 @@ def atomic_output(
             ``protected_inputs``.
         OSError: the file cannot be written; its ``filename`` is the output.
     """
-    _refuse_inputs(Path(path), (*_PROTECTED.get(), *map(Path, inputs)))
+    refuse_inputs(Path(path), (*_PROTECTED.get(), *map(Path, inputs)))
     target = Path(os.path.realpath(path))  # through a symlink: the link stays, its target changes
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
@@ -83,8 +83,13 @@ def atomic_output(
             raise
 
 
-def _refuse_inputs(output: Path, inputs: Iterable[Path]) -> None:
-    """OptionError if ``output`` exists and is the same file as an existing input."""
+def refuse_inputs(output: Path, inputs: Iterable[Path]) -> None:
+    """Refuse ``output`` where it exists and is the same file as an existing input (through
+    symlinks and hard links): for a command that finds its inputs, before it reads them.
+
+    Raises:
+        OptionError: naming the output and the input.
+    """
     try:
         written = output.stat()
     except OSError:
