@@ -11,7 +11,6 @@ writer, or give its data to one read only.
 
 from __future__ import annotations
 
-import glob
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -87,7 +86,7 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> Inputs:
             add(Path(given))
         elif GLOB_CHARACTERS & set(given):
             # a link to nothing is kept, as in a folder: its analysis tells it missing
-            matched = [Path(m) for m in glob.glob(given, recursive=True) if os.path.lexists(m) and not os.path.isdir(m)]
+            matched = [path for path in _matches(given) if os.path.lexists(path) and not os.path.isdir(path)]
             if not matched:
                 raise OptionError(f"{given}: the pattern matches no file")
             for path in matched:
@@ -95,6 +94,21 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> Inputs:
         else:
             raise MotionFileNotFoundError(given, "no such file or folder")
     return Inputs(tuple(sorted(takes)), tuple(sorted(unsupported - takes)), passed_over, tuple(sorted(not_files)))
+
+
+def _matches(pattern: str) -> list[Path]:
+    """What ``pattern`` matches, ``**`` at any depth, as ``glob.glob(pattern, recursive=True)``
+    but never through a link to a folder, as a folder is walked: ``glob`` follows such links,
+    and a link to a folder above it made it walk for ever. Hidden entries are skipped, as in a
+    folder and by ``glob``, unless the pattern names one; a ``**`` at the end matches files too."""
+    parts = Path(pattern).parts
+    first = next(index for index, part in enumerate(parts) if GLOB_CHARACTERS & set(part))
+    root, wild = Path(*parts[:first]), parts[first:]
+    if wild[-1] == "**":
+        wild += ("*",)
+    hidden_named = any(part.startswith(".") for part in wild)
+    return [path for path in root.glob(str(Path(*wild)))
+            if hidden_named or not any(part.startswith(".") for part in path.relative_to(root).parts)]
 
 
 def _walk(folder: Path) -> tuple[list[Path], list[tuple[Path, str]], int]:
