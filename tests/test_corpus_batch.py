@@ -147,6 +147,17 @@ def test_a_rerun_with_nothing_to_analyse_still_refuses_a_bad_worker_option(one_w
     assert {path: path.read_bytes() for path in tmp_path.iterdir()} == written
 
 
+def test_a_lone_input_is_one_input_not_a_sequence_of_letters(corpus_folder):
+    """``batch("takes")`` read the letters of the string as inputs: 't: no such file or folder'."""
+    from motionscope.corpus.inputs import find_inputs
+
+    folder = corpus_folder / "deeper"
+    assert find_inputs(str(folder)) == find_inputs(folder) == find_inputs([folder])
+    assert find_inputs(str(folder)).takes == (folder / AMC, folder / "noise.amc")
+    alone = motionscope.batch(str(folder / AMC), workers=1)
+    assert alone.takes.column("path").to_pylist() == [str(folder / AMC)] and alone.errors.num_rows == 0
+
+
 def by_name(corpus) -> dict[str, dict]:
     return {Path(row["path"]).name: row for row in corpus.takes.to_pylist()}
 

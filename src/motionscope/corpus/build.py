@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 from motionscope.corpus.engine import check_cluster, run_on_dask
 from motionscope.corpus.identity import identify, options_key, stat_of
-from motionscope.corpus.inputs import find_inputs
+from motionscope.corpus.inputs import Named, find_inputs
 from motionscope.corpus.tables import (
     check_not_takes,
     check_output,
@@ -61,7 +61,7 @@ class Corpus:
 
 
 def batch(
-    inputs: Sequence[str | os.PathLike[str]],
+    inputs: Named,
     output: str | os.PathLike[str] | None = None,
     *,
     workers: int | None = None,

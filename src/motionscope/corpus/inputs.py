@@ -53,14 +53,21 @@ def is_motion_file(path: Path) -> bool:
     return format_suffix(path) in FORMATS
 
 
-def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> Inputs:
+Named = str | os.PathLike[str] | Sequence[str | os.PathLike[str]]
+"""What a corpus is given as: a file, folder or glob, or a sequence of them."""
+
+
+def find_inputs(inputs: Named) -> Inputs:
     """The takes of ``inputs``: files, folders (walked recursively, hidden entries skipped) and
-    globs (``**`` reaches into sub-folders).
+    globs (``**`` reaches into sub-folders); one of them alone, or a sequence of them (a lone
+    string is one input, not a sequence of one-letter names).
 
     Raises:
         OptionError: no input, a folder with no motion file, or a glob that matches nothing.
         MotionFileNotFoundError: a named file or folder that does not exist.
     """
+    if isinstance(inputs, (str, os.PathLike)):
+        inputs = [inputs]
     if not inputs:
         raise OptionError("no input: give motion files, folders or globs")
     takes: set[Path] = set()

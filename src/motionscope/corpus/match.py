@@ -11,13 +11,12 @@ from __future__ import annotations
 
 import functools
 import os
-from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from motionscope.corpus.engine import run_on_dask
-from motionscope.corpus.inputs import find_inputs
+from motionscope.corpus.inputs import Named, find_inputs
 from motionscope.corpus.tables import check_not_takes, check_output, companions, errors_schema, table_of, write_in_turn
 from motionscope.corpus.take import Outcome, unreadable
 from motionscope.errors import MotionscopeError, OptionError
@@ -87,7 +86,7 @@ def distances_to(take: str, references: tuple[str, ...], load_options: tuple[tup
 
 def match(
     query: str | os.PathLike[str],
-    corpus: Sequence[str | os.PathLike[str]],
+    corpus: Named,
     k: int = 5,
     *,
     workers: int | None = None,
@@ -151,7 +150,7 @@ class Distances:
 
 
 def match_all(
-    corpus: Sequence[str | os.PathLike[str]],
+    corpus: Named,
     output: str | os.PathLike[str] | None = None,
     *,
     workers: int | None = None,
