@@ -141,10 +141,19 @@ def test_a_rerun_with_nothing_to_analyse_still_refuses_a_bad_worker_option(one_w
     output = tmp_path / "c.parquet"
     motionscope.batch(takes, output, workers=1)
     written = {path: path.read_bytes() for path in tmp_path.iterdir()}
-    for options, expected in ((["--workers", "0"], "--workers 0: expected 1 or more"),
+    for options, expected in ((["--workers", "0"], "--workers 0: expected a whole number, 1 or more"),
                               (["--workers", "1", "--scheduler", "tcp://127.0.0.1:1"], "give one of them")):
         assert expected in one_line_error(run_cli("batch", *takes, "-o", output, *options, "--quiet"))
     assert {path: path.read_bytes() for path in tmp_path.iterdir()} == written
+
+
+@pytest.mark.parametrize("workers", [0, 1.5, "2", True])
+def test_workers_must_be_a_whole_number_from_1(workers, corpus_folder):
+    """``workers="2"`` ended in a TypeError from a comparison, 1.5 inside Dask."""
+    from motionscope.errors import OptionError
+
+    with pytest.raises(OptionError, match=r"^--workers .*: expected a whole number, 1 or more$"):
+        motionscope.batch(corpus_folder / GOOD_BVH[0], workers=workers)
 
 
 def test_a_lone_input_is_one_input_not_a_sequence_of_letters(corpus_folder):

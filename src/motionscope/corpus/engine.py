@@ -172,13 +172,13 @@ def dask_client(workers: int | None, scheduler: str | None) -> Iterator[Client]:
 
 
 def check_cluster(workers: int | None, scheduler: str | None) -> None:
-    """Refuse ``--workers`` below 1, or given with ``--scheduler``.
+    """Refuse ``--workers`` (``workers=``) that is not a whole number from 1, or given with ``--scheduler``.
 
     Raises:
         OptionError: saying which.
     """
-    if workers is not None and workers < 1:
-        raise OptionError(f"--workers {workers}: expected 1 or more")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise OptionError(f"--workers {workers!r}: expected a whole number, 1 or more")
     if scheduler is not None and workers is not None:
         raise OptionError("--workers starts workers on this machine; with --scheduler the cluster has its own: give one of them")
 
