@@ -5,6 +5,7 @@ resumed, and every bad input told in one line."""
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -145,6 +146,22 @@ def test_a_rerun_with_nothing_to_analyse_still_refuses_a_bad_worker_option(one_w
                               (["--workers", "1", "--scheduler", "tcp://127.0.0.1:1"], "give one of them")):
         assert expected in one_line_error(run_cli("batch", *takes, "-o", output, *options, "--quiet"))
     assert {path: path.read_bytes() for path in tmp_path.iterdir()} == written
+
+
+@pytest.mark.parametrize("option, value, expected", [
+    ("k", 2.5, "-k 2.5: expected a whole number, 1 or more"), ("k", "3", "-k '3': expected a whole number, 1 or more"),
+    ("time_limit_s", "5", "--time-limit '5': expected seconds above 0"), ("time_limit_s", True, "--time-limit True: expected"),
+])
+def test_the_python_api_refuses_an_option_of_the_wrong_kind(option, value, expected, corpus_folder):
+    """Each ended in a TypeError from a comparison or a slice."""
+    from motionscope.corpus.match import match
+    from motionscope.errors import OptionError
+
+    with pytest.raises(OptionError, match=f"^{re.escape(expected)}"):
+        if option == "k":
+            match(corpus_folder / GOOD_BVH[0], corpus_folder / GOOD_BVH[1], k=value, workers=1)
+        else:
+            motionscope.batch(corpus_folder / GOOD_BVH[0], workers=1, time_limit_s=value)
 
 
 @pytest.mark.parametrize("workers", [0, 1.5, "2", True])
@@ -508,7 +525,7 @@ def test_match_all_reports_every_input_it_cannot_compare(corpus_folder, tmp_path
     (["--all", "-o", "OUT", "--json"], "--json is for the nearest takes to a query; --all writes every pair to -o OUT.parquet"),
     (["--all", "-o", "OUT", "-k", "3"], "-k is for the nearest takes to a query; --all writes every pair to -o OUT.parquet"),
     (["-o", "OUT"], "-o writes the --all table: without --all the matches are printed (--json for JSON)"),
-    (["-k", "0"], "-k 0: expected 1 or more"),
+    (["-k", "0"], "-k 0: expected a whole number, 1 or more"),
 ])
 def test_match_refuses_options_that_would_do_nothing(options, expected, match_folder, tmp_path):
     """--json and -k with --all were ignored without a word; each misuse is one line, and nothing is written."""

@@ -97,8 +97,9 @@ def batch(
     """
     if method not in METHODS:
         raise OptionError(f"--method {method}: expected one of {', '.join(METHODS)}")
-    if time_limit_s is not None and not 0 < time_limit_s < math.inf:
-        raise OptionError(f"--time-limit {time_limit_s}: expected seconds above 0 (no limit: leave it out)")
+    if time_limit_s is not None and (isinstance(time_limit_s, bool) or not isinstance(time_limit_s, (int, float))
+                                     or not 0 < time_limit_s < math.inf):
+        raise OptionError(f"--time-limit {time_limit_s!r}: expected seconds above 0 (no limit: leave it out)")
     check_cluster(workers, scheduler)  # here too for a rerun that reuses every take and starts no cluster
     check_load_options(**load_options)
     target = None if output is None else Path(output)

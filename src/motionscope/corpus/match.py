@@ -101,8 +101,8 @@ def match(
         OptionError: ``k`` below 1, nothing to compare with, and as ``batch``.
         MotionscopeError: the query cannot be read.
     """
-    if k < 1:
-        raise OptionError(f"-k {k}: expected 1 or more")
+    if isinstance(k, bool) or not isinstance(k, int) or k < 1:
+        raise OptionError(f"-k {k!r}: expected a whole number, 1 or more")
     check_load_options(**load_options)
     query_path = str(Path(os.path.abspath(query)))
     options = tuple(sorted((name, value) for name, value in load_options.items() if value is not None))
