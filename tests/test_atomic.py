@@ -186,6 +186,16 @@ def test_writing_to_a_symlink_writes_its_target(tmp_path):
 # ---------------------------------------------------------------- errors name the file
 
 
+def test_an_output_that_is_a_folder_is_named_not_the_temporary(tmp_path):
+    """Putting the temporary in place over a folder fails; the error named the temporary, which
+    the user never wrote, and the folder as its second name."""
+    (tmp_path / "out.csv").mkdir()
+    with pytest.raises(IsADirectoryError) as raised, atomic_output(tmp_path / "out.csv") as stream:
+        stream.write("a,b\n")
+    assert str(raised.value) == f"[Errno 21] Is a directory: '{tmp_path / 'out.csv'}'"
+    assert [path.name for path in tmp_path.iterdir()] == ["out.csv"] and not any((tmp_path / "out.csv").iterdir())
+
+
 def test_file_too_large_names_the_output_in_one_line(demo_take, tmp_path):
     """Under RLIMIT_FSIZE a write fails with EFBIG ([Errno 27]); the CLI says which file."""
     output = tmp_path / "positions.csv"

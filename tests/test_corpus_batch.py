@@ -319,10 +319,12 @@ def test_what_is_not_a_file_is_reported_and_never_waited_for(corpus_folder, tmp_
 
 
 @pytest.mark.parametrize(
-    "case", ["empty folder", "glob matching nothing", "output in no folder", "output under a file", "not parquet", "missing input"]
+    "case", ["empty folder", "glob matching nothing", "output in no folder", "output under a file", "not parquet", "missing input",
+             "a folder where a table beside goes"]
 )
 def test_bad_input_is_one_line_and_nothing_is_written(case, tmp_path, corpus_folder):
     (tmp_path / "empty").mkdir()
+    (tmp_path / "s.segments.parquet").mkdir()  # it failed only when the tables were written, naming a temporary
     inputs, output, expected = {
         "empty folder": ([tmp_path / "empty"], tmp_path / "c.parquet", "no motion file in this folder"),
         "glob matching nothing": ([str(tmp_path / "*.bvh")], tmp_path / "c.parquet", "the pattern matches no file"),
@@ -330,6 +332,7 @@ def test_bad_input_is_one_line_and_nothing_is_written(case, tmp_path, corpus_fol
         "output under a file": ([corpus_folder], corpus_folder / "labels.json" / "c.parquet", "to write it in"),
         "not parquet": ([corpus_folder], tmp_path / "c.csv", "expected a .parquet file"),
         "missing input": ([tmp_path / "nowhere.bvh"], tmp_path / "c.parquet", "no such file or folder"),
+        "a folder where a table beside goes": ([corpus_folder], tmp_path / "s.parquet", "s.segments.parquet, to be written beside it, is a folder"),
     }[case]
     line = one_line_error(run_cli("batch", *inputs, "-o", output))
     assert expected in line

@@ -104,7 +104,7 @@ def batch(
     check_load_options(**load_options)
     target = None if output is None else Path(output)
     if target is not None:
-        check_output(target)
+        check_output(target, companions(target))
     found = find_inputs(inputs)
     if target is not None:
         check_not_takes([target, *companions(target)], found.takes)

@@ -166,7 +166,7 @@ def match_all(
     check_load_options(**load_options)
     target = None if output is None else Path(output)
     if target is not None:
-        check_output(target)
+        check_output(target, companions(target)[1:])
     found = find_inputs(corpus)
     if target is not None:
         check_not_takes([target, companions(target)[1]], found.takes)

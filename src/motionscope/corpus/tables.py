@@ -67,12 +67,13 @@ def companions(output: Path) -> tuple[Path, Path]:
     return output.with_name(f"{stem}.segments.parquet"), output.with_name(f"{stem}.errors.parquet")
 
 
-def check_output(output: Path) -> None:
-    """Refuse, before any take is read, an output that is not ``.parquet`` or cannot be written.
+def check_output(output: Path, beside: Sequence[Path] = ()) -> None:
+    """Refuse, before any take is read, an output that is not ``.parquet`` or cannot be
+    written, with the files to be written ``beside`` it.
 
     Raises:
         OptionError: the suffix is not ``.parquet``, its folder is missing or not writable, or
-            it is a folder.
+            it or a file beside it is a folder.
     """
     if not output.name.lower().endswith(".parquet"):
         raise OptionError(f"-o {output}: expected a .parquet file")
@@ -81,6 +82,9 @@ def check_output(output: Path) -> None:
         raise OptionError(f"-o {output}: no folder {folder} to write it in")
     if output.is_dir():
         raise OptionError(f"-o {output}: is a folder")
+    for path in beside:
+        if path.is_dir():
+            raise OptionError(f"-o {output}: {path.name}, to be written beside it, is a folder")
     if not os.access(folder, os.W_OK | os.X_OK):
         raise OptionError(f"-o {output}: the folder {folder} is not writable")
 

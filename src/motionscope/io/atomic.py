@@ -79,7 +79,7 @@ def atomic_output(
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(tmp)
             if isinstance(error, OSError):
-                raise _naming(error, path) from None
+                raise _naming(error, path, tmp) from None
             raise
 
 
@@ -177,8 +177,9 @@ def _sigterm_cleans_up() -> Iterator[None]:
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
-def _naming(error: OSError, path: str | os.PathLike[str]) -> OSError:
-    """``error`` with the output as its filename when it names none (ENOSPC, EFBIG on write)."""
-    if error.filename is None and error.strerror is not None:
-        error.filename = os.fspath(path)
+def _naming(error: OSError, path: str | os.PathLike[str], tmp: Path | None = None) -> OSError:
+    """``error`` with the output as its filename where it names none (ENOSPC, EFBIG on write)
+    or names the temporary (putting it in place over a folder): the user knows no temporary."""
+    if error.strerror is not None and (error.filename is None or (tmp is not None and error.filename == os.fspath(tmp))):
+        return type(error)(error.errno, error.strerror, os.fspath(path))
     return error
