@@ -395,7 +395,8 @@ def test_an_output_that_links_to_a_take_is_refused_and_the_take_kept(command, wr
 
 def test_a_glob_never_follows_a_link_to_a_folder_as_a_folder_walk_does_not(corpus_folder, tmp_path):
     """Two links up the tree made ``glob``'s ``**`` walk for ever (the command's timeout, 120 s,
-    ends the test then); hidden entries are skipped as in a folder, unless the pattern names one."""
+    ends the test then); hidden entries are skipped as in a folder, unless the pattern names one;
+    ``**`` within a name is a ``*``, as for ``glob`` (pathlib refuses it)."""
     (tmp_path / "takes" / "sub").mkdir(parents=True)
     (tmp_path / "takes" / ".hidden").mkdir()
     for folder in ("sub", ".hidden"):
@@ -403,12 +404,12 @@ def test_a_glob_never_follows_a_link_to_a_folder_as_a_folder_walk_does_not(corpu
     (tmp_path / "takes" / "sub" / "up").symlink_to("..")
     (tmp_path / "takes" / "again").symlink_to(tmp_path / "takes")
     taken = []
-    for n, pattern in enumerate(["takes/**/*.bvh", "takes/**", "takes/.hidden/*.bvh"]):
+    for n, pattern in enumerate(["takes/**/*.bvh", "takes/**", "t**s/s*/**.bvh", "takes/.hidden/*.bvh"]):
         output = tmp_path / f"c{n}.parquet"
         result = run_cli("batch", str(tmp_path / pattern), "-o", output, "--quiet", "--workers", "1")
         assert result.returncode == 0, result.stderr[-2000:]
         taken.append([Path(path).relative_to(tmp_path).as_posix() for path in pq.read_table(output).column("path").to_pylist()])
-    assert taken == [[f"takes/sub/{GOOD_BVH[0]}"]] * 2 + [[f"takes/.hidden/{GOOD_BVH[0]}"]]
+    assert taken == [[f"takes/sub/{GOOD_BVH[0]}"]] * 3 + [[f"takes/.hidden/{GOOD_BVH[0]}"]]
 
 
 @pytest.mark.parametrize("limit", ["0", "-1", "nan", "inf"])

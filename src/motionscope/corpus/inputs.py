@@ -12,6 +12,7 @@ writer, or give its data to one read only.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -107,10 +108,12 @@ def _matches(pattern: str) -> list[Path]:
     """What ``pattern`` matches, ``**`` at any depth, as ``glob.glob(pattern, recursive=True)``
     but never through a link to a folder, as a folder is walked: ``glob`` follows such links,
     and a link to a folder above it made it walk for ever. Hidden entries are skipped, as in a
-    folder and by ``glob``, unless the pattern names one; a ``**`` at the end matches files too."""
+    folder and by ``glob``, unless the pattern names one; a ``**`` at the end matches files too,
+    and within a name (``take**.bvh``) is a ``*``, as for ``glob``."""
     parts = Path(pattern).parts
     first = next(index for index, part in enumerate(parts) if GLOB_CHARACTERS & set(part))
-    root, wild = Path(*parts[:first]), parts[first:]
+    root = Path(*parts[:first])
+    wild = tuple(part if part == "**" else re.sub(r"\*+", "*", part) for part in parts[first:])
     if wild[-1] == "**":
         wild += ("*",)
     hidden_named = any(part.startswith(".") for part in wild)
